@@ -1,0 +1,106 @@
+// rockgen — generate a rock from the command line: the same parameters, names and bytes as rockd.
+//
+//   rockgen --seed 7 --base icosa --iterations 5 -o rock.glb
+//   rockgen --preset boulder --seed 3 --format obj -o -
+//
+// Every parameter of rock/params.hpp is an option of the same name; the values go through the
+// same parser as the HTTP query, so the errors read the same. Bad input exits 2 with one line.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "rock/canonical_key.hpp"
+#include "rock/export.hpp"
+#include "rock/generate.hpp"
+#include "rock/params.hpp"
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "rockgen: %s\n", message.c_str());
+  return 2;
+}
+
+std::string extension_of(const std::string& path) {
+  const auto dot = path.rfind('.');
+  const auto slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
+  return path.substr(dot + 1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rockgen: procedural rocks by sphere inflation (Söderlund 2015), as glTF/GLB/OBJ.\n"
+               "Parameters match the rockd HTTP query; ranges are hard limits.",
+               "rockgen"};
+  app.get_formatter()->column_width(34);
+
+  std::map<std::string, std::string> given;
+  for (const rock::ParamSpec& spec : rock::param_specs()) {
+    const std::string name(spec.name);
+    std::string help = std::string(spec.help) + " [" + std::string(spec.range) + "; default " + std::string(spec.default_text) + "]";
+    app.add_option_function<std::string>("--" + name, [&given, name](const std::string& v) { given[name] = v; }, help)
+        ->type_name(std::string(spec.type) == "enum" ? "NAME" : "VALUE")
+        ->group("Rock parameters");
+  }
+  std::string output;
+  bool print_key = false;
+  app.add_option("-o,--output", output, "output file; the format follows the extension or --format; '-' is stdout");
+  app.add_flag("--print-key", print_key, "print the canonical key and text, then exit without generating");
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "print nothing on success");
+  std::string preset_list = "Presets:\n";
+  for (const auto& p : rock::presets()) preset_list += "  " + std::string(p.name) + ": " + std::string(p.help) + "\n";
+  app.footer(preset_list);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    return fail(std::string(e.what()) + " (see rockgen --help)");
+  }
+
+  if (!print_key && output.empty()) return fail("-o FILE is required (use '-o -' for stdout)");
+  if (!given.count("format") && !output.empty() && output != "-") {
+    const std::string ext = extension_of(output);
+    if (ext == "glb" || ext == "gltf" || ext == "obj") given["format"] = ext;
+    else return fail("cannot tell the format from '" + output + "'; name it .glb, .gltf or .obj or pass --format");
+  }
+
+  std::vector<rock::RawParam> raw(given.begin(), given.end());
+  const auto parsed = rock::parse_params(raw);
+  if (!parsed) return fail(parsed.error().detail);
+  const rock::Params& params = parsed.value();
+  const rock::CanonicalKey key = rock::canonical_key(params);
+  if (print_key) {
+    std::cout << key.hex() << ' ' << key.text << '\n';
+    return 0;
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  const rock::Mesh mesh = rock::generate(params);
+  const std::string body = rock::encode_rock(mesh, params);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  if (output == "-") {
+    std::cout.write(body.data(), static_cast<std::streamsize>(body.size()));
+    std::cout.flush();
+    if (!std::cout) return fail("writing to stdout failed");
+  } else {
+    std::ofstream file(output, std::ios::binary);
+    file.write(body.data(), static_cast<std::streamsize>(body.size()));
+    file.close();
+    if (!file) return fail("cannot write '" + output + "'");
+  }
+  if (!quiet && output != "-")
+    std::fprintf(stderr, "rockgen: wrote %s (%zu triangles, %zu bytes, key %s) in %.1f ms\n", output.c_str(),
+                 mesh.triangles.size(), body.size(), key.hex().c_str(), ms);
+  return 0;
+}

@@ -1,0 +1,15 @@
+# rock_core: pure generation and export. No I/O, no logging, no GL, no HTTP.
+add_library(rock_core STATIC
+  src/params.cpp
+  src/canonical_key.cpp
+  src/base_solid.cpp
+  src/inflate.cpp
+  src/noise.cpp
+  src/normals.cpp
+  src/mesh_stats.cpp
+  src/generate.cpp
+  src/export_gltf.cpp
+  src/export_obj.cpp
+)
+target_include_directories(rock_core PUBLIC include)
+target_link_libraries(rock_core PRIVATE PkgConfig::XXHASH TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)

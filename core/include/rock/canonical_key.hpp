@@ -1,0 +1,37 @@
+// rock/canonical_key.hpp — the canonical text and 64-bit key of a rock's parameters.
+//
+// After presets and defaults are applied, the parameters that change the mesh form a text in a
+// fixed field order with shortest round-trip numbers and the generator version, e.g.
+//   rock/1?method=inflate&base=icosa&iterations=4&…&seed=42
+// Parameters that cannot change the bytes are left out (k under movement=half, mix unless
+// normals=mix, the body format), so equal meaning gives an equal key. The key is XXH3-64 of the
+// text: the cache key, the ETag and the name in Content-Disposition. Bump kGeneratorVersion
+// whenever the same parameters would produce different bytes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rock/params.hpp"
+
+namespace rock {
+
+inline constexpr int kGeneratorVersion = 1;
+inline constexpr const char* kRockdVersion = "0.1.0";
+
+// The canonical (name, value) pairs, in canonical order; a valid query string when joined.
+std::vector<std::pair<std::string, std::string>> canonical_fields(const Params& params);
+
+struct CanonicalKey {
+  std::string text;        // "rock/1?…"
+  std::uint64_t hash = 0;  // XXH3-64 of text
+  std::string hex() const;  // 16 lowercase hex digits
+};
+CanonicalKey canonical_key(const Params& params);
+
+// Shortest text that reads back to exactly the same double ("0.2", "1e-05").
+std::string format_number(double value);
+
+}  // namespace rock

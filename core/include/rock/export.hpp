@@ -1,0 +1,35 @@
+// rock/export.hpp — a vertex buffer in, the bytes of a file out: glTF 2.0 (.glb, .gltf) and OBJ.
+//
+// Encoders write into memory, never through temporary files, so the server can keep the bytes
+// as an immutable shared body and stream them. Every file carries the generator, the canonical
+// parameter text and the key: glTF in asset.extras.rockd, OBJ in its header comment.
+#pragma once
+
+#include <string>
+
+#include "rock/canonical_key.hpp"
+#include "rock/normals.hpp"
+#include "rock/params.hpp"
+
+namespace rock {
+
+struct ExportInfo {
+  CanonicalKey key;
+  std::vector<std::pair<std::string, std::string>> fields;  // canonical_fields(params)
+  Material material = Material::granite;
+};
+ExportInfo export_info(const Params& params);
+
+// The body of a file in `format`. The string holds raw bytes (GLB is binary).
+// glTF: one mesh, one primitive with POSITION (with min/max), NORMAL and indices (16-bit when
+// every index fits), one PBR material, a node and a scene; .gltf embeds the buffer as a data URI.
+std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info);
+
+// The whole last leg for a generated mesh: vertex buffer for params.normals, then params.format.
+std::string encode_rock(const Mesh& mesh, const Params& params);
+
+std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info);
+std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info);
+std::string encode_obj(const VertexBuffer& vb, const ExportInfo& info);
+
+}  // namespace rock

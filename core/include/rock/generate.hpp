@@ -1,0 +1,25 @@
+// rock/generate.hpp — parameters in, finished mesh out: the one entry point of generation.
+//
+// generate() runs the method (sphere inflation for now), the optional roughness pass and scales
+// the rock so that its longest extent is `size` metres. Pure and reentrant: any number of threads
+// may call it at once, and the same Params give the same mesh, bit for bit, everywhere.
+#pragma once
+
+#include "rock/mesh.hpp"
+#include "rock/params.hpp"
+
+namespace rock {
+
+// Preconditions: validate(params) succeeded (parse_params guarantees it).
+Mesh generate(const Params& params);
+
+// The roughness pass (thesis 5.1.2): every vertex moves along its own ray by
+// roughness · extent · fBm(p), 5 octaves of the seeded gradient noise. It moves radially rather
+// than along the vertex normal so that the star-shape argument of rock/inflate.hpp still holds;
+// on a rock that is nearly convex the two directions differ little.
+void roughen(Mesh& mesh, double roughness, std::uint64_t seed);
+
+// Scales the mesh about the origin so its longest bounding-box extent is `size`.
+void scale_to_size(Mesh& mesh, double size);
+
+}  // namespace rock

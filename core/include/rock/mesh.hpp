@@ -1,0 +1,40 @@
+// rock/mesh.hpp — the triangle mesh that flows from generation to export.
+//
+// Plain data: positions and counter-clockwise (outward-facing) triangles. Normals are computed
+// from it on export (rock/normals.hpp), never stored twice.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace rock {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+  constexpr Vec3 operator+(Vec3 o) const { return {x + o.x, y + o.y, z + o.z}; }
+  constexpr Vec3 operator-(Vec3 o) const { return {x - o.x, y - o.y, z - o.z}; }
+  constexpr Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
+  constexpr bool operator==(const Vec3&) const = default;
+};
+constexpr double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double length(Vec3 v);  // sqrt is correctly rounded (IEEE 754), so this is the same everywhere
+Vec3 normalize(Vec3 v);  // the zero vector stays zero
+
+using Triangle = std::array<std::uint32_t, 3>;
+
+struct Mesh {
+  std::vector<Vec3> positions;
+  std::vector<Triangle> triangles;  // counter-clockwise seen from outside
+};
+
+// Geometry a user asks about (/rock.json).
+struct MeshStats {
+  Vec3 min, max;        // bounding box
+  double area = 0;      // surface area, m²
+  double volume = 0;    // enclosed volume, m³ (divergence theorem; exact for a closed mesh)
+};
+MeshStats mesh_stats(const Mesh& mesh);
+
+}  // namespace rock

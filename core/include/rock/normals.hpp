@@ -1,0 +1,33 @@
+// rock/normals.hpp — face and vertex normals (thesis 3.4.1) and the vertex buffer of an export.
+//
+// Face normals are the normalised cross product of two edges. Vertex normals are the sum of the
+// area-weighted face normals around a vertex, normalised: one pass over the triangles, O(V + F)
+// (the thesis searched all faces for each vertex, O(V·F): 6.7 s at 20,480 triangles).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rock/mesh.hpp"
+#include "rock/params.hpp"
+
+namespace rock {
+
+std::vector<Vec3> face_normals(const Mesh& mesh);    // one per triangle, unit length
+std::vector<Vec3> vertex_normals(const Mesh& mesh);  // one per vertex, unit length
+
+// Interleaving-free float arrays ready for a file or a GPU: xyz per vertex, 3 indices per triangle.
+struct VertexBuffer {
+  std::vector<float> positions;
+  std::vector<float> normals;
+  std::vector<std::uint32_t> indices;
+  float min[3] = {0, 0, 0}, max[3] = {0, 0, 0};  // bounds of `positions`, exactly as stored
+  std::size_t vertex_count() const { return positions.size() / 3; }
+};
+
+// normals=smooth shares vertices and uses vertex normals. normals=flat gives each triangle its
+// own three vertices with the face normal; normals=mix does the same with
+// normalize(lerp(face, vertex, mix)) (3.4.2), so mix = 0 is flat and mix = 1 is smooth.
+VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals normals, double mix);
+
+}  // namespace rock

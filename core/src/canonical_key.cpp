@@ -1,0 +1,60 @@
+#include "rock/canonical_key.hpp"
+
+#include <xxhash.h>
+
+#include <charconv>
+#include <cstdio>
+
+namespace rock {
+
+std::string format_number(double value) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);  // shortest round-trip
+  return ec == std::errc() ? std::string(buf, end) : std::string("0");
+}
+
+std::vector<std::pair<std::string, std::string>> canonical_fields(const Params& p) {
+  auto interval = [](Interval v) { return format_number(v.lo) + "," + format_number(v.hi); };
+  std::vector<std::pair<std::string, std::string>> f;
+  f.reserve(18);
+  f.emplace_back("method", to_string(p.method));
+  f.emplace_back("base", to_string(p.base));
+  f.emplace_back("iterations", std::to_string(p.iterations));
+  f.emplace_back("phase1", std::to_string(p.phase1));
+  f.emplace_back("movement", to_string(p.movement));
+  if (p.movement == Movement::edge) f.emplace_back("k", format_number(p.k));
+  f.emplace_back("smoothing", p.smoothing ? "true" : "false");
+  f.emplace_back("growth", interval(p.growth));
+  f.emplace_back("squash_y", interval(p.squash_y));
+  f.emplace_back("squash_z", interval(p.squash_z));
+  f.emplace_back("roughness", format_number(p.roughness));
+  f.emplace_back("size", format_number(p.size));
+  f.emplace_back("normals", to_string(p.normals));
+  if (p.normals == Normals::mix) f.emplace_back("mix", format_number(p.mix));
+  f.emplace_back("material", to_string(p.material));
+  f.emplace_back("seed", std::to_string(p.seed));
+  return f;
+}
+
+CanonicalKey canonical_key(const Params& p) {
+  CanonicalKey key;
+  key.text = "rock/" + std::to_string(kGeneratorVersion) + "?";
+  bool first = true;
+  for (const auto& [name, value] : canonical_fields(p)) {
+    if (!first) key.text += '&';
+    first = false;
+    key.text += name;
+    key.text += '=';
+    key.text += value;
+  }
+  key.hash = XXH3_64bits(key.text.data(), key.text.size());
+  return key;
+}
+
+std::string CanonicalKey::hex() const {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(hash));
+  return buf;
+}
+
+}  // namespace rock

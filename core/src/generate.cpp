@@ -1,0 +1,44 @@
+#include "rock/generate.hpp"
+
+#include <algorithm>
+
+#include "rock/inflate.hpp"
+#include "rock/noise.hpp"
+
+namespace rock {
+namespace {
+double longest_extent(const Mesh& mesh) {
+  const MeshStats s = mesh_stats(mesh);
+  return std::max({s.max.x - s.min.x, s.max.y - s.min.y, s.max.z - s.min.z});
+}
+}  // namespace
+
+void roughen(Mesh& mesh, double roughness, std::uint64_t seed) {
+  if (roughness <= 0) return;
+  const GradientNoise noise(seed);
+  const double amplitude = roughness * longest_extent(mesh);
+  constexpr double kFrequency = 2.5;  // about three bumps across a unit rock in the first octave
+  for (Vec3& p : mesh.positions) {
+    const double r = length(p);
+    const double n = noise.fbm(p.x * kFrequency + 17.3, p.y * kFrequency + 5.1, p.z * kFrequency + 11.7, 5);
+    double grown = r + amplitude * n;
+    if (grown < 0.25 * r) grown = 0.25 * r;  // a radius stays positive (rock/inflate.hpp)
+    p = p * (grown / r);
+  }
+}
+
+void scale_to_size(Mesh& mesh, double size) {
+  const double extent = longest_extent(mesh);
+  if (extent <= 0) return;
+  const double s = size / extent;
+  for (Vec3& p : mesh.positions) p = p * s;
+}
+
+Mesh generate(const Params& params) {
+  Mesh mesh = inflate(params);
+  roughen(mesh, params.roughness, params.seed);
+  scale_to_size(mesh, params.size);
+  return mesh;
+}
+
+}  // namespace rock

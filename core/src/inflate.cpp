@@ -1,0 +1,120 @@
+// Sphere inflation: Söderlund, "Procedural Modeling of Rocks" (2015), section 3.2; the contract of
+// this file is in rock/inflate.hpp.
+//
+// Subdivision keeps, for every half-edge, its twin (the same edge seen from the neighbouring
+// triangle). That makes "one midpoint per edge" (section 4.1: doubled vertices with different
+// random values tear holes) an array lookup instead of a hash map, so a step costs O(F) with
+// sequential memory access, and the twins of the children follow from the parents' by rule.
+#include "rock/inflate.hpp"
+
+#include <cassert>
+
+#include "rock/random.hpp"
+
+namespace rock {
+namespace {
+
+// Streams of the counter-based random draws (rock/random.hpp).
+enum Stream : std::uint64_t { kBaseY = 1, kBaseZ, kGrowth, kAxisY, kAxisZ };
+
+// twin[3t+i] = 3n+j: edge i of triangle t (from corner i to corner i+1) is edge j of triangle n.
+std::vector<std::uint32_t> find_twins(const std::vector<Triangle>& tris) {
+  std::vector<std::uint32_t> twin(3 * tris.size(), UINT32_MAX);
+  for (std::uint32_t t = 0; t < tris.size(); ++t)
+    for (std::uint32_t i = 0; i < 3; ++i)
+      for (std::uint32_t n = 0; n < tris.size(); ++n)
+        for (std::uint32_t j = 0; j < 3; ++j)
+          if (tris[t][i] == tris[n][(j + 1) % 3] && tris[t][(i + 1) % 3] == tris[n][j]) twin[3 * t + i] = 3 * n + j;
+  return twin;
+}
+
+struct Step {
+  int number;       // 1-based recursion step
+  double strength;  // 1 in phase 1, 0.5 in phase 2
+  double smoothing; // 1/step, or 1
+};
+
+// Where a new vertex goes (eq. 2–5 with the per-axis vector scaling), all along the ray of the
+// edge midpoint, so the triangle orientation argument of inflate.hpp holds.
+Vec3 place_midpoint(const Params& p, const Step& step, Vec3 a, Vec3 b, std::uint32_t id) {
+  const Vec3 m = (a + b) * 0.5;
+  const double r = length(m);
+  const Vec3 d = m * (1.0 / r);
+  const double movement = p.movement == Movement::half ? (1.0 - r) * 0.5 : length(a - b) * p.k;
+  const double R = p.growth.lo + (p.growth.hi - p.growth.lo) * unit_at(p.seed, kGrowth, id);
+  const double ry = p.squash_y.lo + (p.squash_y.hi - p.squash_y.lo) * unit_at(p.seed, kAxisY, id);
+  const double rz = p.squash_z.lo + (p.squash_z.hi - p.squash_z.lo) * unit_at(p.seed, kAxisZ, id);
+  const double w = length({d.x, d.y * ry, d.z * rz});
+  double grown = r + movement * step.smoothing * R * step.strength * w;
+  // Half-distance movement is negative only for a midpoint outside the unit sphere, which the
+  // base distortion (factors ≤ 1) never makes; still, a radius must stay positive.
+  if (grown < 0.5 * r) grown = 0.5 * r;
+  return d * grown;
+}
+
+}  // namespace
+
+Mesh inflate(const Params& p) {
+  Mesh mesh = base_solid(p.base);
+  for (std::uint32_t v = 0; v < mesh.positions.size(); ++v) {
+    Vec3& q = mesh.positions[v];
+    q.y *= p.squash_y.lo + (p.squash_y.hi - p.squash_y.lo) * unit_at(p.seed, kBaseY, v);
+    q.z *= p.squash_z.lo + (p.squash_z.hi - p.squash_z.lo) * unit_at(p.seed, kBaseZ, v);
+  }
+
+  std::vector<std::uint32_t> twin = find_twins(mesh.triangles);
+  std::vector<std::uint32_t> mid;
+  std::vector<Triangle> next_tris;
+  std::vector<std::uint32_t> next_twin;
+
+  const std::size_t final_vertices = mesh.positions.size() + (mesh.triangles.size() * 3 / 2) * ((std::size_t{1} << (2 * p.iterations)) - 1) / 3;
+  mesh.positions.reserve(final_vertices);
+
+  for (int s = 1; s <= p.iterations; ++s) {
+    const Step step{s, s <= p.phase1 ? 1.0 : 0.5, p.smoothing ? 1.0 / s : 1.0};
+    const std::size_t F = mesh.triangles.size();
+    mid.assign(3 * F, 0);
+    next_tris.resize(4 * F);
+    next_twin.resize(12 * F);
+
+    for (std::uint32_t t = 0; t < F; ++t) {
+      const Triangle& tri = mesh.triangles[t];
+      std::uint32_t m[3];
+      for (std::uint32_t i = 0; i < 3; ++i) {
+        const std::uint32_t h = 3 * t + i, tw = twin[h];
+        if (tw / 3 < t) {
+          m[i] = mid[tw];  // the neighbour already made this edge's midpoint
+        } else {
+          m[i] = static_cast<std::uint32_t>(mesh.positions.size());
+          mesh.positions.push_back(
+              place_midpoint(p, step, mesh.positions[tri[i]], mesh.positions[tri[(i + 1) % 3]], m[i]));
+        }
+        mid[h] = m[i];
+      }
+      // Children: corner child i = (corner i, m[i], m[i-1]); child 3 = the centre (m0, m1, m2).
+      const std::uint32_t c = 4 * t;
+      next_tris[c + 0] = {tri[0], m[0], m[2]};
+      next_tris[c + 1] = {m[0], tri[1], m[1]};
+      next_tris[c + 2] = {m[2], m[1], tri[2]};
+      next_tris[c + 3] = {m[0], m[1], m[2]};
+      // Parent edge i splits into a first half (child i, edge i) and a second half
+      // (child i+1, edge i); the first half of an edge is the twin of the second half of its
+      // twin edge, and vice versa. Inner edges pair child i's edge i+1 with the centre's edge i+2.
+      for (std::uint32_t i = 0; i < 3; ++i) {
+        const std::uint32_t tw = twin[3 * t + i], n = tw / 3, j = tw % 3;
+        const std::uint32_t first = 3 * (c + i) + i, second = 3 * (c + (i + 1) % 3) + i;
+        next_twin[first] = 3 * (4 * n + (j + 1) % 3) + j;
+        next_twin[second] = 3 * (4 * n + j) + j;
+        const std::uint32_t inner = 3 * (c + i) + (i + 1) % 3, centre = 3 * (c + 3) + (i + 2) % 3;
+        next_twin[inner] = centre;
+        next_twin[centre] = inner;
+      }
+    }
+    mesh.triangles.swap(next_tris);
+    twin.swap(next_twin);
+  }
+  assert(mesh.positions.size() == final_vertices);
+  return mesh;
+}
+
+}  // namespace rock

@@ -1,0 +1,22 @@
+#include "rock/mesh.hpp"
+
+#include <algorithm>
+
+namespace rock {
+
+MeshStats mesh_stats(const Mesh& mesh) {
+  MeshStats s;
+  if (!mesh.positions.empty()) s.min = s.max = mesh.positions[0];
+  for (const Vec3& p : mesh.positions) {
+    s.min = {std::min(s.min.x, p.x), std::min(s.min.y, p.y), std::min(s.min.z, p.z)};
+    s.max = {std::max(s.max.x, p.x), std::max(s.max.y, p.y), std::max(s.max.z, p.z)};
+  }
+  for (const auto& t : mesh.triangles) {
+    const Vec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+    s.area += 0.5 * length(cross(b - a, c - a));
+    s.volume += dot(a, cross(b, c)) / 6.0;  // signed tetrahedron with the origin
+  }
+  return s;
+}
+
+}  // namespace rock
