@@ -9,7 +9,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
-add_compile_options(-Wall -Wextra -Wshadow -ffp-contract=off -fno-fast-math)
+# -fno-math-errno only drops errno writes (sqrt becomes one instruction); results are unchanged.
+add_compile_options(-Wall -Wextra -Wshadow -ffp-contract=off -fno-fast-math -fno-math-errno)
 
 option(ROCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(ROCK_SANITIZE)

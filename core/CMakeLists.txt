@@ -12,4 +12,4 @@ add_library(rock_core STATIC
   src/export_obj.cpp
 )
 target_include_directories(rock_core PUBLIC include)
-target_link_libraries(rock_core PRIVATE PkgConfig::XXHASH TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+target_link_libraries(rock_core PRIVATE PkgConfig::XXHASH nlohmann_json::nlohmann_json)

@@ -1,1 +1,14 @@
+add_executable(rock_tests
+  params_test.cpp
+  inflate_test.cpp
+  export_test.cpp
+)
+target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+include(GoogleTest)
+gtest_discover_tests(rock_tests DISCOVERY_TIMEOUT 60)
 
+# The command-line tool as a user runs it: exit codes, determinism across processes, stdout.
+add_test(NAME rockgen_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rockgen>)
+
+# The Khronos glTF Validator over a sample of outputs: 0 errors, 0 warnings.
+add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_test.sh $<TARGET_FILE:rockgen>)

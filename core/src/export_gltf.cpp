@@ -1,117 +1,120 @@
-// glTF 2.0 export through tinygltf (Khronos glTF 2.0 specification). The output must pass the
-// Khronos glTF Validator with no errors and no warnings; tests/gltf_validator checks that.
-#include "rock/export.hpp"
-
-#define TINYGLTF_NO_INCLUDE_STB_IMAGE
-#define TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE
-#include <tiny_gltf.h>
+// glTF 2.0 export (Khronos glTF 2.0 specification, sections 3 and 4.4 "GLB File Format").
+//
+// The JSON is built with nlohmann::json and the binary data goes straight from the vertex
+// buffer into the one output string: a GLB is written with a single copy of the mesh data.
+// (tinygltf's writer copies the buffer four times on the way to a string, which made encoding
+// cost several memcpys of the output; tinygltf stays as the independent loader in the tests.)
+// Every output must pass the Khronos glTF Validator with no errors and no warnings.
+#include <nlohmann/json.hpp>
 
 #include <cstring>
-#include <sstream>
+
+#include "rock/export.hpp"
 
 namespace rock {
 namespace {
 
+using nlohmann::json;
+
+constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
-tinygltf::Value canonical_extras(const ExportInfo& info) {
-  tinygltf::Value::Object params;
-  for (const auto& [name, value] : info.fields) params[name] = tinygltf::Value(value);
-  tinygltf::Value::Object rockd;
-  rockd["key"] = tinygltf::Value(info.key.hex());
-  rockd["canonical"] = tinygltf::Value(info.key.text);
-  rockd["params"] = tinygltf::Value(std::move(params));
-  tinygltf::Value::Object extras;
-  extras["rockd"] = tinygltf::Value(std::move(rockd));
-  return tinygltf::Value(std::move(extras));
+std::size_t pad4(std::size_t n) { return (n + 3) & ~std::size_t{3}; }
+
+// Where each block lives inside the binary buffer.
+struct Layout {
+  std::size_t attr_bytes;   // positions, then normals, each this long
+  std::size_t index_bytes;
+  bool short_indices;
+  std::size_t total() const { return pad4(2 * attr_bytes + index_bytes); }
+};
+
+Layout layout_of(const VertexBuffer& vb) {
+  // 65535 is the primitive-restart value of 16-bit indices; stay below it.
+  const bool short_indices = vb.vertex_count() < 65535;
+  return {vb.positions.size() * sizeof(float), vb.indices.size() * (short_indices ? 2 : 4), short_indices};
 }
 
-tinygltf::Model make_model(const VertexBuffer& vb, const ExportInfo& info) {
-  tinygltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = std::string("rockd ") + kRockdVersion;
-  model.asset.extras = canonical_extras(info);
-
-  const std::size_t n = vb.vertex_count();
-  const bool short_indices = n <= 65535;  // 65535 itself is the primitive-restart value; stay below
-  const std::size_t attr_bytes = n * 3 * sizeof(float);
-  const std::size_t index_bytes = vb.indices.size() * (short_indices ? 2 : 4);
-
-  tinygltf::Buffer buffer;
-  buffer.data.resize(2 * attr_bytes + ((index_bytes + 3) & ~std::size_t{3}));
-  unsigned char* out = buffer.data.data();
-  std::memcpy(out, vb.positions.data(), attr_bytes);
-  std::memcpy(out + attr_bytes, vb.normals.data(), attr_bytes);
-  if (short_indices) {
-    auto* idx = reinterpret_cast<std::uint16_t*>(out + 2 * attr_bytes);
-    for (std::size_t i = 0; i < vb.indices.size(); ++i) idx[i] = static_cast<std::uint16_t>(vb.indices[i]);
+void write_binary(const VertexBuffer& vb, const Layout& l, char* out) {
+  std::memcpy(out, vb.positions.data(), l.attr_bytes);
+  std::memcpy(out + l.attr_bytes, vb.normals.data(), l.attr_bytes);
+  char* idx = out + 2 * l.attr_bytes;
+  if (l.short_indices) {
+    for (std::size_t i = 0; i < vb.indices.size(); ++i) {
+      const auto v = static_cast<std::uint16_t>(vb.indices[i]);
+      std::memcpy(idx + 2 * i, &v, 2);
+    }
   } else {
-    std::memcpy(out + 2 * attr_bytes, vb.indices.data(), index_bytes);
+    std::memcpy(idx, vb.indices.data(), l.index_bytes);
   }
-  model.buffers.push_back(std::move(buffer));
-
-  auto view = [&](std::size_t offset, std::size_t length, int target) {
-    tinygltf::BufferView v;
-    v.buffer = 0;
-    v.byteOffset = offset;
-    v.byteLength = length;
-    v.target = target;
-    model.bufferViews.push_back(v);
-    return static_cast<int>(model.bufferViews.size() - 1);
-  };
-  auto accessor = [&](int buffer_view, int component, int type, std::size_t count) {
-    tinygltf::Accessor a;
-    a.bufferView = buffer_view;
-    a.componentType = component;
-    a.type = type;
-    a.count = count;
-    model.accessors.push_back(a);
-    return static_cast<int>(model.accessors.size() - 1);
-  };
-  const int pos = accessor(view(0, attr_bytes, kArrayBuffer), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-  model.accessors[pos].minValues = {vb.min[0], vb.min[1], vb.min[2]};
-  model.accessors[pos].maxValues = {vb.max[0], vb.max[1], vb.max[2]};
-  const int nrm = accessor(view(attr_bytes, attr_bytes, kArrayBuffer), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-  const int idx = accessor(view(2 * attr_bytes, index_bytes, kElementArrayBuffer),
-                           short_indices ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                           TINYGLTF_TYPE_SCALAR, vb.indices.size());
-
-  tinygltf::Material material;
-  const bool gem = info.material == Material::gem;
-  material.name = gem ? "gem" : "granite";
-  material.pbrMetallicRoughness.baseColorFactor = gem ? std::vector<double>{0.42, 0.55, 0.5, 1.0}
-                                                      : std::vector<double>{0.46, 0.45, 0.43, 1.0};
-  material.pbrMetallicRoughness.metallicFactor = 0.0;
-  material.pbrMetallicRoughness.roughnessFactor = gem ? 0.08 : 0.92;
-  model.materials.push_back(material);
-
-  tinygltf::Primitive prim;
-  prim.attributes["POSITION"] = pos;
-  prim.attributes["NORMAL"] = nrm;
-  prim.indices = idx;
-  prim.material = 0;
-  prim.mode = TINYGLTF_MODE_TRIANGLES;
-  tinygltf::Mesh mesh;
-  mesh.name = "rock";
-  mesh.primitives.push_back(prim);
-  model.meshes.push_back(mesh);
-
-  tinygltf::Node node;
-  node.name = "rock-" + info.key.hex();
-  node.mesh = 0;
-  model.nodes.push_back(node);
-  tinygltf::Scene scene;
-  scene.nodes.push_back(0);
-  model.scenes.push_back(scene);
-  model.defaultScene = 0;
-  return model;
+  std::memset(idx + l.index_bytes, 0, l.total() - 2 * l.attr_bytes - l.index_bytes);
 }
 
-std::string write(const tinygltf::Model& model, bool binary) {
-  std::ostringstream out(std::ios::binary);
-  tinygltf::TinyGLTF gltf;
-  gltf.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/false, binary);
-  return std::move(out).str();
+json document(const VertexBuffer& vb, const Layout& l, const ExportInfo& info, json buffer) {
+  json params = json::object();
+  for (const auto& [name, value] : info.fields) params[name] = value;
+  const bool gem = info.material == Material::gem;
+  return json{
+      {"asset",
+       {{"version", "2.0"},
+        {"generator", std::string("rockd ") + kRockdVersion},
+        {"extras", {{"rockd", {{"key", info.key.hex()}, {"canonical", info.key.text}, {"params", params}}}}}}},
+      {"scene", 0},
+      {"scenes", json::array({{{"nodes", {0}}}})},
+      {"nodes", json::array({{{"name", "rock-" + info.key.hex()}, {"mesh", 0}}})},
+      {"meshes", json::array({{{"name", "rock"},
+                               {"primitives", json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}},
+                                                            {"indices", 2},
+                                                            {"material", 0},
+                                                            {"mode", 4}}})}}})},
+      {"materials", json::array({{{"name", gem ? "gem" : "granite"},
+                                  {"pbrMetallicRoughness",
+                                   {{"baseColorFactor", gem ? json{0.42, 0.55, 0.5, 1.0} : json{0.46, 0.45, 0.43, 1.0}},
+                                    {"metallicFactor", 0.0},
+                                    {"roughnessFactor", gem ? 0.08 : 0.92}}}}})},
+      {"accessors", json::array({
+                        {{"bufferView", 0}, {"componentType", kFloat}, {"count", vb.vertex_count()}, {"type", "VEC3"},
+                         {"min", {vb.min[0], vb.min[1], vb.min[2]}}, {"max", {vb.max[0], vb.max[1], vb.max[2]}}},
+                        {{"bufferView", 1}, {"componentType", kFloat}, {"count", vb.vertex_count()}, {"type", "VEC3"}},
+                        {{"bufferView", 2}, {"componentType", l.short_indices ? kUnsignedShort : kUnsignedInt},
+                         {"count", vb.indices.size()}, {"type", "SCALAR"}},
+                    })},
+      {"bufferViews", json::array({
+                          {{"buffer", 0}, {"byteOffset", 0}, {"byteLength", l.attr_bytes}, {"target", kArrayBuffer}},
+                          {{"buffer", 0}, {"byteOffset", l.attr_bytes}, {"byteLength", l.attr_bytes}, {"target", kArrayBuffer}},
+                          {{"buffer", 0}, {"byteOffset", 2 * l.attr_bytes}, {"byteLength", l.index_bytes},
+                           {"target", kElementArrayBuffer}},
+                      })},
+      {"buffers", json::array({std::move(buffer)})},
+  };
+}
+
+void append_u32(std::string& out, std::uint32_t v) {
+  const char b[4] = {char(v & 0xff), char((v >> 8) & 0xff), char((v >> 16) & 0xff), char(v >> 24)};
+  out.append(b, 4);
+}
+
+// RFC 4648 base64, for the data URI of a .gltf.
+void append_base64(std::string& out, const char* data, std::size_t n) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = reinterpret_cast<const unsigned char*>(data);
+  std::size_t at = out.size();
+  out.resize(at + (n + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < n; i += 3) {
+    const std::uint32_t v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
+    out[at++] = kAlphabet[v >> 18];
+    out[at++] = kAlphabet[(v >> 12) & 63];
+    out[at++] = kAlphabet[(v >> 6) & 63];
+    out[at++] = kAlphabet[v & 63];
+  }
+  if (i < n) {
+    const std::uint32_t v = (p[i] << 16) | (i + 1 < n ? p[i + 1] << 8 : 0);
+    out[at++] = kAlphabet[v >> 18];
+    out[at++] = kAlphabet[(v >> 12) & 63];
+    out[at++] = i + 1 < n ? kAlphabet[(v >> 6) & 63] : '=';
+    out[at++] = '=';
+  }
 }
 
 }  // namespace
@@ -120,12 +123,36 @@ ExportInfo export_info(const Params& params) {
   return {canonical_key(params), canonical_fields(params), params.material};
 }
 
-std::string encode_rock(const Mesh& mesh, const Params& params) {
-  return encode(make_vertex_buffer(mesh, params.normals, params.mix), params.format, export_info(params));
+std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info) {
+  const Layout l = layout_of(vb);
+  std::string text = document(vb, l, info, {{"byteLength", l.total()}}).dump();
+  text.resize(pad4(text.size()), ' ');  // the JSON chunk is padded with spaces
+  std::string out;
+  out.reserve(12 + 8 + text.size() + 8 + l.total());
+  out.append("glTF", 4);
+  append_u32(out, 2);
+  append_u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + l.total()));
+  append_u32(out, static_cast<std::uint32_t>(text.size()));
+  out.append("JSON", 4);
+  out += text;
+  append_u32(out, static_cast<std::uint32_t>(l.total()));
+  out.append("BIN\0", 4);
+  const std::size_t at = out.size();
+  out.resize(at + l.total());
+  write_binary(vb, l, out.data() + at);
+  return out;
 }
 
-std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info) { return write(make_model(vb, info), true); }
-std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info) { return write(make_model(vb, info), false); }
+std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info) {
+  const Layout l = layout_of(vb);
+  std::string bin(l.total(), '\0');
+  write_binary(vb, l, bin.data());
+  std::string uri = "data:application/octet-stream;base64,";
+  append_base64(uri, bin.data(), bin.size());
+  std::string out = document(vb, l, info, {{"byteLength", l.total()}, {"uri", std::move(uri)}}).dump();
+  out += '\n';
+  return out;
+}
 
 std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info) {
   switch (format) {
@@ -134,6 +161,10 @@ std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info
     case Format::obj: return encode_obj(vb, info);
   }
   return {};
+}
+
+std::string encode_rock(const Mesh& mesh, const Params& params) {
+  return encode(make_vertex_buffer(mesh, params.normals, params.mix), params.format, export_info(params));
 }
 
 }  // namespace rock

@@ -6,13 +6,6 @@
 #include "rock/noise.hpp"
 
 namespace rock {
-namespace {
-double longest_extent(const Mesh& mesh) {
-  const MeshStats s = mesh_stats(mesh);
-  return std::max({s.max.x - s.min.x, s.max.y - s.min.y, s.max.z - s.min.z});
-}
-}  // namespace
-
 void roughen(Mesh& mesh, double roughness, std::uint64_t seed) {
   if (roughness <= 0) return;
   const GradientNoise noise(seed);

@@ -15,7 +15,7 @@ namespace rock {
 namespace {
 
 // Streams of the counter-based random draws (rock/random.hpp).
-enum Stream : std::uint64_t { kBaseY = 1, kBaseZ, kGrowth, kAxisY, kAxisZ };
+enum Stream : std::uint64_t { kBaseY = 1, kBaseZ, kMidpoint };
 
 // twin[3t+i] = 3n+j: edge i of triangle t (from corner i to corner i+1) is edge j of triangle n.
 std::vector<std::uint32_t> find_twins(const std::vector<Triangle>& tris) {
@@ -28,29 +28,45 @@ std::vector<std::uint32_t> find_twins(const std::vector<Triangle>& tris) {
   return twin;
 }
 
-struct Step {
-  int number;       // 1-based recursion step
-  double strength;  // 1 in phase 1, 0.5 in phase 2
-  double smoothing; // 1/step, or 1
-};
+double lerp(Interval v, double t) { return v.lo + (v.hi - v.lo) * t; }
 
-// Where a new vertex goes (eq. 2–5 with the per-axis vector scaling), all along the ray of the
-// edge midpoint, so the triangle orientation argument of inflate.hpp holds.
-Vec3 place_midpoint(const Params& p, const Step& step, Vec3 a, Vec3 b, std::uint32_t id) {
-  const Vec3 m = (a + b) * 0.5;
-  const double r = length(m);
-  const Vec3 d = m * (1.0 / r);
-  const double movement = p.movement == Movement::half ? (1.0 - r) * 0.5 : length(a - b) * p.k;
-  const double R = p.growth.lo + (p.growth.hi - p.growth.lo) * unit_at(p.seed, kGrowth, id);
-  const double ry = p.squash_y.lo + (p.squash_y.hi - p.squash_y.lo) * unit_at(p.seed, kAxisY, id);
-  const double rz = p.squash_z.lo + (p.squash_z.hi - p.squash_z.lo) * unit_at(p.seed, kAxisZ, id);
-  const double w = length({d.x, d.y * ry, d.z * rz});
-  double grown = r + movement * step.smoothing * R * step.strength * w;
-  // Half-distance movement is negative only for a midpoint outside the unit sphere, which the
-  // base distortion (factors ≤ 1) never makes; still, a radius must stay positive.
-  if (grown < 0.5 * r) grown = 0.5 * r;
-  return d * grown;
-}
+// Places new vertices (eq. 2–5 with the per-axis vector scaling) for one recursion step.
+class MidpointPlacer {
+ public:
+  MidpointPlacer(const Params& p, int step)
+      : p_(p),
+        key_(splitmix64(p.seed ^ (kMidpoint * 0xd1b54a32d192ed03ull))),
+        // s = 1/step under recursive smoothing (eq. 5); phase 2 grows half as much.
+        factor_((p.smoothing ? 1.0 / step : 1.0) * (step <= p.phase1 ? 1.0 : 0.5)) {}
+
+  // Vertex `id` on the edge a–b. It moves along the ray of the midpoint m from radius r to
+  // r + M·s·R·strength·w with w = |d ⊙ (1, ry, rz)|, d = m/r. Written as one scale of m,
+  // 1 + grow·|m ⊙ (1, ry, rz)| / r², it needs two square roots and one division.
+  Vec3 operator()(Vec3 a, Vec3 b, std::uint32_t id) const {
+    // One hash gives the three draws R, ry, rz as 21-bit fractions: fine enough for a random
+    // factor, identical everywhere, and independent of the order vertices are made in.
+    const std::uint64_t h = splitmix64(key_ + id);
+    constexpr double kUnit = 0x1.0p-21;
+    const double R = lerp(p_.growth, static_cast<double>(h >> 43) * kUnit);
+    const double ry = lerp(p_.squash_y, static_cast<double>((h >> 22) & 0x1fffff) * kUnit);
+    const double rz = lerp(p_.squash_z, static_cast<double>((h >> 1) & 0x1fffff) * kUnit);
+
+    const Vec3 m = (a + b) * 0.5;
+    const double r2 = dot(m, m);
+    const double movement = p_.movement == Movement::half ? (1.0 - std::sqrt(r2)) * 0.5 : length(a - b) * p_.k;
+    const double scaled = length({m.x, m.y * ry, m.z * rz});  // r · w
+    double scale = 1.0 + movement * factor_ * R * scaled / r2;
+    // Half-distance movement is negative only for a midpoint outside the unit sphere, which the
+    // base distortion (factors ≤ 1) never makes; still, a radius must stay positive.
+    if (scale < 0.5) scale = 0.5;
+    return m * scale;
+  }
+
+ private:
+  const Params& p_;
+  std::uint64_t key_;
+  double factor_;
+};
 
 }  // namespace
 
@@ -71,11 +87,12 @@ Mesh inflate(const Params& p) {
   mesh.positions.reserve(final_vertices);
 
   for (int s = 1; s <= p.iterations; ++s) {
-    const Step step{s, s <= p.phase1 ? 1.0 : 0.5, p.smoothing ? 1.0 / s : 1.0};
+    const MidpointPlacer place(p, s);
+    const bool last = s == p.iterations;  // the last step needs no twins for a next one
     const std::size_t F = mesh.triangles.size();
     mid.assign(3 * F, 0);
     next_tris.resize(4 * F);
-    next_twin.resize(12 * F);
+    next_twin.resize(last ? 0 : 12 * F);
 
     for (std::uint32_t t = 0; t < F; ++t) {
       const Triangle& tri = mesh.triangles[t];
@@ -86,8 +103,7 @@ Mesh inflate(const Params& p) {
           m[i] = mid[tw];  // the neighbour already made this edge's midpoint
         } else {
           m[i] = static_cast<std::uint32_t>(mesh.positions.size());
-          mesh.positions.push_back(
-              place_midpoint(p, step, mesh.positions[tri[i]], mesh.positions[tri[(i + 1) % 3]], m[i]));
+          mesh.positions.push_back(place(mesh.positions[tri[i]], mesh.positions[tri[(i + 1) % 3]], m[i]));
         }
         mid[h] = m[i];
       }
@@ -97,6 +113,7 @@ Mesh inflate(const Params& p) {
       next_tris[c + 1] = {m[0], tri[1], m[1]};
       next_tris[c + 2] = {m[2], m[1], tri[2]};
       next_tris[c + 3] = {m[0], m[1], m[2]};
+      if (last) continue;
       // Parent edge i splits into a first half (child i, edge i) and a second half
       // (child i+1, edge i); the first half of an edge is the twin of the second half of its
       // twin edge, and vice versa. Inner edges pair child i's edge i+1 with the centre's edge i+2.

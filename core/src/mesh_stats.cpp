@@ -19,4 +19,14 @@ MeshStats mesh_stats(const Mesh& mesh) {
   return s;
 }
 
+double longest_extent(const Mesh& mesh) {
+  if (mesh.positions.empty()) return 0;
+  Vec3 lo = mesh.positions[0], hi = lo;
+  for (const Vec3& p : mesh.positions) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  return std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+}
+
 }  // namespace rock

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -19,8 +20,12 @@ struct Vec3 {
 };
 constexpr double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 constexpr Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-double length(Vec3 v);  // sqrt is correctly rounded (IEEE 754), so this is the same everywhere
-Vec3 normalize(Vec3 v);  // the zero vector stays zero
+// sqrt is correctly rounded (IEEE 754), so these give the same bits everywhere.
+inline double length(Vec3 v) { return std::sqrt(dot(v, v)); }
+inline Vec3 normalize(Vec3 v) {  // the zero vector stays zero
+  const double l = length(v);
+  return l > 0 ? v * (1.0 / l) : v;
+}
 
 using Triangle = std::array<std::uint32_t, 3>;
 
@@ -36,5 +41,8 @@ struct MeshStats {
   double volume = 0;    // enclosed volume, m³ (divergence theorem; exact for a closed mesh)
 };
 MeshStats mesh_stats(const Mesh& mesh);
+
+// The longest side of the bounding box (cheaper than mesh_stats when that is all one needs).
+double longest_extent(const Mesh& mesh);
 
 }  // namespace rock

@@ -1,0 +1,210 @@
+// Export (glTF 2.0 and OBJ): round trips through a loader, the metadata, and byte-for-byte determinism.
+#include <gtest/gtest.h>
+#define TINYGLTF_NO_INCLUDE_STB_IMAGE
+#define TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE
+#include <tiny_gltf.h>
+#include <xxhash.h>
+
+#include <cstring>
+#include <sstream>
+#include <thread>
+
+#include "rock/export.hpp"
+#include "rock/generate.hpp"
+#include "rock/noise.hpp"
+
+namespace rock {
+namespace {
+
+Params params(std::vector<RawParam> raw) {
+  auto p = parse_params(raw);
+  EXPECT_TRUE(p) << p.error().detail;
+  return p.value();
+}
+
+tinygltf::Model load(const std::string& bytes, bool binary) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned>(bytes.size()))
+                         : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), "");
+  EXPECT_TRUE(ok) << err;
+  EXPECT_EQ(warn, "");
+  return model;
+}
+
+template <class T>
+std::vector<T> read_accessor(const tinygltf::Model& m, int index) {
+  const auto& a = m.accessors[index];
+  const auto& v = m.bufferViews[a.bufferView];
+  const int components = a.type == TINYGLTF_TYPE_VEC3 ? 3 : 1;
+  std::vector<T> out(a.count * components);
+  std::memcpy(out.data(), m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset, out.size() * sizeof(T));
+  return out;
+}
+
+void expect_round_trip(const std::string& bytes, bool binary, const VertexBuffer& vb, const Params& p) {
+  const tinygltf::Model m = load(bytes, binary);
+  ASSERT_EQ(m.meshes.size(), 1u);
+  const auto& prim = m.meshes[0].primitives[0];
+  EXPECT_EQ(read_accessor<float>(m, prim.attributes.at("POSITION")), vb.positions);
+  EXPECT_EQ(read_accessor<float>(m, prim.attributes.at("NORMAL")), vb.normals);
+  const auto& idx = m.accessors[prim.indices];
+  std::vector<std::uint32_t> indices;
+  if (idx.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+    for (auto i : read_accessor<std::uint16_t>(m, prim.indices)) indices.push_back(i);
+  } else {
+    indices = read_accessor<std::uint32_t>(m, prim.indices);
+  }
+  EXPECT_EQ(indices, vb.indices);
+  EXPECT_EQ(idx.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, vb.vertex_count() < 65535);
+  EXPECT_EQ(m.asset.generator, std::string("rockd ") + kRockdVersion);
+  const auto key = canonical_key(p);
+  EXPECT_EQ(m.asset.extras.Get("rockd").Get("key").Get<std::string>(), key.hex());
+  EXPECT_EQ(m.asset.extras.Get("rockd").Get("canonical").Get<std::string>(), key.text);
+  EXPECT_EQ(m.asset.extras.Get("rockd").Get("params").Get("seed").Get<std::string>(), std::to_string(p.seed));
+  ASSERT_EQ(m.materials.size(), 1u);
+}
+
+TEST(Export, GlbAndGltfRoundTripThroughTinygltf) {
+  for (const char* normals : {"smooth", "flat", "mix"})
+    for (const char* iterations : {"0", "3", "6"}) {  // icosa 6: 40,962 shared / 245,760 flat vertices
+      const Params p = params({{"seed", "7"}, {"normals", normals}, {"iterations", iterations}});
+      const Mesh mesh = generate(p);
+      const VertexBuffer vb = make_vertex_buffer(mesh, p.normals, p.mix);
+      SCOPED_TRACE(std::string(normals) + " iterations=" + iterations);
+      expect_round_trip(encode_glb(vb, export_info(p)), true, vb, p);
+      expect_round_trip(encode_gltf(vb, export_info(p)), false, vb, p);
+    }
+}
+
+TEST(Export, GemPresetGetsAGlossyMaterial) {
+  const Params p = params({{"preset", "gem"}});
+  const tinygltf::Model m = load(encode_rock(generate(p), p), true);
+  EXPECT_LT(m.materials[0].pbrMetallicRoughness.roughnessFactor, 0.2);
+  const Params granite = params({});
+  EXPECT_GT(load(encode_rock(generate(granite), granite), true).materials[0].pbrMetallicRoughness.roughnessFactor, 0.8);
+}
+
+TEST(Export, ObjHasHeaderVerticesNormalsAndFaces) {
+  const Params p = params({{"seed", "3"}, {"iterations", "2"}, {"format", "obj"}});
+  const Mesh mesh = generate(p);
+  const VertexBuffer vb = make_vertex_buffer(mesh, p.normals, p.mix);
+  const std::string obj = encode_obj(vb, export_info(p));
+  std::istringstream in(obj);
+  std::string line;
+  std::size_t v = 0, vn = 0, f = 0;
+  bool key_seen = false;
+  std::vector<float> positions;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "v") {
+      float x, y, z;
+      ls >> x >> y >> z;
+      positions.insert(positions.end(), {x, y, z});
+      ++v;
+    } else if (tag == "vn") {
+      ++vn;
+    } else if (tag == "f") {
+      std::string a, b, c;
+      ls >> a >> b >> c;
+      EXPECT_NE(a.find("//"), std::string::npos);
+      ++f;
+    } else if (line.rfind("# key: ", 0) == 0) {
+      key_seen = line == "# key: " + canonical_key(p).hex();
+    }
+  }
+  EXPECT_TRUE(key_seen);
+  EXPECT_EQ(v, mesh.positions.size());
+  EXPECT_EQ(vn, v);
+  EXPECT_EQ(f, mesh.triangles.size());
+  EXPECT_EQ(positions, vb.positions);  // shortest round-trip text reads back exactly
+}
+
+TEST(Export, VertexBufferNormalsAreUnitAndFlatOnesPerFace) {
+  const Params p = params({{"iterations", "3"}});
+  const Mesh mesh = generate(p);
+  for (Normals n : {Normals::smooth, Normals::flat, Normals::mix}) {
+    const VertexBuffer vb = make_vertex_buffer(mesh, n, 0.5);
+    EXPECT_EQ(vb.vertex_count(), n == Normals::smooth ? mesh.positions.size() : 3 * mesh.triangles.size());
+    for (std::size_t i = 0; i < vb.normals.size(); i += 3) {
+      const double l = std::sqrt(double(vb.normals[i]) * vb.normals[i] + double(vb.normals[i + 1]) * vb.normals[i + 1] +
+                                 double(vb.normals[i + 2]) * vb.normals[i + 2]);
+      EXPECT_NEAR(l, 1.0, 1e-5);
+    }
+  }
+}
+
+// Golden hashes pin the bytes: the same parameters must give the same file in every build type,
+// with and without sanitizers, on every machine. A deliberate change of the generator bumps
+// kGeneratorVersion (which changes every key) and these values together.
+TEST(Determinism, OutputBytesMatchTheGoldenHashes) {
+  struct Golden {
+    std::vector<RawParam> raw;
+    std::uint64_t hash;
+  };
+  const Golden golden[] = {
+      {{{"seed", "42"}}, 0x7748ca98c36422b1ull},
+      {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}}, 0xcf76feff4581c437ull},
+      {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x09d2bdaf74c3e1d5ull},
+  };
+  for (const auto& g : golden) {
+    const Params p = params(g.raw);
+    const std::string bytes = encode_rock(generate(p), p);
+    const std::uint64_t h = XXH3_64bits(bytes.data(), bytes.size());
+    EXPECT_EQ(h, g.hash) << canonical_key(p).text << " → 0x" << std::hex << h;
+  }
+}
+
+TEST(Noise, IsZeroAtLatticePointsSmoothAndSeeded) {
+  const GradientNoise a(1), b(2);
+  EXPECT_EQ(a.at(3, 4, 5), 0.0);
+  EXPECT_NE(a.at(0.5, 0.25, 0.75), b.at(0.5, 0.25, 0.75));
+  EXPECT_NEAR(a.at(0.5, 0.25, 0.75), a.at(0.5 + 1e-7, 0.25, 0.75), 1e-5);
+  double lo = 0, hi = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double v = a.fbm(i * 0.0731, i * 0.0177, i * 0.0433, 5);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  EXPECT_GT(hi, 0.2);
+  EXPECT_LT(lo, -0.2);
+  EXPECT_LE(hi, 1.0);
+  EXPECT_GE(lo, -1.0);
+}
+
+TEST(Noise, VolumeTilesInEveryOctave) {
+  const GradientNoise n(9);
+  for (int octave = 0; octave < 4; ++octave) {
+    const int period = 4 << octave;
+    EXPECT_NEAR(n.at_periodic(0.3, 0.6, 0.9, period), n.at_periodic(0.3 + period, 0.6, 0.9 - period, period), 1e-12);
+  }
+  const auto volume = noise_volume_rgba8(9, 16);
+  EXPECT_EQ(volume.size(), 16u * 16 * 16 * 4);
+}
+
+}  // namespace
+}  // namespace rock
+
+namespace rock {
+namespace {
+
+// The core is reentrant: rocks generated on many threads at once equal the ones made serially.
+TEST(Determinism, ConcurrentGenerationGivesTheSameBytes) {
+  std::vector<Params> ps;
+  for (int s = 0; s < 8; ++s) ps.push_back(params({{"seed", std::to_string(s)}, {"iterations", "5"}, {"roughness", "0.1"}}));
+  std::vector<std::string> serial;
+  for (const auto& p : ps) serial.push_back(encode_rock(generate(p), p));
+  std::vector<std::string> parallel(ps.size());
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    threads.emplace_back([&, i] { parallel[i] = encode_rock(generate(ps[i]), ps[i]); });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(serial, parallel);
+}
+
+}  // namespace
+}  // namespace rock

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Every glTF rockgen writes must pass the Khronos glTF Validator with 0 errors and 0 warnings.
+# A sample across bases, iterations, normals, presets and sizes. Usage: gltf_validator_test.sh rockgen
+set -euo pipefail
+rockgen=$1
+here=$(cd "$(dirname "$0")" && pwd)
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+n=0
+for base in tetra octa icosa cube; do
+  for it in 0 2 5; do
+    for normals in smooth flat mix; do
+      n=$((n + 1))
+      ext=$([ $((n % 2)) -eq 0 ] && echo glb || echo gltf)
+      "$rockgen" -q --seed $n --base $base --iterations $it --normals $normals -o "$dir/$base-$it-$normals.$ext"
+    done
+  done
+done
+for preset in boulder pebble chunky lumpy gem; do
+  "$rockgen" -q --preset $preset --seed 5 -o "$dir/$preset.glb"
+done
+"$rockgen" -q --seed 8 --iterations 7 --size 1000 --roughness 0.25 -o "$dir/big.glb"          # 32-bit indices
+"$rockgen" -q --seed 9 --size 0.01 --movement half --smoothing false --growth 0,2 -o "$dir/tiny.gltf"
+node "$here/tools/validate_gltf.mjs" "$dir"/*.glb "$dir"/*.gltf
