@@ -1,0 +1,20 @@
+include(${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
+embed_file(${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp ${PROJECT_SOURCE_DIR}/api/openapi.yaml rockd::embedded::openapi_yaml)
+
+# rockd_service: the routes and everything around them, as a library so tests run it in-process.
+add_library(rockd_service STATIC
+  src/query.cpp
+  src/negotiation.cpp
+  src/lru_cache.cpp
+  src/metrics.cpp
+  src/problem.cpp
+  src/gzip.cpp
+  src/logging.cpp
+  src/service.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp
+)
+target_include_directories(rockd_service PUBLIC include)
+target_link_libraries(rockd_service PUBLIC rock_core PkgConfig::HTTPLIB spdlog::spdlog PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
+
+add_executable(rockd src/main.cpp)
+target_link_libraries(rockd PRIVATE rockd_service CLI11::CLI11)

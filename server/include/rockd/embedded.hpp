@@ -1,0 +1,9 @@
+// rockd/embedded.hpp — files compiled into the binary (cmake/embed.cmake), so that rockd needs
+// nothing beside itself at run time.
+#pragma once
+
+#include <string_view>
+
+namespace rockd::embedded {
+extern const std::string_view openapi_yaml;  // api/openapi.yaml
+}

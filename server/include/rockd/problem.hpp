@@ -1,0 +1,13 @@
+// rockd/problem.hpp — errors as application/problem+json (RFC 9457).
+#pragma once
+
+#include <httplib.h>
+
+#include <string>
+
+namespace rockd {
+
+// Sets status, Content-Type and a body {"type", "title", "status", "detail"[, "param"]}.
+void send_problem(httplib::Response& res, int status, const std::string& detail, const std::string& param = "");
+
+}  // namespace rockd

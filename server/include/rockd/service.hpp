@@ -1,0 +1,88 @@
+// rockd/service.hpp — the HTTP routes of rockd over one generation core (shared/CONTRACT.md).
+//
+// RockService owns the caches, the admission control and the metrics, and installs its routes
+// on an httplib::Server. Handlers are plain functions of (Request, Response), so tests can call
+// them without sockets as well as through a real server on loopback.
+#pragma once
+
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "rockd/admission.hpp"
+#include "rockd/lru_cache.hpp"
+#include "rockd/metrics.hpp"
+#include "rockd/single_flight.hpp"
+
+namespace rockd {
+
+struct ServiceConfig {
+  std::size_t cache_mb = 256;
+  std::uint64_t max_triangles = 400'000;
+  std::size_t max_inflight = 2;       // generations at once
+  std::size_t queue = 64;             // requests waiting for a generation slot before 503
+  std::chrono::milliseconds queue_wait{5000};    // longest wait for a slot
+  std::chrono::milliseconds flight_wait{30000};  // longest wait for someone else's generation
+  std::string public_host = "127.0.0.1:8080";    // for absolute links when Host is unusable
+
+  // Connection limits, set explicitly instead of the library's compile-time defaults.
+  std::size_t threads = 8;              // HTTP worker threads
+  int read_timeout_s = 10;              // a slow client cannot hold a worker longer
+  int write_timeout_s = 10;
+  std::size_t keep_alive_max = 100;     // requests per connection
+  int keep_alive_timeout_s = 5;
+  bool access_log = true;
+};
+
+class RockService {
+ public:
+  explicit RockService(ServiceConfig config);
+
+  // Routes, error and exception handlers, CORS preflight, 405s, limits and the access log.
+  void install(httplib::Server& server);
+
+  void handle_rock(const httplib::Request& req, httplib::Response& res);
+  void handle_rock_json(const httplib::Request& req, httplib::Response& res);
+  void handle_healthz(const httplib::Request& req, httplib::Response& res);
+  void handle_metrics(const httplib::Request& req, httplib::Response& res);
+  void handle_openapi(const httplib::Request& req, httplib::Response& res);
+
+  // Counted by the access logger once the response is on its way.
+  void record(const httplib::Request& req, const httplib::Response& res, double seconds);
+
+  std::uint64_t generations() const { return metrics_.generations(); }
+
+  // Graceful shutdown: from now on new requests get 503 with Connection: close, and the caller
+  // waits for active_requests() to reach zero before stopping the server (httplib's stop()
+  // would cut off bodies that are still being written).
+  void begin_drain() { draining_ = true; }
+  std::size_t active_requests() const { return active_.load(); }
+  LruCache::Stats cache_stats() const { return cache_.stats(); }
+
+ private:
+  struct Produced {
+    BodyPtr body;
+    int status = 200;        // 503 when no generation slot was free in time
+    bool hit = false;        // served from the cache without waiting for a generation
+  };
+  // The body under `cache_key`: from the cache, from a generation already running, or made now
+  // by `produce` (which must not throw on bad input: that is checked before).
+  Produced obtain(const std::string& cache_key, const std::function<Produced()>& produce);
+
+  ServiceConfig config_;
+  LruCache cache_;
+  Admission admission_;
+  SingleFlight<Produced> flights_;
+  Metrics metrics_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::atomic<bool> draining_{false};
+  std::atomic<std::size_t> active_{0};
+};
+
+// The route label of a path for metrics: one of the known routes, or "other".
+std::string route_of(const std::string& path);
+
+}  // namespace rockd

@@ -1,0 +1,102 @@
+// rockd — the procedural rock service. `rockd --help` lists every flag; each flag can also be
+// set from the environment as ROCKD_<FLAG> (ROCKD_PORT=9000, ROCKD_CACHE_MB=512).
+#include <CLI/CLI.hpp>
+#include <httplib.h>
+#include <malloc.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <thread>
+
+#include "rock/canonical_key.hpp"
+#include "rockd/logging.hpp"
+#include "rockd/service.hpp"
+
+int main(int argc, char** argv) {
+  // SIGINT and SIGTERM go to one thread that drains the requests in flight (new ones get 503),
+  // then stops the server. They are blocked before any thread starts (spdlog starts one), so
+  // every thread inherits the mask and none dies of the default action.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  rockd::ServiceConfig config;
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  std::string log_level = "info", log_format = "text";
+  bool no_renderer = false;
+
+  CLI::App app{"rockd: procedural rocks over HTTP (GET /rock?seed=42&iterations=4). See api/openapi.yaml.", "rockd"};
+  app.get_formatter()->column_width(36);
+  auto env = [](const char* name) { return std::string("ROCKD_") + name; };
+  app.add_option("--host", host, "address to listen on")->envname(env("HOST"))->capture_default_str();
+  app.add_option("--port", port, "TCP port (0 picks a free one)")->envname(env("PORT"))->check(CLI::Range(0, 65535))->capture_default_str();
+  config.threads = std::max(8u, 2 * std::thread::hardware_concurrency());
+  app.add_option("--threads", config.threads, "HTTP worker threads")->envname(env("THREADS"))->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--cache-mb", config.cache_mb, "mesh cache size in MiB")->envname(env("CACHE_MB"))->check(CLI::Range(0, 1 << 20))->capture_default_str();
+  app.add_option("--max-triangles", config.max_triangles, "largest rock served, in triangles (larger is 400 naming iterations)")
+      ->envname(env("MAX_TRIANGLES"))->check(CLI::Range(1, 1 << 30))->capture_default_str();
+  config.max_inflight = std::max(1u, std::thread::hardware_concurrency());
+  app.add_option("--max-inflight", config.max_inflight, "generations running at once")->envname(env("MAX_INFLIGHT"))->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--queue", config.queue, "requests waiting for a generation before 503")->envname(env("QUEUE"))->check(CLI::Range(0, 100000))->capture_default_str();
+  app.add_option("--read-timeout", config.read_timeout_s, "seconds a client may take to send a request")->envname(env("READ_TIMEOUT"))->check(CLI::Range(1, 3600))->capture_default_str();
+  app.add_option("--write-timeout", config.write_timeout_s, "seconds a client may stall reading a response")->envname(env("WRITE_TIMEOUT"))->check(CLI::Range(1, 3600))->capture_default_str();
+  app.add_option("--keep-alive-max", config.keep_alive_max, "requests per keep-alive connection")->envname(env("KEEP_ALIVE_MAX"))->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--keep-alive-timeout", config.keep_alive_timeout_s, "seconds an idle keep-alive connection stays open")->envname(env("KEEP_ALIVE_TIMEOUT"))->check(CLI::Range(1, 3600))->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->envname(env("LOG_LEVEL"))->capture_default_str();
+  app.add_option("--log-format", log_format, "text or json")->envname(env("LOG_FORMAT"))->check(CLI::IsMember({"text", "json"}))->capture_default_str();
+  app.add_flag("--no-renderer", no_renderer, "start without the preview renderer")->envname(env("NO_RENDERER"));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (!rockd::setup_logging(log_level, log_format == "json" ? rockd::LogFormat::json : rockd::LogFormat::text)) {
+    std::fprintf(stderr, "rockd: --log-level must be one of trace, debug, info, warn, error, critical, off\n");
+    return 2;
+  }
+
+  // Keep freed buffers in the heap rather than unmapping them: rocks are made and freed all day,
+  // and on these VMs re-faulting fresh pages costs more than generating the triangles in them.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+
+
+  httplib::Server server;
+  config.public_host = host + ":" + std::to_string(port);
+  rockd::RockService service(config);
+  service.install(server);
+
+  const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);
+  if (bound < 0) {
+    spdlog::critical("cannot listen on {}:{}", host, port);
+    return 1;
+  }
+  std::thread stopper([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    if (!server.is_running()) return;  // woken by main after listen returned on its own
+    rockd::log_event(std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ", draining requests in flight");
+    service.begin_drain();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(config.write_timeout_s + 5);
+    while (service.active_requests() > 0 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    server.stop();
+  });
+  rockd::log_event("rockd " + std::string(rock::kRockdVersion) + " listening on http://" + host + ":" + std::to_string(bound) +
+                   " (threads " + std::to_string(config.threads) + ", cache " + std::to_string(config.cache_mb) +
+                   " MiB, max-inflight " + std::to_string(config.max_inflight) + ", queue " + std::to_string(config.queue) + ")");
+  if (no_renderer) rockd::log_event("preview renderer disabled (--no-renderer)");
+  const bool ok = server.listen_after_bind();
+  // listen returned on its own (not through a signal): wake the stopper so it can be joined.
+  if (stopper.joinable()) {
+    pthread_kill(stopper.native_handle(), SIGTERM);
+    stopper.join();
+  }
+  rockd::log_event("rockd stopped");
+  spdlog::shutdown();
+  return ok ? 0 : 1;
+}

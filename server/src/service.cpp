@@ -1,0 +1,376 @@
+// The routes of rockd: parameters → canonical key → cached body → streamed response.
+#include "rockd/service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <nlohmann/json.hpp>
+
+#include "rock/canonical_key.hpp"
+#include "rock/export.hpp"
+#include "rock/generate.hpp"
+#include "rockd/embedded.hpp"
+#include "rockd/gzip.hpp"
+#include "rockd/logging.hpp"
+#include "rockd/negotiation.hpp"
+#include "rockd/problem.hpp"
+#include "rockd/query.hpp"
+
+namespace rockd {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::size_t kChunk = 64 * 1024;  // bytes handed to the socket per provider call
+constexpr const char* kImmutable = "public, max-age=31536000, immutable";
+constexpr const char* kKnownRoutes[] = {"/", "/rock", "/rock.json", "/rock/preview.png", "/healthz", "/metrics", "/openapi.yaml"};
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// When the current worker's request was routed; the logger runs on the same thread afterwards.
+thread_local Clock::time_point t_request_start;
+thread_local bool t_routed = false;
+
+// Whether an If-None-Match header names this ETag (weak comparison, RFC 9110 §13.1.2).
+bool etag_matches(const std::string& header, const std::string& etag) {
+  if (header.empty()) return false;
+  return header.find('*') != std::string::npos || header.find(etag) != std::string::npos;
+}
+
+// The host for absolute links: the request's Host if it is a plain host[:port], else ours.
+std::string link_host(const httplib::Request& req, const std::string& fallback) {
+  const std::string host = req.get_header_value("Host");
+  if (host.empty() || host.size() > 255) return fallback;
+  for (char c : host)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']')) return fallback;
+  return host;
+}
+
+std::string canonical_query(const rock::Params& p) {
+  std::string q;
+  for (const auto& [name, value] : rock::canonical_fields(p)) {
+    if (!q.empty()) q += '&';
+    q += name + "=" + value;  // canonical values need no escaping: digits, letters, '.', ',', '-'
+  }
+  return q;
+}
+
+nlohmann::json params_json(const rock::Params& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, value] : rock::canonical_fields(p)) j[name] = value;
+  // Typed where the type is plain, so clients need not re-parse.
+  j["seed"] = p.seed;
+  j["iterations"] = p.iterations;
+  j["phase1"] = p.phase1;
+  if (p.movement == rock::Movement::edge) j["k"] = p.k;
+  j["smoothing"] = p.smoothing;
+  j["growth"] = {p.growth.lo, p.growth.hi};
+  j["squash_y"] = {p.squash_y.lo, p.squash_y.hi};
+  j["squash_z"] = {p.squash_z.lo, p.squash_z.hi};
+  j["roughness"] = p.roughness;
+  j["size"] = p.size;
+  if (p.normals == rock::Normals::mix) j["mix"] = p.mix;
+  return j;
+}
+
+// Sends an immutable cached body: headers, then the bytes in chunks from the shared buffer.
+void send_body(const httplib::Request& req, httplib::Response& res, const BodyPtr& body, bool hit) {
+  res.set_header("ETag", body->etag);
+  res.set_header("Cache-Control", kImmutable);
+  res.set_header("X-Cache", hit ? "HIT" : "MISS");
+  if (!res.has_header("X-Rock-Key")) res.set_header("X-Rock-Key", body->key);
+  if (!body->filename.empty()) res.set_header("Content-Disposition", "inline; filename=\"" + body->filename + "\"");
+  if (!body->encoding.empty()) res.set_header("Content-Encoding", body->encoding);
+  if (etag_matches(req.get_header_value("If-None-Match"), body->etag)) {
+    res.status = 304;
+    return;
+  }
+  res.status = 200;
+  // The provider holds a reference, so an eviction during the send frees nothing.
+  res.set_content_provider(body->bytes.size(), body->content_type,
+                           [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             sink.write(body->bytes.data() + offset, std::min(length, kChunk));
+                             return true;
+                           });
+}
+
+void send_overloaded(httplib::Response& res) {
+  res.set_header("Retry-After", "1");
+  send_problem(res, 503, "rockd is generating as many rocks as it may and its queue is full; retry shortly");
+}
+
+}  // namespace
+
+std::string route_of(const std::string& path) {
+  for (const char* r : kKnownRoutes)
+    if (path == r) return r;
+  return "other";
+}
+
+RockService::RockService(ServiceConfig config)
+    : config_(std::move(config)),
+      cache_(config_.cache_mb << 20),
+      admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue) {}
+
+RockService::Produced RockService::obtain(const std::string& cache_key, const std::function<Produced()>& produce) {
+  if (BodyPtr hit = cache_.get(cache_key)) return {hit, 200, true};
+  auto outcome = flights_.run(cache_key, [&] {
+    Produced p = produce();
+    if (p.body) cache_.put(cache_key, p.body);
+    return p;
+  }, config_.flight_wait);
+  if (!outcome.value) return {nullptr, 503};
+  return *outcome.value;
+}
+
+void RockService::handle_rock(const httplib::Request& req, httplib::Response& res) {
+  auto raw = parse_query(req.target);
+  if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
+  bool has_format = false;
+  for (const auto& [name, value] : raw.value()) has_format |= name == "format";
+  if (!has_format) {
+    const auto negotiated = format_from_accept(req.get_header_value("Accept"));
+    if (!negotiated)
+      return send_problem(res, 406, "Accept names no format rockd makes: model/gltf-binary, model/gltf+json or model/obj", "format");
+    raw.value().emplace_back("format", std::string(rock::to_string(*negotiated)));
+  }
+  const auto parsed = rock::parse_params(raw.value());
+  if (!parsed) return send_problem(res, 400, parsed.error().detail, parsed.error().param);
+  const rock::Params& params = parsed.value();
+  if (const auto tris = rock::triangle_count(params); tris > config_.max_triangles)
+    return send_problem(res, 400,
+                        "iterations=" + std::to_string(params.iterations) + " with base=" + std::string(rock::to_string(params.base)) +
+                            " makes " + std::to_string(tris) + " triangles; this server allows at most " +
+                            std::to_string(config_.max_triangles) + " (--max-triangles)",
+                        "iterations");
+
+  const rock::CanonicalKey key = rock::canonical_key(params);
+  const std::string ext(rock::file_extension(params.format));
+  const std::string identity_key = key.hex() + "." + ext;
+  const bool text_format = params.format != rock::Format::glb;
+  const bool want_gzip = text_format && accepts_gzip(req.get_header_value("Accept-Encoding"));
+  res.set_header("Vary", "Accept, Accept-Encoding");
+  res.set_header("X-Rock-Key", key.hex());
+
+  // The ETag follows from the parameters alone, so a revalidation costs no generation at all.
+  const std::string etag = "\"" + identity_key + (want_gzip ? ".gz" : "") + "\"";
+  if (etag_matches(req.get_header_value("If-None-Match"), etag)) {
+    res.set_header("ETag", etag);
+    res.set_header("Cache-Control", kImmutable);
+    res.set_header("X-Cache", cache_.get(identity_key + (want_gzip ? ".gz" : "")) ? "HIT" : "MISS");
+    res.status = 304;
+    return;
+  }
+
+  auto generate_identity = [&]() -> Produced {
+    Admission::Slot slot = admission_.acquire(config_.queue_wait);
+    if (!slot) {
+      metrics_.count_rejected();
+      return {nullptr, 503};
+    }
+    const auto start = Clock::now();
+    auto body = std::make_shared<Body>();
+    body->bytes = rock::encode_rock(rock::generate(params), params);
+    body->content_type = std::string(rock::mime_type(params.format));
+    body->etag = "\"" + identity_key + "\"";
+    body->key = key.hex();
+    body->filename = "rock-" + key.hex() + "." + ext;
+    metrics_.count_generation(seconds_since(start));
+    return {std::move(body), 200};
+  };
+
+  Produced got;
+  if (!want_gzip) {
+    got = obtain(identity_key, generate_identity);
+  } else {
+    got = obtain(identity_key + ".gz", [&]() -> Produced {
+      Produced identity = obtain(identity_key, generate_identity);
+      if (!identity.body) return identity;
+      auto body = std::make_shared<Body>(*identity.body);
+      body->bytes = gzip(identity.body->bytes);
+      body->encoding = "gzip";
+      body->etag = "\"" + identity_key + ".gz\"";
+      return {std::move(body), 200};
+    });
+  }
+  if (!got.body) return send_overloaded(res);
+  send_body(req, res, got.body, got.hit);
+}
+
+void RockService::handle_rock_json(const httplib::Request& req, httplib::Response& res) {
+  auto raw = parse_query(req.target);
+  if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
+  const auto parsed = rock::parse_params(raw.value());
+  if (!parsed) return send_problem(res, 400, parsed.error().detail, parsed.error().param);
+  const rock::Params& params = parsed.value();
+  if (const auto tris = rock::triangle_count(params); tris > config_.max_triangles)
+    return send_problem(res, 400, "iterations=" + std::to_string(params.iterations) + " makes " + std::to_string(tris) +
+                                      " triangles; this server allows at most " + std::to_string(config_.max_triangles),
+                        "iterations");
+  const rock::CanonicalKey key = rock::canonical_key(params);
+  const std::string host = link_host(req, config_.public_host);
+  const std::string cache_key = key.hex() + ".json@" + host;
+  res.set_header("X-Rock-Key", key.hex());
+
+  Produced got = obtain(cache_key, [&]() -> Produced {
+    Admission::Slot slot = admission_.acquire(config_.queue_wait);
+    if (!slot) {
+      metrics_.count_rejected();
+      return {nullptr, 503};
+    }
+    const auto start = Clock::now();
+    const rock::Mesh mesh = rock::generate(params);
+    const rock::MeshStats s = rock::mesh_stats(mesh);
+    const std::string base = "http://" + host;
+    const std::string q = canonical_query(params);
+    nlohmann::json j = {
+        {"key", key.hex()},
+        {"canonical", key.text},
+        {"params", params_json(params)},
+        {"vertices", mesh.positions.size()},
+        {"triangles", mesh.triangles.size()},
+        {"bbox", {{"min", {s.min.x, s.min.y, s.min.z}}, {"max", {s.max.x, s.max.y, s.max.z}}}},
+        {"area", s.area},
+        {"volume", s.volume},
+        {"links",
+         {{"glb", base + "/rock?" + q + "&format=glb"},
+          {"gltf", base + "/rock?" + q + "&format=gltf"},
+          {"obj", base + "/rock?" + q + "&format=obj"},
+          {"preview", base + "/rock/preview.png?" + q}}},
+    };
+    auto body = std::make_shared<Body>();
+    body->bytes = j.dump(2) + "\n";
+    body->content_type = "application/json";
+    body->etag = "\"" + key.hex() + ".json\"";
+    body->key = key.hex();
+    metrics_.count_generation(seconds_since(start));
+    return {std::move(body), 200};
+  });
+  if (!got.body) return send_overloaded(res);
+  res.set_header("Vary", "Host");
+  send_body(req, res, got.body, got.hit);
+}
+
+void RockService::handle_healthz(const httplib::Request&, httplib::Response& res) {
+  const auto c = cache_.stats();
+  const nlohmann::json j = {
+      {"status", "ok"},
+      {"version", rock::kRockdVersion},
+      {"generator", rock::kGeneratorVersion},
+      {"uptime_s", seconds_since(started_)},
+      {"cache", {{"entries", c.entries}, {"bytes", c.bytes}, {"capacity", c.capacity}, {"hits", c.hits}, {"misses", c.misses}}},
+      {"generation", {{"inflight", admission_.inflight()}, {"queued", admission_.queued()}, {"total", metrics_.generations()}}},
+      {"renderer", {{"state", "unavailable"}, {"reason", "the preview renderer is not built yet"}}},
+  };
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(j.dump(2) + "\n", "application/json");
+}
+
+void RockService::handle_metrics(const httplib::Request&, httplib::Response& res) {
+  const auto c = cache_.stats();
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(metrics_.prometheus_text({c.entries, c.bytes, c.capacity, c.hits, c.misses, c.evictions,
+                                            admission_.inflight(), admission_.queued(), seconds_since(started_)}),
+                  "text/plain; version=0.0.4; charset=utf-8");
+}
+
+void RockService::handle_openapi(const httplib::Request&, httplib::Response& res) {
+  res.set_header("Cache-Control", "public, max-age=3600");
+  res.set_content(std::string(embedded::openapi_yaml), "application/yaml");
+}
+
+void RockService::record(const httplib::Request& req, const httplib::Response& res, double seconds) {
+  metrics_.count_request(route_of(req.path), res.status, seconds);
+}
+
+void RockService::install(httplib::Server& server) {
+  const std::size_t threads = std::max<std::size_t>(1, config_.threads);
+  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  server.set_read_timeout(config_.read_timeout_s, 0);
+  server.set_write_timeout(config_.write_timeout_s, 0);
+  server.set_keep_alive_max_count(config_.keep_alive_max);
+  server.set_keep_alive_timeout(config_.keep_alive_timeout_s);
+  server.set_payload_max_length(64 * 1024);  // bodies are refused anyway; bound what is read first
+  server.set_tcp_nodelay(true);
+  server.set_logger([this](const httplib::Request& q, const httplib::Response& r) {
+    const double seconds = t_routed ? seconds_since(t_request_start) : 0.0;
+    if (t_routed) --active_;
+    t_routed = false;
+    record(q, r, seconds);
+    if (config_.access_log) log_access(q, r, seconds);
+  });
+
+  server.Get("/rock", [this](const httplib::Request& q, httplib::Response& r) { handle_rock(q, r); });
+  server.Get("/rock.json", [this](const httplib::Request& q, httplib::Response& r) { handle_rock_json(q, r); });
+  server.Get("/healthz", [this](const httplib::Request& q, httplib::Response& r) { handle_healthz(q, r); });
+  server.Get("/metrics", [this](const httplib::Request& q, httplib::Response& r) { handle_metrics(q, r); });
+  server.Get("/openapi.yaml", [this](const httplib::Request& q, httplib::Response& r) { handle_openapi(q, r); });
+
+  // Every other method: 405 on a known route (with Allow), 404 elsewhere; OPTIONS is CORS preflight.
+  // These take a content reader so that httplib does not wait for a body first; since the body
+  // is never read, the connection closes after the answer.
+  auto not_allowed = [](const httplib::Request& q, httplib::Response& r, const httplib::ContentReader&) {
+    r.set_header("Connection", "close");
+    if (route_of(q.path) == "other") return send_problem(r, 404, "no route " + q.path.substr(0, 200));
+    r.set_header("Allow", "GET, HEAD, OPTIONS");
+    send_problem(r, 405, q.method + " is not allowed on " + q.path + "; use GET or HEAD");
+  };
+  server.Post(".*", not_allowed);
+  server.Put(".*", not_allowed);
+  server.Patch(".*", not_allowed);
+  server.Delete(".*", not_allowed);
+  server.Options(".*", [](const httplib::Request& q, httplib::Response& r) {
+    if (route_of(q.path) == "other") return send_problem(r, 404, "no route " + q.path.substr(0, 200));
+    r.status = 204;
+    r.set_header("Allow", "GET, HEAD, OPTIONS");
+    r.set_header("Access-Control-Allow-Methods", "GET, HEAD, OPTIONS");
+    r.set_header("Access-Control-Allow-Headers", "Accept, Accept-Encoding, If-None-Match");
+    r.set_header("Access-Control-Max-Age", "86400");
+  });
+
+  server.set_pre_routing_handler([this](const httplib::Request& q, httplib::Response& r) {
+    t_request_start = Clock::now();
+    t_routed = true;
+    ++active_;
+    if (draining_) {
+      r.set_header("Connection", "close");
+      r.set_header("Retry-After", "1");
+      send_problem(r, 503, "rockd is shutting down");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    r.set_header("Access-Control-Allow-Origin", "*");
+    r.set_header("Access-Control-Expose-Headers", "ETag, X-Cache, X-Rock-Key, Content-Disposition");
+    // GET and HEAD take no body: a request that sends one is malformed, not ignored.
+    const bool has_body = !q.body.empty() || q.has_header("Transfer-Encoding") ||
+                          (q.has_header("Content-Length") && q.get_header_value("Content-Length") != "0");
+    if ((q.method == "GET" || q.method == "HEAD") && has_body) {
+      send_problem(r, 400, q.method + " takes no request body");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  server.set_error_handler([](const httplib::Request& q, httplib::Response& r) {
+    if (!r.body.empty() || r.status == 304) return;
+    // httplib answers an over-long header line (8 KiB) with a bare 400 before routing; a request
+    // whose request line parsed but never reached routing failed in its headers.
+    if (r.status == 400 && !t_routed && !q.method.empty()) r.status = 431;
+    switch (r.status) {
+      case 404: return send_problem(r, 404, "no route " + q.path.substr(0, 200));
+      case 413: return send_problem(r, 413, "rockd accepts no request bodies");
+      case 414: return send_problem(r, 414, "the request target is too long");
+      case 431: return send_problem(r, 431, "the request headers are too large (at most 8 KiB per header line)");
+      default: return send_problem(r, r.status, "the request could not be served");
+    }
+  });
+  server.set_exception_handler([](const httplib::Request& q, httplib::Response& r, std::exception_ptr ep) {
+    std::string what = "unknown exception";
+    try {
+      if (ep) std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    spdlog::error("unhandled exception on {} {}: {}", q.method, q.path, what);
+    send_problem(r, 500, "internal error; it has been logged");
+  });
+}
+
+}  // namespace rockd

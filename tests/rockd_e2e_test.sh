@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The rockd binary as an operator runs it: flags from the environment, bodies byte-for-byte equal
+# to rockgen's, and SIGTERM draining the request in flight before exiting 0.
+# Usage: rockd_e2e_test.sh path/to/rockd path/to/rockgen
+set -euo pipefail
+rockd=$1 rockgen=$2
+dir=$(mktemp -d)
+pid=
+cleanup() { [ -n "$pid" ] && kill -9 "$pid" 2>/dev/null; rm -rf "$dir"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; cat "$dir/log" 2>/dev/null | tail -20; exit 1; }
+
+"$rockd" --help | grep -q -- "--max-triangles" || fail "--help lacks --max-triangles"
+
+# Port 0 picks a free port; the start-up line says which. Flags come from ROCKD_* as well.
+ROCKD_PORT=0 ROCKD_CACHE_MB=16 ROCKD_LOG_FORMAT=json "$rockd" --host 127.0.0.1 --max-triangles 2000000 > "$dir/log" 2>&1 &
+pid=$!
+for _ in $(seq 100); do grep -q "listening on" "$dir/log" && break; sleep 0.05; done
+port=$(grep -o 'listening on http://127.0.0.1:[0-9]*' "$dir/log" | grep -o '[0-9]*$') || fail "no start-up line"
+grep -q '"cache 16 MiB\|cache 16 MiB' "$dir/log" || fail "ROCKD_CACHE_MB not applied"
+base="http://127.0.0.1:$port"
+
+for fmt in glb gltf obj; do
+  curl -sf "$base/rock?seed=11&base=octa&iterations=4&format=$fmt" -o "$dir/http.$fmt" || fail "GET $fmt"
+  "$rockgen" -q --seed 11 --base octa --iterations 4 -o "$dir/cli.$fmt"
+  cmp "$dir/http.$fmt" "$dir/cli.$fmt" || fail "$fmt body differs from rockgen's"
+done
+# The access log is one JSON object per line.
+grep '"msg":"request"' "$dir/log" | head -1 | node -e 'JSON.parse(require("fs").readFileSync(0,"utf8"))' || fail "access log is not JSON"
+
+# SIGTERM while a slow rock is being made: it is still delivered, then rockd exits 0.
+curl -sf "$base/rock?seed=12&iterations=8" -o "$dir/slow.glb" &
+curl_pid=$!
+for _ in $(seq 200); do
+  curl -sf "$base/metrics" | grep -q '^rockd_inflight_generations 1' && break
+  sleep 0.01
+done
+kill -TERM "$pid"
+wait "$curl_pid" || fail "the request in flight was dropped"
+"$rockgen" -q --seed 12 --iterations 8 -o "$dir/slow-cli.glb"
+cmp "$dir/slow.glb" "$dir/slow-cli.glb" || fail "drained body differs"
+set +e; wait "$pid"; rc=$?; set -e
+pid=
+[ "$rc" -eq 0 ] || fail "rockd exited $rc after SIGTERM"
+grep -q "SIGTERM" "$dir/log" || fail "no shutdown log line"
+echo "rockd end-to-end: all checks passed"

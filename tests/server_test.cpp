@@ -1,0 +1,424 @@
+// rockd over real HTTP on loopback: routes, caching, negotiation, limits and hostile input.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <zlib.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "rock/canonical_key.hpp"
+#include "rock/export.hpp"
+#include "rock/generate.hpp"
+#include "rockd/negotiation.hpp"
+#include "rockd/query.hpp"
+#include "server_fixture.hpp"
+
+namespace rockd {
+namespace {
+
+using test::RunningServer;
+
+std::string expected_body(std::vector<rock::RawParam> raw) {
+  const auto p = rock::parse_params(raw);
+  EXPECT_TRUE(p);
+  return rock::encode_rock(rock::generate(p.value()), p.value());
+}
+
+std::string gunzip(const std::string& in) {
+  z_stream z{};
+  inflateInit2(&z, 15 + 16);
+  std::string out(in.size() * 20 + 1024, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+  z.avail_in = static_cast<uInt>(in.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  inflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  inflateEnd(&z);
+  return out;
+}
+
+TEST(Server, EveryFormatIsTheCoresBytesWithTheContractsHeaders) {
+  RunningServer s;
+  auto c = s.client();
+  struct Case {
+    const char* query;
+    const char* type;
+    std::vector<rock::RawParam> raw;
+  } cases[] = {
+      {"/rock?seed=42", "model/gltf-binary", {{"seed", "42"}}},
+      {"/rock?seed=42&format=gltf", "model/gltf+json", {{"seed", "42"}, {"format", "gltf"}}},
+      {"/rock?seed=42&format=obj&base=cube&iterations=3", "model/obj", {{"seed", "42"}, {"format", "obj"}, {"base", "cube"}, {"iterations", "3"}}},
+  };
+  for (const auto& cs : cases) {
+    SCOPED_TRACE(cs.query);
+    auto r = c.Get(cs.query);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    EXPECT_EQ(r->body, expected_body(cs.raw));
+    EXPECT_EQ(r->get_header_value("Content-Type"), cs.type);
+    EXPECT_EQ(r->get_header_value("Content-Length"), std::to_string(r->body.size()));
+    EXPECT_EQ(r->get_header_value("Cache-Control"), "public, max-age=31536000, immutable");
+    EXPECT_EQ(r->get_header_value("Access-Control-Allow-Origin"), "*");
+    EXPECT_EQ(r->get_header_value("Vary"), "Accept, Accept-Encoding");
+    const auto p = rock::parse_params(cs.raw).value();
+    const std::string key = rock::canonical_key(p).hex();
+    EXPECT_EQ(r->get_header_value("X-Rock-Key"), key);
+    EXPECT_EQ(r->get_header_value_count("X-Rock-Key"), 1u);
+    EXPECT_EQ(r->get_header_value("ETag").rfind("\"" + key, 0), 0u);
+    EXPECT_EQ(r->get_header_value("Content-Disposition"),
+              "inline; filename=\"rock-" + key + "." + std::string(rock::file_extension(p.format)) + "\"");
+  }
+}
+
+TEST(Server, MissThenHitThen304AndHeadHasHeadersOnly) {
+  RunningServer s;
+  auto c = s.client();
+  auto first = c.Get("/rock?seed=5&iterations=3");
+  auto second = c.Get("/rock?iterations=03&seed=5");  // equal meaning, same key
+  ASSERT_TRUE(first && second);
+  EXPECT_EQ(first->get_header_value("X-Cache"), "MISS");
+  EXPECT_EQ(second->get_header_value("X-Cache"), "HIT");
+  EXPECT_EQ(first->body, second->body);
+  const std::string etag = first->get_header_value("ETag");
+  auto revalidate = c.Get("/rock?seed=5&iterations=3", {{"If-None-Match", etag}});
+  ASSERT_TRUE(revalidate);
+  EXPECT_EQ(revalidate->status, 304);
+  EXPECT_TRUE(revalidate->body.empty());
+  EXPECT_EQ(revalidate->get_header_value("ETag"), etag);
+  // A revalidation of a rock never generated costs nothing: the ETag follows from the parameters.
+  const auto before = s.service().generations();
+  auto cold = c.Get("/rock?seed=777", {{"If-None-Match", "\"" + rock::canonical_key(rock::parse_params(std::vector<rock::RawParam>{{"seed", "777"}}).value()).hex() + ".glb\""}});
+  EXPECT_EQ(cold->status, 304);
+  EXPECT_EQ(s.service().generations(), before);
+  auto head = c.Head("/rock?seed=5&iterations=3");
+  ASSERT_TRUE(head);
+  EXPECT_EQ(head->status, 200);
+  EXPECT_TRUE(head->body.empty());
+  EXPECT_EQ(head->get_header_value("Content-Length"), std::to_string(first->body.size()));
+  EXPECT_EQ(head->get_header_value("ETag"), etag);
+}
+
+TEST(Server, AcceptChoosesTheFormatAndFormatWins) {
+  RunningServer s;
+  auto c = s.client();
+  const std::pair<const char*, const char*> cases[] = {
+      {"model/gltf+json", "model/gltf+json"},
+      {"model/obj", "model/obj"},
+      {"model/gltf-binary", "model/gltf-binary"},
+      {"*/*", "model/gltf-binary"},
+      {"text/html,model/obj;q=0.9,*/*;q=0.8", "model/obj"},
+      {"model/obj;q=0.2, model/gltf+json;q=0.7", "model/gltf+json"},
+  };
+  for (auto [accept, type] : cases) {
+    auto r = c.Get("/rock?seed=1&iterations=1", {{"Accept", accept}});
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->get_header_value("Content-Type"), type) << accept;
+  }
+  auto explicit_format = c.Get("/rock?seed=1&iterations=1&format=obj", {{"Accept", "model/gltf-binary"}});
+  EXPECT_EQ(explicit_format->get_header_value("Content-Type"), "model/obj");
+  auto none = c.Get("/rock?seed=1", {{"Accept", "image/png"}});
+  EXPECT_EQ(none->status, 406);
+  EXPECT_EQ(none->get_header_value("Content-Type"), "application/problem+json");
+}
+
+TEST(Server, GzipForTextFormatsOnlyWhenAsked) {
+  RunningServer s;
+  auto c = s.client();
+  auto obj = c.Get("/rock?seed=2&format=obj", {{"Accept-Encoding", "gzip, deflate"}});
+  ASSERT_TRUE(obj);
+  EXPECT_EQ(obj->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_EQ(gunzip(obj->body), expected_body({{"seed", "2"}, {"format", "obj"}}));
+  EXPECT_LT(obj->body.size(), expected_body({{"seed", "2"}, {"format", "obj"}}).size() / 2);
+  EXPECT_NE(obj->get_header_value("ETag"), c.Get("/rock?seed=2&format=obj")->get_header_value("ETag"));
+  auto plain = c.Get("/rock?seed=2&format=gltf");
+  EXPECT_FALSE(plain->has_header("Content-Encoding"));
+  auto glb = c.Get("/rock?seed=2", {{"Accept-Encoding", "gzip"}});
+  EXPECT_FALSE(glb->has_header("Content-Encoding"));  // GLB is mostly floats: gzip barely shrinks it
+  auto refused = c.Get("/rock?seed=2&format=obj", {{"Accept-Encoding", "gzip;q=0"}});
+  EXPECT_FALSE(refused->has_header("Content-Encoding"));
+}
+
+TEST(Server, RockJsonHasMetadataAndLinks) {
+  RunningServer s;
+  auto c = s.client();
+  auto r = c.Get("/rock.json?seed=3&base=octa&iterations=2", {{"Host", "rocks.example:9000"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+  const auto j = nlohmann::json::parse(r->body);
+  const auto p = rock::parse_params(std::vector<rock::RawParam>{{"seed", "3"}, {"base", "octa"}, {"iterations", "2"}}).value();
+  const rock::Mesh mesh = rock::generate(p);
+  EXPECT_EQ(j["key"], rock::canonical_key(p).hex());
+  EXPECT_EQ(j["triangles"], 128);
+  EXPECT_EQ(j["vertices"], mesh.positions.size());
+  EXPECT_EQ(j["params"]["base"], "octa");
+  EXPECT_EQ(j["params"]["seed"], 3);
+  EXPECT_NEAR(j["volume"].get<double>(), rock::mesh_stats(mesh).volume, 1e-12);
+  EXPECT_GT(j["area"].get<double>(), 0);
+  EXPECT_EQ(j["bbox"]["min"].size(), 3u);
+  for (const char* link : {"glb", "gltf", "obj", "preview"})
+    EXPECT_EQ(j["links"][link].get<std::string>().rfind("http://rocks.example:9000/rock", 0), 0u) << link;
+  // The links lead to the same rock.
+  const std::string glb = j["links"]["glb"];
+  auto via_link = c.Get(glb.substr(std::string("http://rocks.example:9000").size()));
+  EXPECT_EQ(via_link->get_header_value("X-Rock-Key"), j["key"]);
+  EXPECT_EQ(via_link->body, rock::encode_rock(mesh, p));
+  auto hostile_host = c.Get("/rock.json?seed=3", {{"Host", "evil\"<script>"}});
+  EXPECT_EQ(nlohmann::json::parse(hostile_host->body)["links"]["glb"].get<std::string>().find("evil"), std::string::npos);
+}
+
+TEST(Server, HealthzMetricsAndOpenApi) {
+  RunningServer s;
+  auto c = s.client();
+  c.Get("/rock?seed=1&iterations=1");
+  auto h = c.Get("/healthz");
+  ASSERT_TRUE(h);
+  const auto j = nlohmann::json::parse(h->body);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["version"], rock::kRockdVersion);
+  EXPECT_EQ(j["cache"]["entries"], 1);
+  EXPECT_TRUE(j.contains("renderer"));
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->get_header_value("Content-Type").rfind("text/plain", 0), 0u);
+  for (const char* name : {"rockd_requests_total{route=\"/rock\",status=\"200\"} 1", "rockd_cache_misses_total",
+                           "rockd_generation_duration_seconds_bucket", "rockd_request_duration_seconds_count{route=\"/healthz\"}",
+                           "rockd_inflight_generations", "rockd_queued_generations", "rockd_cache_evictions_total"})
+    EXPECT_NE(m->body.find(name), std::string::npos) << name;
+  auto o = c.Get("/openapi.yaml");
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->body.rfind("openapi: 3.1", 0), 0u);
+}
+
+// The OpenAPI document lists exactly the query parameters the server accepts.
+TEST(Server, OpenApiDocumentsEveryParameterAndNothingElse) {
+  std::ifstream in(ROCKD_SOURCE_DIR "/api/openapi.yaml");
+  std::string line, pending;
+  std::set<std::string> documented;
+  while (std::getline(in, line)) {
+    if (line.rfind("      name: ", 0) == 0) pending = line.substr(12);
+    if (line == "      in: query" && !pending.empty()) documented.insert(pending);
+  }
+  std::set<std::string> accepted;
+  for (const auto& spec : rock::param_specs()) accepted.insert(std::string(spec.name));
+  EXPECT_EQ(documented, accepted);
+  // And the server really accepts each of them (with its default value).
+  RunningServer s;
+  auto c = s.client();
+  for (const auto& spec : rock::param_specs()) {
+    std::string value(spec.default_text);
+    if (spec.name == "preset") value = "boulder";
+    if (spec.name == "phase1") value = "4";
+    auto r = c.Get("/rock.json?" + std::string(spec.name) + "=" + value + (spec.name == "iterations" ? "" : "&iterations=4"));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << spec.name << "=" << value << " " << r->body;
+  }
+}
+
+struct Hostile {
+  std::string target;
+  int status;
+  std::string param;  // expected "param", or "" for none
+};
+
+TEST(Server, HostileQueriesGetProblemJsonAndTheServerStaysHealthy) {
+  ServiceConfig config;
+  config.max_triangles = 100'000;
+  config.read_timeout_s = 1;
+  RunningServer s(config);
+  auto c = s.client();
+  const Hostile cases[] = {
+      {"/rock?seed=-1", 400, "seed"},
+      {"/rock?seed=18446744073709551616", 400, "seed"},
+      {"/rock?seed=99999999999999999999999999", 400, "seed"},
+      {"/rock?seed=1e3", 400, "seed"},
+      {"/rock?seed=0x1", 400, "seed"},
+      {"/rock?seed=%201", 400, "seed"},
+      {"/rock?seed=1&seed=2", 400, "seed"},
+      {"/rock?seed", 400, "seed"},
+      {"/rock?iterations=9", 400, "iterations"},
+      {"/rock?iterations=8", 400, "iterations"},  // over this server's --max-triangles
+      {"/rock?iterations=-0", 200, ""},
+      {"/rock?iterations=4.5", 400, "iterations"},
+      {"/rock?iterations=", 400, "iterations"},
+      {"/rock?iterations=4abc", 400, "iterations"},
+      {"/rock?phase1=7", 400, "phase1"},
+      {"/rock?k=NaN", 400, "k"},
+      {"/rock?k=nan", 400, "k"},
+      {"/rock?k=inf", 400, "k"},
+      {"/rock?k=-inf", 400, "k"},
+      {"/rock?k=1e309", 400, "k"},
+      {"/rock?k=0.5.5", 400, "k"},
+      {"/rock?growth=0.5", 400, "growth"},
+      {"/rock?growth=2,1", 400, "growth"},
+      {"/rock?growth=nan,1", 400, "growth"},
+      {"/rock?growth=0,3", 400, "growth"},
+      {"/rock?squash_y=0,1", 400, "squash_y"},
+      {"/rock?squash_z=0.5,1,2", 400, "squash_z"},
+      {"/rock?roughness=0.26", 400, "roughness"},
+      {"/rock?size=0", 400, "size"},
+      {"/rock?size=-5", 400, "size"},
+      {"/rock?size=1e99", 400, "size"},
+      {"/rock?base=sphere", 400, "base"},
+      {"/rock?base=%00icosa", 400, "base"},
+      {"/rock?base=icosa%", 400, "base"},
+      {"/rock?base=icosa%zz", 400, "base"},
+      {"/rock?movement=", 400, "movement"},
+      {"/rock?smoothing=1", 400, "smoothing"},
+      {"/rock?format=stl", 400, "format"},
+      {"/rock?normals=vertex", 400, "normals"},
+      {"/rock?mix=1.5", 400, "mix"},
+      {"/rock?method=chip", 400, "method"},
+      {"/rock?preset=../../etc/passwd", 400, "preset"},
+      {"/rock?preset=slab", 400, "method"},
+      {"/rock?material=gold", 400, "material"},
+      {"/rock?evil=1", 400, "evil"},
+      {"/rock?%3Cscript%3E=1", 400, "<script>"},
+      {"/rock?" + std::string(200, 'x') + "=1", 400, std::string(64, 'x')},
+      {"/rock.json?iterations=99", 400, "iterations"},
+      {"/rock.json?seed=abc", 400, "seed"},
+      {"/nope", 404, ""},
+      {"/rock/", 404, ""},
+      {"/ROCK", 404, ""},
+  };
+  for (const auto& h : cases) {
+    SCOPED_TRACE(h.target);
+    auto r = c.Get(h.target);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, h.status);
+    if (h.status >= 400) {
+      EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
+      const auto j = nlohmann::json::parse(r->body);
+      EXPECT_EQ(j["status"], h.status);
+      EXPECT_TRUE(j.contains("type") && j.contains("title") && j.contains("detail"));
+      if (!h.param.empty()) EXPECT_EQ(j.value("param", ""), h.param) << r->body;
+    }
+  }
+  EXPECT_GE(std::size(cases), 40u);
+  // Methods, bodies and sizes that no client library sends on its own.
+  auto status_of = [&](const std::string& request) {
+    const std::string out = s.raw(request);
+    return out.size() > 12 ? std::stoi(out.substr(9, 3)) : 0;
+  };
+  EXPECT_EQ(status_of("POST /rock HTTP/1.1\r\nHost: x\r\n\r\n"), 405);
+  EXPECT_EQ(status_of("DELETE /rock.json HTTP/1.1\r\nHost: x\r\n\r\n"), 405);
+  EXPECT_EQ(status_of("PUT /nowhere HTTP/1.1\r\nHost: x\r\nContent-Length: 3\r\n\r\nabc"), 404);
+  EXPECT_EQ(status_of("GET /rock HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\n\r\nhello"), 400);
+  EXPECT_EQ(status_of("GET /rock?" + std::string(9000, 'a') + " HTTP/1.1\r\nHost: x\r\n\r\n"), 414);
+  EXPECT_EQ(status_of("GET /rock HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(9000, 'a') + "\r\n\r\n"), 431);
+  EXPECT_EQ(status_of("OPTIONS /rock HTTP/1.1\r\nHost: x\r\nOrigin: http://a\r\n\r\n"), 204);
+  EXPECT_EQ(status_of("BREW /rock HTTP/1.1\r\n\r\n") / 100, 4);
+  EXPECT_EQ(status_of("\x16\x03\x01garbage\r\n\r\n") / 100, 4);  // a TLS hello on plain HTTP
+  // A client that stops mid-request is dropped after the read timeout, not held forever.
+  const auto start = std::chrono::steady_clock::now();
+  status_of("GET /rock HTTP/1.1\r\nHost: x\r\n");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(config.read_timeout_s + 3));
+  // Still healthy, and still right.
+  auto health = c.Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+  EXPECT_EQ(c.Get("/rock?seed=42")->body, expected_body({{"seed", "42"}}));
+}
+
+TEST(Server, ConcurrentIdenticalMissesGenerateOnce) {
+  ServiceConfig config;
+  config.threads = 16;
+  config.max_inflight = 2;
+  RunningServer s(config);
+  const auto before = s.service().generations();
+  std::vector<std::thread> clients;
+  std::vector<std::string> bodies(12);
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    clients.emplace_back([&, i] {
+      auto c = s.client();
+      auto r = c.Get("/rock?seed=31337&iterations=6");
+      if (r && r->status == 200) bodies[i] = r->body;
+    });
+  for (auto& t : clients) t.join();
+  EXPECT_EQ(s.service().generations() - before, 1u);
+  for (const auto& b : bodies) EXPECT_EQ(b, bodies[0]);
+  EXPECT_FALSE(bodies[0].empty());
+  const std::string metrics = s.client().Get("/metrics")->body;
+  EXPECT_NE(metrics.find("rockd_generations_total " + std::to_string(before + 1)), std::string::npos);
+}
+
+TEST(Server, CacheStaysWithinItsBudgetUnderAFloodOfSeeds) {
+  ServiceConfig config;
+  config.cache_mb = 1;
+  RunningServer s(config);
+  auto c = s.client();
+  for (int seed = 0; seed < 60; ++seed) {
+    auto r = c.Get("/rock?iterations=4&seed=" + std::to_string(seed));  // ~94 KB each
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200);
+    ASSERT_LE(s.service().cache_stats().bytes, s.service().cache_stats().capacity);
+  }
+  const auto st = s.service().cache_stats();
+  EXPECT_GT(st.evictions, 40u);
+  EXPECT_LE(st.bytes, std::size_t{1} << 20);
+  // An evicted rock comes back identical.
+  EXPECT_EQ(c.Get("/rock?iterations=4&seed=0")->body, expected_body({{"iterations", "4"}, {"seed", "0"}}));
+}
+
+TEST(Server, OverloadAnswers503WithRetryAfterWhileHitsStillSucceed) {
+  ServiceConfig config;
+  config.threads = 12;
+  config.max_inflight = 1;
+  config.queue = 0;
+  RunningServer s(config);
+  ASSERT_EQ(s.client().Get("/rock?seed=1&iterations=2")->status, 200);  // cached before the storm
+  std::atomic<int> ok{0}, overloaded{0}, other{0};
+  std::atomic<bool> retry_after_seen{false};
+  std::vector<std::thread> clients;
+  for (int i = 0; i < 8; ++i)
+    clients.emplace_back([&, i] {
+      auto c = s.client();
+      auto r = c.Get("/rock?iterations=7&seed=" + std::to_string(1000 + i));
+      if (!r) other++;
+      else if (r->status == 200) ok++;
+      else if (r->status == 503) {
+        overloaded++;
+        if (r->has_header("Retry-After") && r->get_header_value("Content-Type") == "application/problem+json") retry_after_seen = true;
+      } else other++;
+    });
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  auto hit = s.client().Get("/rock?seed=1&iterations=2");
+  for (auto& t : clients) t.join();
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->status, 200);
+  EXPECT_EQ(hit->get_header_value("X-Cache"), "HIT");
+  EXPECT_GE(ok.load(), 1);
+  EXPECT_GE(overloaded.load(), 1);
+  EXPECT_TRUE(retry_after_seen.load());
+  EXPECT_EQ(other.load(), 0);
+}
+
+TEST(Query, StrictParsing) {
+  auto q = parse_query("/rock?a=1&b=x%20y&&c=%2C&");
+  ASSERT_TRUE(q);
+  ASSERT_EQ(q.value().size(), 3u);
+  EXPECT_EQ(q.value()[1].second, "x y");
+  EXPECT_EQ(q.value()[2].second, ",");
+  EXPECT_FALSE(parse_query("/rock?a=%4"));
+  EXPECT_FALSE(parse_query("/rock?a=%0a"));
+  EXPECT_FALSE(parse_query("/rock?novalue"));
+  EXPECT_TRUE(parse_query("/rock").value().empty());
+}
+
+TEST(Negotiation, AcceptAndAcceptEncoding) {
+  EXPECT_EQ(format_from_accept(""), rock::Format::glb);
+  EXPECT_EQ(format_from_accept("model/*"), rock::Format::glb);
+  EXPECT_EQ(format_from_accept("model/obj;q=0, */*;q=0.1"), rock::Format::glb);
+  EXPECT_FALSE(format_from_accept("model/obj;q=0"));
+  EXPECT_FALSE(format_from_accept("text/html"));
+  EXPECT_TRUE(accepts_gzip("br, gzip;q=0.5"));
+  EXPECT_TRUE(accepts_gzip("*"));
+  EXPECT_FALSE(accepts_gzip("gzip;q=0, *"));
+  EXPECT_FALSE(accepts_gzip("identity"));
+  EXPECT_FALSE(accepts_gzip(""));
+}
+
+}  // namespace
+}  // namespace rockd
