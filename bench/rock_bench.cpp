@@ -36,25 +36,33 @@ double memcpy_seconds(std::size_t bytes) {
   return best;
 }
 
-void report(benchmark::State& state, std::size_t triangles, std::size_t output_bytes) {
+using Clock = std::chrono::steady_clock;
+
+// `start` is when the timed loop began; its wall time per iteration is compared with memcpy.
+void report(benchmark::State& state, Clock::time_point start, std::size_t triangles, std::size_t output_bytes) {
+  const double per_iteration = std::chrono::duration<double>(Clock::now() - start).count() / static_cast<double>(state.iterations());
+  const double floor = memcpy_seconds(output_bytes);
+  state.counters["x_memcpy"] = per_iteration / floor;
   state.counters["triangles"] = static_cast<double>(triangles);
   state.counters["ns_per_tri"] = benchmark::Counter(static_cast<double>(triangles) * 1e-9,
                                                     benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["out_bytes"] = static_cast<double>(output_bytes);
-  state.counters["memcpy_us"] = memcpy_seconds(output_bytes) * 1e6;
+  state.counters["memcpy_us"] = floor * 1e6;
 }
 
 // Generation + vertex normals: what a cache miss costs before encoding.
 void BM_GenerateWithNormals(benchmark::State& state) {
   const rock::Params p = icosa(static_cast<int>(state.range(0)));
   std::size_t tris = 0;
+  const std::size_t bytes = rock::encode_rock(rock::generate(p), p).size();
+  const auto start = Clock::now();
   for (auto _ : state) {
     rock::Mesh mesh = rock::generate(p);
     auto normals = rock::vertex_normals(mesh);
     benchmark::DoNotOptimize(normals.data());
     tris = mesh.triangles.size();
   }
-  report(state, tris, rock::encode_rock(rock::generate(p), p).size());
+  report(state, start, tris, bytes);
 }
 BENCHMARK(BM_GenerateWithNormals)->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
 
@@ -62,11 +70,13 @@ BENCHMARK(BM_GenerateWithNormals)->DenseRange(3, 7)->Unit(benchmark::kMicrosecon
 void BM_VertexBuffer(benchmark::State& state) {
   const rock::Params p = icosa(static_cast<int>(state.range(0)));
   const rock::Mesh mesh = rock::generate(p);
+  const std::size_t bytes = rock::encode_rock(mesh, p).size();
+  const auto start = Clock::now();
   for (auto _ : state) {
     const rock::VertexBuffer vb = rock::make_vertex_buffer(mesh, p.normals, p.mix);
     benchmark::DoNotOptimize(vb.positions.data());
   }
-  report(state, mesh.triangles.size(), rock::encode_rock(mesh, p).size());
+  report(state, start, mesh.triangles.size(), bytes);
 }
 BENCHMARK(BM_VertexBuffer)->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
 
@@ -76,12 +86,13 @@ void BM_EncodeGlb(benchmark::State& state) {
   const rock::VertexBuffer vb = rock::make_vertex_buffer(rock::generate(p), p.normals, p.mix);
   const rock::ExportInfo info = rock::export_info(p);
   std::size_t bytes = 0;
+  const auto start = Clock::now();
   for (auto _ : state) {
     const std::string body = rock::encode_glb(vb, info);
     benchmark::DoNotOptimize(body.data());
     bytes = body.size();
   }
-  report(state, vb.indices.size() / 3, bytes);
+  report(state, start, vb.indices.size() / 3, bytes);
 }
 BENCHMARK(BM_EncodeGlb)->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
 
@@ -90,12 +101,13 @@ void BM_EncodeObj(benchmark::State& state) {
   const rock::Mesh mesh = rock::generate(p);
   const rock::ExportInfo info = rock::export_info(p);
   std::size_t bytes = 0;
+  const auto start = Clock::now();
   for (auto _ : state) {
     const std::string body = rock::encode(rock::make_vertex_buffer(mesh, p.normals, p.mix), rock::Format::obj, info);
     benchmark::DoNotOptimize(body.data());
     bytes = body.size();
   }
-  report(state, mesh.triangles.size(), bytes);
+  report(state, start, mesh.triangles.size(), bytes);
 }
 BENCHMARK(BM_EncodeObj)->Arg(5)->Unit(benchmark::kMicrosecond);
 

@@ -34,7 +34,6 @@ int main(int argc, char** argv) {
   auto env = [](const char* name) { return std::string("ROCKD_") + name; };
   app.add_option("--host", host, "address to listen on")->envname(env("HOST"))->capture_default_str();
   app.add_option("--port", port, "TCP port (0 picks a free one)")->envname(env("PORT"))->check(CLI::Range(0, 65535))->capture_default_str();
-  config.threads = std::max(8u, 2 * std::thread::hardware_concurrency());
   app.add_option("--threads", config.threads, "HTTP worker threads")->envname(env("THREADS"))->check(CLI::Range(1, 1024))->capture_default_str();
   app.add_option("--cache-mb", config.cache_mb, "mesh cache size in MiB")->envname(env("CACHE_MB"))->check(CLI::Range(0, 1 << 20))->capture_default_str();
   app.add_option("--max-triangles", config.max_triangles, "largest rock served, in triangles (larger is 400 naming iterations)")

@@ -19,7 +19,8 @@ namespace rockd {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::size_t kChunk = 64 * 1024;  // bytes handed to the socket per provider call
+// Bytes handed to the socket per provider call: large, so a cached body goes out in few syscalls.
+constexpr std::size_t kChunk = 1 << 20;
 constexpr const char* kImmutable = "public, max-age=31536000, immutable";
 constexpr const char* kKnownRoutes[] = {"/", "/rock", "/rock.json", "/rock/preview.png", "/healthz", "/metrics", "/openapi.yaml"};
 
@@ -298,11 +299,14 @@ void RockService::install(httplib::Server& server) {
     if (config_.access_log) log_access(q, r, seconds);
   });
 
-  server.Get("/rock", [this](const httplib::Request& q, httplib::Response& r) { handle_rock(q, r); });
-  server.Get("/rock.json", [this](const httplib::Request& q, httplib::Response& r) { handle_rock_json(q, r); });
-  server.Get("/healthz", [this](const httplib::Request& q, httplib::Response& r) { handle_healthz(q, r); });
-  server.Get("/metrics", [this](const httplib::Request& q, httplib::Response& r) { handle_metrics(q, r); });
-  server.Get("/openapi.yaml", [this](const httplib::Request& q, httplib::Response& r) { handle_openapi(q, r); });
+  // GET and HEAD go through this exact-path table in the pre-routing handler: httplib's own
+  // routing tries a std::regex per route on every request, which cost a fifth of a cached hit.
+  using Handler = void (RockService::*)(const httplib::Request&, httplib::Response&);
+  static constexpr std::pair<const char*, Handler> kRoutes[] = {
+      {"/rock", &RockService::handle_rock},       {"/rock.json", &RockService::handle_rock_json},
+      {"/healthz", &RockService::handle_healthz}, {"/metrics", &RockService::handle_metrics},
+      {"/openapi.yaml", &RockService::handle_openapi},
+  };
 
   // Every other method: 405 on a known route (with Allow), 404 elsewhere; OPTIONS is CORS preflight.
   // These take a content reader so that httplib does not wait for a body first; since the body
@@ -345,6 +349,12 @@ void RockService::install(httplib::Server& server) {
       send_problem(r, 400, q.method + " takes no request body");
       return httplib::Server::HandlerResponse::Handled;
     }
+    if (q.method == "GET" || q.method == "HEAD")
+      for (const auto& [path, handler] : kRoutes)
+        if (q.path == path) {
+          (this->*handler)(q, r);
+          return httplib::Server::HandlerResponse::Handled;
+        }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   server.set_error_handler([](const httplib::Request& q, httplib::Response& r) {

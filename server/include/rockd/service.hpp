@@ -29,7 +29,9 @@ struct ServiceConfig {
   std::string public_host = "127.0.0.1:8080";    // for absolute links when Host is unusable
 
   // Connection limits, set explicitly instead of the library's compile-time defaults.
-  std::size_t threads = 8;              // HTTP worker threads
+  // HTTP worker threads. httplib serves a keep-alive connection on one thread until it closes,
+  // so this is also the number of clients served at once; idle threads cost only memory.
+  std::size_t threads = 64;
   int read_timeout_s = 10;              // a slow client cannot hold a worker longer
   int write_timeout_s = 10;
   std::size_t keep_alive_max = 100;     // requests per connection

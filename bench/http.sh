@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# HTTP benchmark of rockd against nginx serving the same bytes, with wrk, on loopback.
+#   bench/http.sh [seconds-per-run]      (default 10; needs scripts/build first)
+# (a) cached GLB hits at 64 connections, rockd vs nginx: requests/s and their ratio;
+# (b) p50/p99 latency of both; (c) cold misses for distinct seeds at iterations 4.
+# Not a test: figures depend on the machine, so only ratios from one run mean much.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs=${1:-10}
+rockd_port=18181 nginx_port=18182
+dir=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$dir"; }
+trap cleanup EXIT
+
+query="seed=42&iterations=4"
+build/bin/rockgen -q --seed 42 --iterations 4 -o "$dir/rock.glb"
+mkdir -p "$dir/www" && cp "$dir/rock.glb" "$dir/www/rock.glb"
+
+build/bin/rockd --port $rockd_port --log-level warn > "$dir/rockd.log" 2>&1 &
+pids+=($!)
+cat > "$dir/nginx.conf" <<NGINX
+daemon off;
+worker_processes auto;
+pid $dir/nginx.pid;
+error_log $dir/nginx-error.log;
+events { worker_connections 1024; }
+http {
+  access_log off;
+  sendfile on;
+  tcp_nodelay on;
+  keepalive_requests 100000;
+  types { model/gltf-binary glb; }
+  server {
+    listen 127.0.0.1:$nginx_port;
+    root $dir/www;
+    add_header Cache-Control "public, max-age=31536000, immutable";
+  }
+}
+NGINX
+nginx -c "$dir/nginx.conf" -p "$dir" &
+pids+=($!)
+for _ in $(seq 100); do
+  curl -sf "http://127.0.0.1:$rockd_port/healthz" >/dev/null && curl -sf "http://127.0.0.1:$nginx_port/rock.glb" -o /dev/null && break
+  sleep 0.05
+done
+curl -sf "http://127.0.0.1:$rockd_port/rock?$query" -o "$dir/served.glb"
+cmp "$dir/served.glb" "$dir/www/rock.glb" || { echo "rockd and nginx would not serve the same bytes"; exit 1; }
+
+# wrk's summary → "rps p50 p99" (latencies in ms)
+summary() {
+  awk '/Requests\/sec/ {rps=$2}
+       function ms(v) { if (v ~ /us$/) return v/1000; if (v ~ /ms$/) return v+0; if (v ~ /s$/) return v*1000; return v }
+       $1=="50%" {p50=ms($2)} $1=="99%" {p99=ms($2)}
+       END {printf "%.0f %.3f %.3f\n", rps, p50, p99}'
+}
+run() { wrk -t2 -c64 -d"${secs}s" --latency "$@" 2>&1; }
+
+read -r r_rps r_p50 r_p99 < <(run "http://127.0.0.1:$rockd_port/rock?$query" | summary)
+read -r n_rps n_p50 n_p99 < <(run "http://127.0.0.1:$nginx_port/rock.glb" | summary)
+
+cat > "$dir/miss.lua" <<'LUA'
+local threads, counter = {}, 1
+function setup(thread) thread:set("base", counter * 100000000); counter = counter + 1 end
+function init() n = 0 end
+function request() n = n + 1; return wrk.format("GET", "/rock?iterations=4&seed=" .. (base + n)) end
+LUA
+read -r m_rps m_p50 m_p99 < <(run -s "$dir/miss.lua" "http://127.0.0.1:$rockd_port/" | summary)
+
+echo "wrk -t2 -c64 -d${secs}s on $(nproc) cores; GLB of $query: $(stat -c %s "$dir/rock.glb") bytes"
+printf "%-28s %12s %10s %10s\n" "" "requests/s" "p50 ms" "p99 ms"
+printf "%-28s %12s %10s %10s\n" "rockd, cached hits" "$r_rps" "$r_p50" "$r_p99"
+printf "%-28s %12s %10s %10s\n" "nginx, same bytes (static)" "$n_rps" "$n_p50" "$n_p99"
+printf "%-28s %12s %10s %10s\n" "rockd, cold misses (it=4)" "$m_rps" "$m_p50" "$m_p99"
+awk -v a="$r_rps" -v b="$n_rps" 'BEGIN {printf "rockd / nginx hit throughput: %.2f\n", a / b}'
