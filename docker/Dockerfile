@@ -1,0 +1,22 @@
+# rockd in a container: a Debian bookworm build stage running the project's own scripts, and a
+# slim runtime stage with only the shared libraries rockd links. Build from the repository root:
+#   docker build -f docker/Dockerfile -t rockd .
+#   docker run --rm -p 8080:8080 rockd
+FROM debian:bookworm AS build
+WORKDIR /src
+COPY . .
+# The build needs no npm test tools; bootstrap installs everything else from Debian.
+RUN ROCK_BOOTSTRAP_BUILD_ONLY=1 scripts/bootstrap && scripts/build && strip build/bin/rockd build/bin/rockgen
+
+FROM debian:bookworm-slim
+RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends \
+      libcpp-httplib0.11 libspdlog1.10 libfmt9 libxxhash0 zlib1g libssl3 libbrotli1 curl && \
+    rm -rf /var/lib/apt/lists/* && \
+    useradd --system --no-create-home --shell /usr/sbin/nologin rockd
+COPY --from=build /src/build/bin/rockd /src/build/bin/rockgen /usr/local/bin/
+USER rockd
+ENV ROCKD_HOST=0.0.0.0 ROCKD_PORT=8080
+EXPOSE 8080
+HEALTHCHECK --interval=30s --timeout=3s --start-period=5s CMD curl -fsS http://127.0.0.1:8080/healthz || exit 1
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["/usr/local/bin/rockd"]
