@@ -29,10 +29,13 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(spdlog REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 
 enable_testing()
 
 add_subdirectory(core)
+add_subdirectory(render)
 add_subdirectory(cli)
 add_subdirectory(server)
 add_subdirectory(bench)

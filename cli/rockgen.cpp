@@ -2,6 +2,7 @@
 //
 //   rockgen --seed 7 --base icosa --iterations 5 -o rock.glb
 //   rockgen --preset boulder --seed 3 --format obj -o -
+//   rockgen --preset boulder --seed 3 --preview rock.png --shader granite --width 768
 //
 // Every parameter of rock/params.hpp is an option of the same name; the values go through the
 // same parser as the HTTP query, so the errors read the same. Bad input exits 2 with one line.
@@ -17,6 +18,10 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/params.hpp"
+#include "rock/render/gl_context.hpp"
+#include "rock/render/mesh_renderer.hpp"
+#include "rock/render/png.hpp"
+#include "rock/render/preview_params.hpp"
 
 namespace {
 
@@ -48,6 +53,17 @@ int main(int argc, char** argv) {
         ->type_name(std::string(spec.type) == "enum" ? "NAME" : "VALUE")
         ->group("Rock parameters");
   }
+  std::map<std::string, std::string> preview_given;
+  for (const auto& spec : rock::render::preview_param_specs()) {
+    const std::string name(spec.name);
+    app.add_option_function<std::string>("--" + name, [&preview_given, name](const std::string& v) { preview_given[name] = v; },
+                                         std::string(spec.help) + " [" + std::string(spec.range) + "; default " +
+                                             std::string(spec.default_text) + "]")
+        ->type_name("VALUE")
+        ->group("Preview parameters (with --preview)");
+  }
+  std::string preview_output;
+  app.add_option("--preview", preview_output, "also render a PNG preview with the thesis shaders (headless EGL)");
   std::string output;
   bool print_key = false;
   app.add_option("-o,--output", output, "output file; the format follows the extension or --format; '-' is stdout");
@@ -67,7 +83,8 @@ int main(int argc, char** argv) {
     return fail(std::string(e.what()) + " (see rockgen --help)");
   }
 
-  if (!print_key && output.empty()) return fail("-o FILE is required (use '-o -' for stdout)");
+  if (!print_key && output.empty() && preview_output.empty())
+    return fail("-o FILE or --preview FILE is required (use '-o -' for stdout)");
   if (!given.count("format") && !output.empty() && output != "-") {
     const std::string ext = extension_of(output);
     if (ext == "glb" || ext == "gltf" || ext == "obj") given["format"] = ext;
@@ -77,6 +94,11 @@ int main(int argc, char** argv) {
   std::vector<rock::RawParam> raw(given.begin(), given.end());
   const auto parsed = rock::parse_params(raw);
   if (!parsed) return fail(parsed.error().detail);
+  std::vector<rock::RawParam> preview_raw(preview_given.begin(), preview_given.end());
+  if (given.count("mix")) preview_raw.emplace_back("mix", given["mix"]);
+  const auto preview = rock::render::parse_preview_params(preview_raw);
+  if (!preview) return fail(preview.error().detail);
+  if (!preview_given.empty() && preview_output.empty()) return fail("preview parameters need --preview FILE");
   const rock::Params& params = parsed.value();
   const rock::CanonicalKey key = rock::canonical_key(params);
   if (print_key) {
@@ -86,6 +108,25 @@ int main(int argc, char** argv) {
 
   const auto start = std::chrono::steady_clock::now();
   const rock::Mesh mesh = rock::generate(params);
+  if (!preview_output.empty()) {
+    std::string error;
+    auto context = rock::render::GlContext::create(&error);
+    auto renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
+    if (!renderer) {
+      std::fprintf(stderr, "rockgen: cannot render a preview: %s\n", error.c_str());
+      return 1;
+    }
+    const std::string png = rock::render::encode_png(renderer->render(mesh, preview.value()));
+    std::ofstream file(preview_output, std::ios::binary);
+    file.write(png.data(), static_cast<std::streamsize>(png.size()));
+    file.close();
+    if (png.empty() || !file) return fail("cannot write '" + preview_output + "'");
+    if (!quiet)
+      std::fprintf(stderr, "rockgen: wrote %s (%dx%d, %s on %s)\n", preview_output.c_str(), preview.value().width,
+                   preview.value().height, std::string(rock::render::to_string(preview.value().shader)).c_str(),
+                   context->renderer().c_str());
+    if (output.empty()) return 0;
+  }
   const std::string body = rock::encode_rock(mesh, params);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 

@@ -4,11 +4,16 @@ add_executable(rock_tests
   export_test.cpp
 )
 target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)
-add_executable(rockd_tests server_test.cpp)
+add_executable(rockd_tests server_test.cpp preview_server_test.cpp)
 target_link_libraries(rockd_tests PRIVATE rockd_service GTest::gtest_main nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(rockd_tests PRIVATE ROCKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_executable(render_tests render_test.cpp)
+target_link_libraries(render_tests PRIVATE rock_render GTest::gtest_main PkgConfig::SPNG)
+target_compile_definitions(render_tests PRIVATE ROCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+
 include(GoogleTest)
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(rockd_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(rock_tests DISCOVERY_TIMEOUT 60)
 
@@ -20,3 +25,6 @@ add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_
 
 # The rockd binary itself: environment flags, byte equality with rockgen, SIGTERM drain.
 add_test(NAME rockd_e2e COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rockd_e2e_test.sh $<TARGET_FILE:rockd> $<TARGET_FILE:rockgen>)
+
+# The gallery in Debian's chromium through playwright-core, against the rockd binary.
+add_test(NAME gallery_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:rockd> ${CMAKE_BINARY_DIR}/gallery.png)

@@ -43,4 +43,14 @@ set +e; wait "$pid"; rc=$?; set -e
 pid=
 [ "$rc" -eq 0 ] || fail "rockd exited $rc after SIGTERM"
 grep -q "SIGTERM" "$dir/log" || fail "no shutdown log line"
+# --no-renderer (here from the environment): meshes as before, previews 503, /healthz says so.
+ROCKD_NO_RENDERER=1 "$rockd" --port 0 > "$dir/log2" 2>&1 &
+pid=$!
+for _ in $(seq 100); do grep -q "listening on" "$dir/log2" && break; sleep 0.05; done
+port=$(grep -o 'listening on http://127.0.0.1:[0-9]*' "$dir/log2" | grep -o '[0-9]*$') || fail "no start-up line"
+code=$(curl -s -o "$dir/p.json" -w '%{http_code}' "http://127.0.0.1:$port/rock/preview.png?seed=1")
+[ "$code" = 503 ] || fail "preview with --no-renderer answered $code"
+curl -sf "http://127.0.0.1:$port/healthz" | grep -q '"disabled"' || fail "healthz does not say the renderer is disabled"
+curl -sf "http://127.0.0.1:$port/rock?seed=1" -o /dev/null || fail "meshes not served without the renderer"
+kill -TERM "$pid"; wait "$pid"; pid=
 echo "rockd end-to-end: all checks passed"

@@ -17,9 +17,9 @@ namespace rockd::test {
 
 class RunningServer {
  public:
-  explicit RunningServer(ServiceConfig config = {}) {
+  explicit RunningServer(ServiceConfig config = {}, std::shared_ptr<rock::render::RenderPool> renderer = nullptr) {
     config.access_log = false;
-    service_ = std::make_unique<RockService>(config);
+    service_ = std::make_unique<RockService>(config, std::move(renderer));
     service_->install(server_);
     port_ = server_.bind_to_any_port("127.0.0.1");
     thread_ = std::thread([this] { server_.listen_after_bind(); });

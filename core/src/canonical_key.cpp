@@ -3,7 +3,6 @@
 #include <xxhash.h>
 
 #include <charconv>
-#include <cstdio>
 
 namespace rock {
 
@@ -47,14 +46,18 @@ CanonicalKey canonical_key(const Params& p) {
     key.text += '=';
     key.text += value;
   }
-  key.hash = XXH3_64bits(key.text.data(), key.text.size());
+  key.hash = hash_text(key.text);
   return key;
 }
 
-std::string CanonicalKey::hex() const {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(hash));
-  return buf;
+std::uint64_t hash_text(std::string_view text) { return XXH3_64bits(text.data(), text.size()); }
+
+std::string hex16(std::uint64_t value) {
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, value >>= 4) out[static_cast<std::size_t>(i)] = "0123456789abcdef"[value & 15];
+  return out;
 }
+
+std::string CanonicalKey::hex() const { return hex16(hash); }
 
 }  // namespace rock

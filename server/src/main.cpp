@@ -6,10 +6,12 @@
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <thread>
 
 #include "rock/canonical_key.hpp"
 #include "rockd/logging.hpp"
+#include "rock/render/render_pool.hpp"
 #include "rockd/service.hpp"
 
 int main(int argc, char** argv) {
@@ -48,6 +50,13 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->envname(env("LOG_LEVEL"))->capture_default_str();
   app.add_option("--log-format", log_format, "text or json")->envname(env("LOG_FORMAT"))->check(CLI::IsMember({"text", "json"}))->capture_default_str();
   app.add_flag("--no-renderer", no_renderer, "start without the preview renderer")->envname(env("NO_RENDERER"));
+  rock::render::RenderPool::Options render;
+  app.add_option("--render-threads", render.threads, "preview render threads, one GL context each")->envname(env("RENDER_THREADS"))->check(CLI::Range(1, 64))->capture_default_str();
+  app.add_option("--render-queue", render.queue, "previews waiting for a render thread before 503")->envname(env("RENDER_QUEUE"))->check(CLI::Range(0, 10000))->capture_default_str();
+  app.add_option("--preview-cache-mb", config.preview_cache_mb, "preview cache size in MiB")->envname(env("PREVIEW_CACHE_MB"))->check(CLI::Range(0, 1 << 20))->capture_default_str();
+  app.add_option("--mesh-cache-mb", config.mesh_cache_mb, "generated-mesh cache size in MiB")->envname(env("MESH_CACHE_MB"))->check(CLI::Range(0, 1 << 20))->capture_default_str();
+  config.three_dir = ROCKD_DEFAULT_THREE_DIR;
+  app.add_option("--three-dir", config.three_dir, "the three npm package, served at /vendor/three for the gallery's 3D view")->envname(env("THREE_DIR"))->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -64,9 +73,26 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 
 
+  std::shared_ptr<rock::render::RenderPool> pool;
+  if (no_renderer) {
+    rockd::log_event("preview renderer disabled (--no-renderer); previews answer 503");
+  } else {
+    pool = std::make_shared<rock::render::RenderPool>(render);
+    if (pool->ready())
+      rockd::log_event("preview renderer ready: " + pool->renderer() + " (" + pool->vendor() + ", EGL " + pool->platform() +
+                       " platform, " + std::to_string(pool->threads()) + " thread(s); granite noise texture in " +
+                       std::to_string(static_cast<int>(pool->noise_ms())) + " ms)");
+    else
+      rockd::log_event("preview renderer unavailable, serving meshes only: " + pool->failure());
+  }
+  if (!std::filesystem::exists(config.three_dir + "/build/three.module.js")) {
+    rockd::log_event("three.js not found at " + config.three_dir + "; the gallery's 3D view is off (--three-dir)");
+    config.three_dir.clear();
+  }
+
   httplib::Server server;
   config.public_host = host + ":" + std::to_string(port);
-  rockd::RockService service(config);
+  rockd::RockService service(config, pool);
   service.install(server);
 
   const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);
@@ -88,7 +114,6 @@ int main(int argc, char** argv) {
   rockd::log_event("rockd " + std::string(rock::kRockdVersion) + " listening on http://" + host + ":" + std::to_string(bound) +
                    " (threads " + std::to_string(config.threads) + ", cache " + std::to_string(config.cache_mb) +
                    " MiB, max-inflight " + std::to_string(config.max_inflight) + ", queue " + std::to_string(config.queue) + ")");
-  if (no_renderer) rockd::log_event("preview renderer disabled (--no-renderer)");
   const bool ok = server.listen_after_bind();
   // listen returned on its own (not through a signal): wake the stopper so it can be joined.
   if (stopper.joinable()) {

@@ -14,6 +14,7 @@
 #include "rockd/negotiation.hpp"
 #include "rockd/problem.hpp"
 #include "rockd/query.hpp"
+#include "rock/render/preview_params.hpp"
 
 namespace rockd {
 namespace {
@@ -23,6 +24,7 @@ using Clock = std::chrono::steady_clock;
 constexpr std::size_t kChunk = 1 << 20;
 constexpr const char* kImmutable = "public, max-age=31536000, immutable";
 constexpr const char* kKnownRoutes[] = {"/", "/rock", "/rock.json", "/rock/preview.png", "/healthz", "/metrics", "/openapi.yaml"};
+// Bodies of the routes in kKnownRoutes are all produced here; the list is for metrics and 405s.
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -106,20 +108,52 @@ std::string route_of(const std::string& path) {
   return "other";
 }
 
-RockService::RockService(ServiceConfig config)
+RockService::RockService(ServiceConfig config, std::shared_ptr<rock::render::RenderPool> renderer)
     : config_(std::move(config)),
       cache_(config_.cache_mb << 20),
-      admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue) {}
+      previews_(config_.preview_cache_mb << 20),
+      meshes_(config_.mesh_cache_mb << 20),
+      admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue),
+      renderer_(std::move(renderer)) {}
 
-RockService::Produced RockService::obtain(const std::string& cache_key, const std::function<Produced()>& produce) {
-  if (BodyPtr hit = cache_.get(cache_key)) return {hit, 200, true};
+RockService::Produced RockService::obtain(LruCache<Body>& cache, const std::string& cache_key,
+                                          const std::function<Produced()>& produce) {
+  if (BodyPtr hit = cache.get(cache_key)) return {hit, 200, true};
   auto outcome = flights_.run(cache_key, [&] {
     Produced p = produce();
-    if (p.body) cache_.put(cache_key, p.body);
+    if (p.body) cache.put(cache_key, p.body);
     return p;
   }, config_.flight_wait);
   if (!outcome.value) return {nullptr, 503};
   return *outcome.value;
+}
+
+std::shared_ptr<const rock::Mesh> RockService::mesh_for(const rock::Params& params, const std::string& key) {
+  if (auto hit = meshes_.get(key)) return hit;
+  auto outcome = mesh_flights_.run(key, [&]() -> std::shared_ptr<const rock::Mesh> {
+    Admission::Slot slot = admission_.acquire(config_.queue_wait);
+    if (!slot) {
+      metrics_.count_rejected();
+      return nullptr;
+    }
+    const auto start = Clock::now();
+    auto mesh = std::make_shared<const rock::Mesh>(rock::generate(params));
+    metrics_.count_generation(seconds_since(start));
+    meshes_.put(key, mesh);
+    return mesh;
+  }, config_.flight_wait);
+  return outcome.value ? *outcome.value : nullptr;
+}
+
+bool RockService::over_budget(const rock::Params& params, httplib::Response& res) const {
+  const auto tris = rock::triangle_count(params);
+  if (tris <= config_.max_triangles) return false;
+  send_problem(res, 400,
+               "iterations=" + std::to_string(params.iterations) + " with base=" + std::string(rock::to_string(params.base)) +
+                   " makes " + std::to_string(tris) + " triangles; this server allows at most " +
+                   std::to_string(config_.max_triangles) + " (--max-triangles)",
+               "iterations");
+  return true;
 }
 
 void RockService::handle_rock(const httplib::Request& req, httplib::Response& res) {
@@ -136,12 +170,7 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   const auto parsed = rock::parse_params(raw.value());
   if (!parsed) return send_problem(res, 400, parsed.error().detail, parsed.error().param);
   const rock::Params& params = parsed.value();
-  if (const auto tris = rock::triangle_count(params); tris > config_.max_triangles)
-    return send_problem(res, 400,
-                        "iterations=" + std::to_string(params.iterations) + " with base=" + std::string(rock::to_string(params.base)) +
-                            " makes " + std::to_string(tris) + " triangles; this server allows at most " +
-                            std::to_string(config_.max_triangles) + " (--max-triangles)",
-                        "iterations");
+  if (over_budget(params, res)) return;
 
   const rock::CanonicalKey key = rock::canonical_key(params);
   const std::string ext(rock::file_extension(params.format));
@@ -162,28 +191,23 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   }
 
   auto generate_identity = [&]() -> Produced {
-    Admission::Slot slot = admission_.acquire(config_.queue_wait);
-    if (!slot) {
-      metrics_.count_rejected();
-      return {nullptr, 503};
-    }
-    const auto start = Clock::now();
+    const auto mesh = mesh_for(params, key.hex());
+    if (!mesh) return {nullptr, 503};
     auto body = std::make_shared<Body>();
-    body->bytes = rock::encode_rock(rock::generate(params), params);
+    body->bytes = rock::encode_rock(*mesh, params);
     body->content_type = std::string(rock::mime_type(params.format));
     body->etag = "\"" + identity_key + "\"";
     body->key = key.hex();
     body->filename = "rock-" + key.hex() + "." + ext;
-    metrics_.count_generation(seconds_since(start));
     return {std::move(body), 200};
   };
 
   Produced got;
   if (!want_gzip) {
-    got = obtain(identity_key, generate_identity);
+    got = obtain(cache_, identity_key, generate_identity);
   } else {
-    got = obtain(identity_key + ".gz", [&]() -> Produced {
-      Produced identity = obtain(identity_key, generate_identity);
+    got = obtain(cache_, identity_key + ".gz", [&]() -> Produced {
+      Produced identity = obtain(cache_, identity_key, generate_identity);
       if (!identity.body) return identity;
       auto body = std::make_shared<Body>(*identity.body);
       body->bytes = gzip(identity.body->bytes);
@@ -202,23 +226,16 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
   const auto parsed = rock::parse_params(raw.value());
   if (!parsed) return send_problem(res, 400, parsed.error().detail, parsed.error().param);
   const rock::Params& params = parsed.value();
-  if (const auto tris = rock::triangle_count(params); tris > config_.max_triangles)
-    return send_problem(res, 400, "iterations=" + std::to_string(params.iterations) + " makes " + std::to_string(tris) +
-                                      " triangles; this server allows at most " + std::to_string(config_.max_triangles),
-                        "iterations");
+  if (over_budget(params, res)) return;
   const rock::CanonicalKey key = rock::canonical_key(params);
   const std::string host = link_host(req, config_.public_host);
   const std::string cache_key = key.hex() + ".json@" + host;
   res.set_header("X-Rock-Key", key.hex());
 
-  Produced got = obtain(cache_key, [&]() -> Produced {
-    Admission::Slot slot = admission_.acquire(config_.queue_wait);
-    if (!slot) {
-      metrics_.count_rejected();
-      return {nullptr, 503};
-    }
-    const auto start = Clock::now();
-    const rock::Mesh mesh = rock::generate(params);
+  Produced got = obtain(cache_, cache_key, [&]() -> Produced {
+    const auto generated = mesh_for(params, key.hex());
+    if (!generated) return {nullptr, 503};
+    const rock::Mesh& mesh = *generated;
     const rock::MeshStats s = rock::mesh_stats(mesh);
     const std::string base = "http://" + host;
     const std::string q = canonical_query(params);
@@ -242,7 +259,6 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
     body->content_type = "application/json";
     body->etag = "\"" + key.hex() + ".json\"";
     body->key = key.hex();
-    metrics_.count_generation(seconds_since(start));
     return {std::move(body), 200};
   });
   if (!got.body) return send_overloaded(res);
@@ -250,8 +266,16 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
   send_body(req, res, got.body, got.hit);
 }
 
+nlohmann::json RockService::renderer_state() const {
+  if (!renderer_) return {{"state", "disabled"}, {"reason", "started with --no-renderer"}};
+  if (!renderer_->ready()) return {{"state", "unavailable"}, {"reason", renderer_->failure()}};
+  return {{"state", "ready"},         {"platform", renderer_->platform()}, {"vendor", renderer_->vendor()},
+          {"renderer", renderer_->renderer()}, {"threads", renderer_->threads()}, {"noise_ms", renderer_->noise_ms()}};
+}
+
 void RockService::handle_healthz(const httplib::Request&, httplib::Response& res) {
   const auto c = cache_.stats();
+  const auto pc = previews_.stats();
   const nlohmann::json j = {
       {"status", "ok"},
       {"version", rock::kRockdVersion},
@@ -259,7 +283,8 @@ void RockService::handle_healthz(const httplib::Request&, httplib::Response& res
       {"uptime_s", seconds_since(started_)},
       {"cache", {{"entries", c.entries}, {"bytes", c.bytes}, {"capacity", c.capacity}, {"hits", c.hits}, {"misses", c.misses}}},
       {"generation", {{"inflight", admission_.inflight()}, {"queued", admission_.queued()}, {"total", metrics_.generations()}}},
-      {"renderer", {{"state", "unavailable"}, {"reason", "the preview renderer is not built yet"}}},
+      {"renderer", renderer_state()},
+      {"previews", {{"entries", pc.entries}, {"bytes", pc.bytes}, {"capacity", pc.capacity}}},
   };
   res.set_header("Cache-Control", "no-store");
   res.set_content(j.dump(2) + "\n", "application/json");
@@ -276,6 +301,63 @@ void RockService::handle_metrics(const httplib::Request&, httplib::Response& res
 void RockService::handle_openapi(const httplib::Request&, httplib::Response& res) {
   res.set_header("Cache-Control", "public, max-age=3600");
   res.set_content(std::string(embedded::openapi_yaml), "application/yaml");
+}
+
+void RockService::handle_preview(const httplib::Request& req, httplib::Response& res) {
+  auto raw = parse_query(req.target);
+  if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
+  const auto [mesh_raw, preview_raw] = rock::render::split_preview_params(raw.value());
+  const auto parsed = rock::parse_params(mesh_raw);
+  if (!parsed) return send_problem(res, 400, parsed.error().detail, parsed.error().param);
+  const auto preview = rock::render::parse_preview_params(preview_raw);
+  if (!preview) return send_problem(res, 400, preview.error().detail, preview.error().param);
+  const rock::Params& params = parsed.value();
+  if (over_budget(params, res)) return;
+
+  // The preview's key extends the rock's: same rock, same view, same bytes.
+  const rock::CanonicalKey key = rock::canonical_key(params);
+  const std::string view = rock::hex16(rock::hash_text(key.text + "#" + rock::render::preview_canonical_text(preview.value())));
+  const std::string cache_key = key.hex() + "-" + view + ".png";
+  res.set_header("X-Rock-Key", key.hex());
+  const std::string etag = "\"" + cache_key + "\"";
+  if (etag_matches(req.get_header_value("If-None-Match"), etag)) {
+    res.set_header("ETag", etag);
+    res.set_header("Cache-Control", kImmutable);
+    res.status = 304;
+    return;
+  }
+  if (!renderer_ || !renderer_->ready()) {
+    res.set_header("Retry-After", "60");
+    return send_problem(res, 503, renderer_ ? "the preview renderer is unavailable: " + renderer_->failure()
+                                            : "the preview renderer is disabled (--no-renderer); meshes are still served");
+  }
+  std::string failure = "the preview queue is full; retry shortly";
+  Produced got = obtain(previews_, cache_key, [&]() -> Produced {
+    const auto mesh = mesh_for(params, key.hex());
+    if (!mesh) return {nullptr, 503};
+    auto result = renderer_->render(mesh, preview.value(), config_.render_wait);
+    if (result.status != 200) {
+      failure = result.detail;
+      return {nullptr, result.status};
+    }
+    auto body = std::make_shared<Body>();
+    body->bytes = std::move(result.png);
+    body->content_type = "image/png";
+    body->etag = etag;
+    body->key = key.hex();
+    body->filename = "rock-" + cache_key;
+    return {std::move(body), 200};
+  });
+  if (!got.body) {
+    res.set_header("Retry-After", "1");
+    return send_problem(res, got.status == 500 ? 500 : 503, failure);
+  }
+  send_body(req, res, got.body, got.hit);
+}
+
+void RockService::handle_gallery(const httplib::Request&, httplib::Response& res) {
+  res.set_header("Cache-Control", "no-cache");
+  res.set_content(std::string(embedded::gallery_html), "text/html; charset=utf-8");
 }
 
 void RockService::record(const httplib::Request& req, const httplib::Response& res, double seconds) {
@@ -305,8 +387,11 @@ void RockService::install(httplib::Server& server) {
   static constexpr std::pair<const char*, Handler> kRoutes[] = {
       {"/rock", &RockService::handle_rock},       {"/rock.json", &RockService::handle_rock_json},
       {"/healthz", &RockService::handle_healthz}, {"/metrics", &RockService::handle_metrics},
-      {"/openapi.yaml", &RockService::handle_openapi},
+      {"/openapi.yaml", &RockService::handle_openapi}, {"/rock/preview.png", &RockService::handle_preview},
+      {"/", &RockService::handle_gallery},
   };
+  // three.js for the gallery's 3D view, from the npm package (no CDN: the gallery works offline).
+  if (!config_.three_dir.empty()) server.set_mount_point("/vendor/three", config_.three_dir);
 
   // Every other method: 405 on a known route (with Allow), 404 elsewhere; OPTIONS is CORS preflight.
   // These take a content reader so that httplib does not wait for a body first; since the body

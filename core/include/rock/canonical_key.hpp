@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct CanonicalKey {
   std::string hex() const;  // 16 lowercase hex digits
 };
 CanonicalKey canonical_key(const Params& params);
+
+// XXH3-64 of any text: for keys that extend the rock's (previews).
+std::uint64_t hash_text(std::string_view text);
+std::string hex16(std::uint64_t value);
 
 // Shortest text that reads back to exactly the same double ("0.2", "1e-05").
 std::string format_number(double value);

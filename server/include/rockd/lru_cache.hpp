@@ -1,6 +1,6 @@
-// rockd/lru_cache.hpp — an in-memory LRU of immutable response bodies, bounded in bytes.
+// rockd/lru_cache.hpp — in-memory LRU caches of immutable values, bounded in bytes.
 //
-// Values are shared_ptr<const Body>: a hit hands out a reference and copies nothing, and an
+// Values are shared_ptr<const T>: a hit hands out a reference and copies nothing, and an
 // eviction only drops the cache's reference, so a body that is being sent stays alive until the
 // last response using it is done. Thread-safe; every operation is O(1) under one mutex.
 #pragma once
@@ -11,6 +11,8 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+
+#include "rock/mesh.hpp"
 
 namespace rockd {
 
@@ -25,31 +27,73 @@ struct Body {
 };
 using BodyPtr = std::shared_ptr<const Body>;
 
+inline std::size_t size_in_bytes(const Body& b) { return b.bytes.size() + b.etag.size() + b.filename.size() + 128; }
+inline std::size_t size_in_bytes(const rock::Mesh& m) {
+  return m.positions.size() * sizeof(rock::Vec3) + m.triangles.size() * sizeof(rock::Triangle) + 64;
+}
+
+struct CacheStats {
+  std::size_t entries, bytes, capacity;
+  std::uint64_t hits, misses, evictions;
+};
+
+template <class T>
 class LruCache {
  public:
+  using Ptr = std::shared_ptr<const T>;
   explicit LruCache(std::size_t capacity_bytes) : capacity_(capacity_bytes) {}
 
-  BodyPtr get(const std::string& key);
-  // Inserts (or replaces) and evicts least recently used entries until within capacity. A body
-  // larger than the whole capacity is not cached at all.
-  void put(const std::string& key, BodyPtr body);
+  Ptr get(const std::string& key) {
+    std::lock_guard lock(mutex_);
+    const auto it = index_.find(key);
+    if (it == index_.end()) {
+      ++misses_;
+      return nullptr;
+    }
+    ++hits_;
+    order_.splice(order_.begin(), order_, it->second);
+    return it->second->value;
+  }
 
-  struct Stats {
-    std::size_t entries, bytes, capacity;
-    std::uint64_t hits, misses, evictions;
-  };
-  Stats stats() const;
+  // Inserts (or replaces) and evicts least recently used entries until within capacity. A value
+  // larger than the whole capacity is not cached at all.
+  void put(const std::string& key, Ptr value) {
+    const std::size_t cost = size_in_bytes(*value) + key.size();
+    std::lock_guard lock(mutex_);
+    if (const auto it = index_.find(key); it != index_.end()) {
+      bytes_ -= it->second->cost;
+      order_.erase(it->second);
+      index_.erase(it);
+    }
+    if (cost > capacity_) return;
+    order_.push_front({key, std::move(value), cost});
+    index_.emplace(key, order_.begin());
+    bytes_ += cost;
+    while (bytes_ > capacity_) {
+      bytes_ -= order_.back().cost;
+      index_.erase(order_.back().key);
+      order_.pop_back();
+      ++evictions_;
+    }
+  }
+
+  CacheStats stats() const {
+    std::lock_guard lock(mutex_);
+    return {index_.size(), bytes_, capacity_, hits_, misses_, evictions_};
+  }
 
  private:
-  using Entry = std::pair<std::string, BodyPtr>;
-  static std::size_t cost(const std::string& key, const BodyPtr& b) { return b->bytes.size() + key.size() + 256; }
-
+  struct Entry {
+    std::string key;
+    Ptr value;
+    std::size_t cost;
+  };
   mutable std::mutex mutex_;
   std::size_t capacity_;
   std::size_t bytes_ = 0;
   std::uint64_t hits_ = 0, misses_ = 0, evictions_ = 0;
   std::list<Entry> order_;  // most recently used first
-  std::unordered_map<std::string, std::list<Entry>::iterator> index_;
+  std::unordered_map<std::string, typename std::list<Entry>::iterator> index_;
 };
 
 }  // namespace rockd

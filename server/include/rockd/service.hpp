@@ -7,6 +7,8 @@
 
 #include <httplib.h>
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -16,11 +18,17 @@
 #include "rockd/lru_cache.hpp"
 #include "rockd/metrics.hpp"
 #include "rockd/single_flight.hpp"
+#include "rock/params.hpp"
+#include "rock/render/render_pool.hpp"
 
 namespace rockd {
 
 struct ServiceConfig {
-  std::size_t cache_mb = 256;
+  std::size_t cache_mb = 256;          // mesh bodies (GLB, glTF, OBJ, JSON)
+  std::size_t preview_cache_mb = 64;   // PNG previews
+  std::size_t mesh_cache_mb = 64;      // generated meshes, reused by previews and other formats
+  std::chrono::milliseconds render_wait{15000};  // longest wait for a preview
+  std::string three_dir;               // three.js package for the gallery's 3D view ("" = none)
   std::uint64_t max_triangles = 400'000;
   std::size_t max_inflight = 2;       // generations at once
   std::size_t queue = 64;             // requests waiting for a generation slot before 503
@@ -41,7 +49,9 @@ struct ServiceConfig {
 
 class RockService {
  public:
-  explicit RockService(ServiceConfig config);
+  // `renderer` null means previews are disabled (--no-renderer); a pool that is not ready means
+  // the renderer could not start. Either way meshes are served and previews answer 503.
+  explicit RockService(ServiceConfig config, std::shared_ptr<rock::render::RenderPool> renderer = nullptr);
 
   // Routes, error and exception handlers, CORS preflight, 405s, limits and the access log.
   void install(httplib::Server& server);
@@ -51,6 +61,8 @@ class RockService {
   void handle_healthz(const httplib::Request& req, httplib::Response& res);
   void handle_metrics(const httplib::Request& req, httplib::Response& res);
   void handle_openapi(const httplib::Request& req, httplib::Response& res);
+  void handle_preview(const httplib::Request& req, httplib::Response& res);
+  void handle_gallery(const httplib::Request& req, httplib::Response& res);
 
   // Counted by the access logger once the response is on its way.
   void record(const httplib::Request& req, const httplib::Response& res, double seconds);
@@ -62,7 +74,8 @@ class RockService {
   // would cut off bodies that are still being written).
   void begin_drain() { draining_ = true; }
   std::size_t active_requests() const { return active_.load(); }
-  LruCache::Stats cache_stats() const { return cache_.stats(); }
+  CacheStats cache_stats() const { return cache_.stats(); }
+  CacheStats preview_cache_stats() const { return previews_.stats(); }
 
  private:
   struct Produced {
@@ -72,12 +85,20 @@ class RockService {
   };
   // The body under `cache_key`: from the cache, from a generation already running, or made now
   // by `produce` (which must not throw on bad input: that is checked before).
-  Produced obtain(const std::string& cache_key, const std::function<Produced()>& produce);
+  Produced obtain(LruCache<Body>& cache, const std::string& cache_key, const std::function<Produced()>& produce);
+  // The mesh of `params`: from the mesh cache, from a generation under way, or generated now
+  // within the admission limits (nullptr when no slot was free in time).
+  std::shared_ptr<const rock::Mesh> mesh_for(const rock::Params& params, const std::string& key);
+  bool over_budget(const rock::Params& params, httplib::Response& res) const;
+  nlohmann::json renderer_state() const;
 
   ServiceConfig config_;
-  LruCache cache_;
+  LruCache<Body> cache_, previews_;
+  LruCache<rock::Mesh> meshes_;
   Admission admission_;
   SingleFlight<Produced> flights_;
+  SingleFlight<std::shared_ptr<const rock::Mesh>> mesh_flights_;
+  std::shared_ptr<rock::render::RenderPool> renderer_;
   Metrics metrics_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::atomic<bool> draining_{false};

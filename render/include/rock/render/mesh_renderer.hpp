@@ -1,0 +1,47 @@
+// rock/render/mesh_renderer.hpp — draws a rock into an offscreen image with the thesis shaders.
+//
+// Must be created and used on the thread whose GlContext is current. Owns the shader programs
+// (GLSL from shaders/, embedded at build time), the granite 3D noise texture (computed once per
+// context from rock::noise_volume_rgba8) and a 4× multisampled framebuffer with depth.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rock/mesh.hpp"
+#include "rock/render/preview_params.hpp"
+
+namespace rock::render {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  // top row first
+};
+
+struct RenderTiming {
+  double upload_ms = 0, draw_ms = 0, readback_ms = 0;
+};
+
+class MeshRenderer {
+ public:
+  // nullptr with *error when the context lacks what is needed (shaders that fail to compile …).
+  static std::unique_ptr<MeshRenderer> create(std::string* error, int noise_size = 64);
+  ~MeshRenderer();
+
+  // Frames the mesh's bounding box from yaw/pitch and draws it. An empty mesh draws the background.
+  Image render(const Mesh& mesh, const PreviewParams& params, RenderTiming* timing = nullptr);
+
+  double noise_ms() const { return noise_ms_; }  // 3D texture precomputation (thesis 4.5: 610 ms at 64³)
+  int noise_size() const { return noise_size_; }
+
+ private:
+  MeshRenderer() = default;
+  struct Gl;
+  std::unique_ptr<Gl> gl_;
+  double noise_ms_ = 0;
+  int noise_size_ = 0;
+};
+
+}  // namespace rock::render

@@ -1,0 +1,67 @@
+// rock/render/render_pool.hpp — dedicated render threads, each owning one GL context.
+//
+// HTTP workers never touch GL: they submit a job to a bounded queue and wait for it with a
+// deadline. A full queue or a missed deadline is an answer (503), never a hang. If no thread
+// can make a context, the pool says so (state "unavailable" and why) and renders nothing.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rock/mesh.hpp"
+#include "rock/render/mesh_renderer.hpp"
+#include "rock/render/preview_params.hpp"
+
+namespace rock::render {
+
+class RenderPool {
+ public:
+  struct Options {
+    std::size_t threads = 1;
+    std::size_t queue = 16;   // jobs waiting beyond the running ones before 503
+    int noise_size = 128;  // granite texture: 128³ RGBA
+  };
+  struct Result {
+    std::string png;       // empty unless status == 200
+    int status = 200;      // 503: queue full, deadline passed or renderer unavailable
+    std::string detail;
+    RenderTiming timing;
+    double encode_ms = 0;
+  };
+
+  // Starts the threads and waits until each has made its context (or failed to).
+  explicit RenderPool(Options options);
+  ~RenderPool();
+
+  bool ready() const { return ready_threads_ > 0; }
+  const std::string& failure() const { return failure_; }   // why not ready
+  const std::string& vendor() const { return vendor_; }
+  const std::string& renderer() const { return renderer_; }
+  const std::string& platform() const { return platform_; }
+  double noise_ms() const { return noise_ms_; }
+  std::size_t threads() const { return ready_threads_; }
+
+  Result render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params, std::chrono::milliseconds deadline);
+
+ private:
+  struct Job;
+  void run(std::size_t index);
+
+  Options options_;
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable wake_, started_;
+  std::deque<std::shared_ptr<Job>> queue_;
+  bool stopping_ = false;
+  std::size_t started_threads_ = 0, ready_threads_ = 0;
+  std::string failure_, vendor_, renderer_, platform_;
+  double noise_ms_ = 0;
+};
+
+}  // namespace rock::render

@@ -1,0 +1,100 @@
+#include "rock/render/render_pool.hpp"
+
+#include <future>
+
+#include "rock/render/gl_context.hpp"
+#include "rock/render/png.hpp"
+
+namespace rock::render {
+
+struct RenderPool::Job {
+  std::shared_ptr<const Mesh> mesh;
+  PreviewParams params;
+  std::promise<Result> promise;
+  std::atomic<bool> abandoned{false};  // the waiter gave up: skip it if it has not started
+};
+
+RenderPool::RenderPool(Options options) : options_(options) {
+  for (std::size_t i = 0; i < std::max<std::size_t>(1, options_.threads); ++i) threads_.emplace_back([this, i] { run(i); });
+  std::unique_lock lock(mutex_);
+  started_.wait(lock, [&] { return started_threads_ == threads_.size(); });
+}
+
+RenderPool::~RenderPool() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  for (auto& t : threads_) t.join();
+}
+
+void RenderPool::run(std::size_t) {
+  std::string error;
+  std::unique_ptr<GlContext> context = GlContext::create(&error);
+  std::unique_ptr<MeshRenderer> renderer = context ? MeshRenderer::create(&error, options_.noise_size) : nullptr;
+  {
+    std::lock_guard lock(mutex_);
+    ++started_threads_;
+    if (renderer) {
+      ++ready_threads_;
+      vendor_ = context->vendor();
+      renderer_ = context->renderer();
+      platform_ = context->platform();
+      noise_ms_ = renderer->noise_ms();
+    } else {
+      failure_ = error;
+    }
+  }
+  started_.notify_all();
+  if (!renderer) {
+    renderer.reset();
+    context.reset();
+    return;
+  }
+  for (;;) {
+    std::shared_ptr<Job> job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_ && queue_.empty()) break;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    if (job->abandoned) continue;
+    Result result;
+    try {
+      const Image image = renderer->render(*job->mesh, job->params, &result.timing);
+      const auto start = std::chrono::steady_clock::now();
+      result.png = encode_png(image);
+      result.encode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      if (result.png.empty()) result = {{}, 500, "PNG encoding failed", {}, 0};
+    } catch (const std::exception& e) {
+      result = {{}, 500, std::string("render failed: ") + e.what(), {}, 0};
+    }
+    job->promise.set_value(std::move(result));
+  }
+  renderer.reset();  // GL objects go while their context is still current
+}
+
+RenderPool::Result RenderPool::render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params,
+                                      std::chrono::milliseconds deadline) {
+  if (!ready()) return {{}, 503, "the preview renderer is unavailable: " + failure_, {}, 0};
+  auto job = std::make_shared<Job>();
+  job->mesh = std::move(mesh);
+  job->params = params;
+  auto future = job->promise.get_future();
+  {
+    std::lock_guard lock(mutex_);
+    if (queue_.size() >= options_.queue) return {{}, 503, "the render queue is full; retry shortly", {}, 0};
+    queue_.push_back(job);
+  }
+  wake_.notify_one();
+  if (future.wait_for(deadline) != std::future_status::ready) {
+    job->abandoned = true;
+    return {{}, 503, "the preview was not rendered in time; retry shortly", {}, 0};
+  }
+  return future.get();
+}
+
+}  // namespace rock::render

@@ -1,0 +1,7 @@
+// The GLSL files of shaders/, compiled into the library (cmake/embed.cmake).
+#pragma once
+#include <string_view>
+
+namespace rock::render::embedded {
+extern const std::string_view rock_vert, lighting_glsl, granite_frag, green_frag, normals_frag;
+}

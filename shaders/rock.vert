@@ -1,0 +1,24 @@
+#version 330 core
+// Every preview shader's vertex stage. Each triangle has its own three vertices carrying both
+// the face normal and the vertex normal; the normal used for lighting is their linear mix
+// (thesis 3.4.2: 0 is flat shading, 1 is phong), interpolated by the rasterizer per fragment.
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 face_normal;
+layout(location = 2) in vec3 vertex_normal;
+layout(location = 3) in vec3 barycentric;
+
+uniform mat4 model_view_projection;
+uniform mat3 normal_to_view;
+uniform float flat_to_phong;  // `mix`
+uniform float size;           // the rock's longest extent, so texture scale follows the rock
+
+out vec3 v_normal;        // view space
+out vec3 v_model_position;  // object space, in units of the rock's size: the 3D texture coordinate
+out vec3 v_barycentric;
+
+void main() {
+  v_normal = normal_to_view * mix(face_normal, vertex_normal, flat_to_phong);
+  v_model_position = position / size;
+  v_barycentric = barycentric;
+  gl_Position = model_view_projection * vec4(position, 1.0);
+}

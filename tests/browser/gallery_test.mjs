@@ -1,0 +1,61 @@
+// The gallery in a real browser: Debian's chromium driven by playwright-core.
+//   node tests/browser/gallery_test.mjs http://127.0.0.1:PORT SCREENSHOT.png
+// Checks: no console errors; every preview image decodes; changing a control changes the
+// images (and the URL); a tile opens the three.js view, which loads the GLB through GLTFLoader.
+import { createRequire } from 'node:module';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const require = createRequire(path.join(here, '../../tools/package.json'));
+const { chromium } = require('playwright-core');
+
+const [base, screenshot] = process.argv.slice(2);
+const fail = (message) => { console.error('FAIL: ' + message); process.exit(1); };
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+         '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+try {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 4000 } });  // tall: every lazy tile loads
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+
+  const decodedImages = () => page.$$eval('main img', (imgs) => imgs.map((i) => [i.complete && i.naturalWidth > 0, i.src]));
+  const waitForImages = async () => {
+    await page.waitForFunction(() => [...document.querySelectorAll('main img')].every((i) => i.complete), null, { timeout: 90000 });
+    const images = await decodedImages();
+    if (images.length !== 24) fail(`expected 24 tiles, got ${images.length}`);
+    const broken = images.filter(([ok]) => !ok);
+    if (broken.length) fail(`${broken.length} previews did not decode, e.g. ${broken[0][1]}`);
+    return images.map(([, src]) => src);
+  };
+
+  await page.goto(base + '/', { waitUntil: 'load' });
+  const before = await waitForImages();
+
+  await page.selectOption('select[name=base]', 'cube');
+  const after = await waitForImages();
+  if (after.every((src, i) => src === before[i])) fail('changing base did not change the previews');
+  if (!after[0].includes('base=cube')) fail('previews do not follow the base control: ' + after[0]);
+  if (!page.url().includes('base=cube')) fail('the URL does not follow the controls: ' + page.url());
+
+  // Links of a tile lead to the rock in each format.
+  const links = await page.$$eval('main .tile:first-child a', (as) => as.map((a) => a.href));
+  for (const link of links) {
+    const r = await page.request.get(link);
+    if (r.status() !== 200) fail(`${link} answered ${r.status()}`);
+  }
+
+  await page.click('main .tile:first-child button');
+  await page.waitForFunction(() => window.rockdViewerLoaded, null, { timeout: 60000 });
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: screenshot });
+  if (errors.length) fail('console errors: ' + errors.join(' | '));
+  console.log(`gallery: 24 previews decoded twice, controls update images and URL, 3D view loaded ${links[0]}`);
+} finally {
+  await browser.close();
+}

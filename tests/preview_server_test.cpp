@@ -1,0 +1,125 @@
+// /rock/preview.png and the gallery through a real server with a real render pool (EGL).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <thread>
+
+#include "rock/render/render_pool.hpp"
+#include "server_fixture.hpp"
+
+namespace rockd {
+namespace {
+
+using test::RunningServer;
+
+std::shared_ptr<rock::render::RenderPool> pool(std::size_t threads = 1, std::size_t queue = 16) {
+  rock::render::RenderPool::Options o;
+  o.threads = threads;
+  o.queue = queue;
+  o.noise_size = 32;  // keeps start-up quick; the texture size does not change what is tested
+  return std::make_shared<rock::render::RenderPool>(o);
+}
+
+bool is_png(const std::string& b) { return b.size() > 24 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0; }
+std::uint32_t be32(const std::string& b, std::size_t at) {
+  return (std::uint32_t(std::uint8_t(b[at])) << 24) | (std::uint32_t(std::uint8_t(b[at + 1])) << 16) |
+         (std::uint32_t(std::uint8_t(b[at + 2])) << 8) | std::uint8_t(b[at + 3]);
+}
+
+TEST(Preview, RendersCachesAndRevalidates) {
+  RunningServer s({}, pool());
+  auto c = s.client();
+  auto first = c.Get("/rock/preview.png?preset=boulder&seed=3&width=200&height=120&shader=green&wire=true");
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 200) << first->body;
+  EXPECT_EQ(first->get_header_value("Content-Type"), "image/png");
+  ASSERT_TRUE(is_png(first->body));
+  EXPECT_EQ(be32(first->body, 16), 200u);  // IHDR width
+  EXPECT_EQ(be32(first->body, 20), 120u);  // IHDR height
+  EXPECT_EQ(first->get_header_value("X-Cache"), "MISS");
+  EXPECT_EQ(first->get_header_value("Cache-Control"), "public, max-age=31536000, immutable");
+  const std::string etag = first->get_header_value("ETag");
+  EXPECT_EQ(etag.find("\"" + first->get_header_value("X-Rock-Key") + "-"), 0u);  // extends the mesh key
+  auto again = c.Get("/rock/preview.png?seed=3&preset=boulder&height=120&width=200&wire=true&shader=green");
+  EXPECT_EQ(again->get_header_value("X-Cache"), "HIT");
+  EXPECT_EQ(again->body, first->body);
+  EXPECT_EQ(c.Get("/rock/preview.png?preset=boulder&seed=3&width=200&height=120&shader=green&wire=true",
+                  {{"If-None-Match", etag}})->status, 304);
+  // Another view of the same rock is another image, from the cached mesh.
+  const auto generations = s.service().generations();
+  auto turned = c.Get("/rock/preview.png?preset=boulder&seed=3&width=200&height=120&shader=green&wire=true&yaw=200");
+  EXPECT_NE(turned->get_header_value("ETag"), etag);
+  EXPECT_NE(turned->body, first->body);
+  EXPECT_EQ(s.service().generations(), generations);
+  auto health = nlohmann::json::parse(c.Get("/healthz")->body);
+  EXPECT_EQ(health["renderer"]["state"], "ready");
+  EXPECT_FALSE(health["renderer"]["renderer"].get<std::string>().empty());
+}
+
+TEST(Preview, BadPreviewParametersAreNamed) {
+  RunningServer s({}, pool());
+  auto c = s.client();
+  const std::pair<const char*, const char*> cases[] = {
+      {"width=15", "width"},        {"width=2049", "width"},     {"height=abc", "height"},  {"yaw=nan", "yaw"},
+      {"pitch=91", "pitch"},        {"shader=phong", "shader"},  {"grain=0", "grain"},      {"wire=yes", "wire"},
+      {"background=red", "background"}, {"background=%2312345", "background"}, {"mix=2", "mix"}, {"width=1&width=2", "width"},
+      {"iterations=9", "iterations"}, {"zoom=2", "zoom"},
+  };
+  for (auto [query, param] : cases) {
+    auto r = c.Get(std::string("/rock/preview.png?") + query);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 400) << query;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
+    EXPECT_EQ(nlohmann::json::parse(r->body).value("param", ""), param) << query << " " << r->body;
+  }
+}
+
+TEST(Preview, ManyParallelRequestsAllSucceedOr503AndNoneHangs) {
+  ServiceConfig config;
+  config.render_wait = std::chrono::milliseconds(4000);
+  RunningServer s(config, pool(2, 3));
+  std::atomic<int> ok{0}, busy{0}, other{0};
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::thread> clients;
+  for (int i = 0; i < 16; ++i)
+    clients.emplace_back([&, i] {
+      auto c = s.client();
+      const int size = 64 << (i % 4);  // 64 … 512
+      auto r = c.Get("/rock/preview.png?seed=" + std::to_string(i) + "&width=" + std::to_string(size) + "&height=" + std::to_string(size));
+      if (r && r->status == 200 && is_png(r->body)) ok++;
+      else if (r && r->status == 503 && r->has_header("Retry-After")) busy++;
+      else other++;
+    });
+  for (auto& t : clients) t.join();
+  EXPECT_EQ(ok + busy, 16);
+  EXPECT_EQ(other.load(), 0);
+  EXPECT_GE(ok.load(), 3);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+}
+
+TEST(Preview, WithoutARendererMeshesAreServedAndPreviewsAnswer503) {
+  RunningServer s;  // no render pool: as rockd --no-renderer
+  auto c = s.client();
+  auto p = c.Get("/rock/preview.png?seed=1");
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->status, 503);
+  EXPECT_EQ(p->get_header_value("Content-Type"), "application/problem+json");
+  EXPECT_NE(nlohmann::json::parse(p->body)["detail"].get<std::string>().find("disabled"), std::string::npos);
+  EXPECT_EQ(c.Get("/rock?seed=1")->status, 200);
+  EXPECT_EQ(nlohmann::json::parse(c.Get("/healthz")->body)["renderer"]["state"], "disabled");
+  EXPECT_EQ(c.Get("/rock/preview.png?width=5")->status, 400);  // bad input is still 400 first
+}
+
+TEST(Gallery, IsServedAsHtml) {
+  RunningServer s;
+  auto r = s.client().Get("/");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_NE(r->body.find("/rock/preview.png?"), std::string::npos);
+  EXPECT_NE(r->body.find("GLTFLoader"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rockd

@@ -1,0 +1,188 @@
+// The preview renderer on real EGL (Mesa's llvmpipe where there is no GPU): golden images within
+// a stated tolerance, and properties that make an image worth having.
+//
+// Regenerate the references on purpose with:  ROCK_UPDATE_GOLDEN=1 build/bin/render_tests
+#include <gtest/gtest.h>
+#include <spng.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "rock/generate.hpp"
+#include "rock/render/gl_context.hpp"
+#include "rock/render/mesh_renderer.hpp"
+#include "rock/render/png.hpp"
+
+namespace rock::render {
+namespace {
+
+Image decode_png(const std::string& bytes) {
+  Image image;
+  std::unique_ptr<spng_ctx, decltype(&spng_ctx_free)> ctx(spng_ctx_new(0), spng_ctx_free);
+  spng_set_png_buffer(ctx.get(), bytes.data(), bytes.size());
+  spng_ihdr ihdr{};
+  if (spng_get_ihdr(ctx.get(), &ihdr) != 0) return image;
+  std::size_t size = 0;
+  spng_decoded_image_size(ctx.get(), SPNG_FMT_RGBA8, &size);
+  image.rgba.resize(size);
+  if (spng_decode_image(ctx.get(), image.rgba.data(), size, SPNG_FMT_RGBA8, 0) != 0) return {};
+  image.width = static_cast<int>(ihdr.width);
+  image.height = static_cast<int>(ihdr.height);
+  return image;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Render : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string error;
+    context_ = GlContext::create(&error).release();
+    ASSERT_NE(context_, nullptr) << "no headless GL context: " << error;
+    renderer_ = MeshRenderer::create(&error).release();
+    ASSERT_NE(renderer_, nullptr) << error;
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete context_;
+  }
+  static Image draw(std::vector<RawParam> mesh_raw, std::vector<RawParam> preview_raw) {
+    const auto p = parse_params(mesh_raw);
+    const auto v = parse_preview_params(preview_raw);
+    EXPECT_TRUE(p && v);
+    return renderer_->render(generate(p.value()), v.value());
+  }
+  static GlContext* context_;
+  static MeshRenderer* renderer_;
+};
+GlContext* Render::context_ = nullptr;
+MeshRenderer* Render::renderer_ = nullptr;
+
+// Share of pixels that differ from the top-left (background) pixel.
+double coverage(const Image& im) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < im.rgba.size(); i += 4)
+    n += std::abs(im.rgba[i] - im.rgba[0]) + std::abs(im.rgba[i + 1] - im.rgba[1]) + std::abs(im.rgba[i + 2] - im.rgba[2]) > 12;
+  return double(n) / (im.rgba.size() / 4);
+}
+
+// Mean absolute difference of neighbouring pixels inside the rock: texture, not just shading.
+double grain(const Image& im) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 1; x < im.width; ++x) {
+      const std::size_t i = (std::size_t(y) * im.width + x) * 4;
+      if (std::abs(im.rgba[i] - im.rgba[0]) < 12 || std::abs(im.rgba[i - 4] - im.rgba[0]) < 12) continue;
+      sum += std::abs(im.rgba[i] - im.rgba[i - 4]);
+      ++n;
+    }
+  return n ? sum / n : 0;
+}
+
+struct Golden {
+  const char* name;
+  std::vector<RawParam> mesh, preview;
+};
+
+TEST_F(Render, MatchesTheGoldenImagesWithinTolerance) {
+  const Golden cases[] = {
+      {"boulder-granite", {{"preset", "boulder"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
+      {"icosa-green-wire", {{"seed", "2"}, {"iterations", "3"}}, {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}}},
+      {"cube-normals", {{"seed", "3"}, {"base", "cube"}}, {{"width", "192"}, {"height", "256"}, {"shader", "normals"}, {"yaw", "-60"}}},
+      {"chunky-granite-flat", {{"preset", "chunky"}, {"seed", "4"}}, {{"width", "256"}, {"height", "192"}, {"mix", "0"}, {"pitch", "45"}, {"background", "transparent"}}},
+  };
+  const bool update = std::getenv("ROCK_UPDATE_GOLDEN") != nullptr;
+  for (const auto& g : cases) {
+    SCOPED_TRACE(g.name);
+    const Image image = draw(g.mesh, g.preview);
+    const std::string path = std::string(ROCK_GOLDEN_DIR) + "/" + g.name + ".png";
+    if (update) {
+      std::ofstream(path, std::ios::binary) << encode_png(image);
+      continue;
+    }
+    const Image golden = decode_png(read_file(path));
+    ASSERT_EQ(golden.width, image.width) << "missing or different golden image " << path;
+    ASSERT_EQ(golden.height, image.height);
+    // Tolerance: llvmpipe versions and GPUs rasterise edges and round a little differently, so
+    // compare statistics: mean channel difference under 2 levels, and under 1% of pixels off by
+    // more than 48 levels in any channel.
+    double total = 0;
+    std::size_t far_off = 0;
+    for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+      int worst = 0;
+      for (int c = 0; c < 4; ++c) {
+        const int d = std::abs(image.rgba[i + c] - golden.rgba[i + c]);
+        total += d;
+        worst = std::max(worst, d);
+      }
+      far_off += worst > 48;
+    }
+    const double pixels = image.rgba.size() / 4.0;
+    EXPECT_LT(total / image.rgba.size(), 2.0);
+    EXPECT_LT(far_off / pixels, 0.01);
+  }
+}
+
+TEST_F(Render, TheRockFillsASensibleShareOfTheFrame) {
+  for (const char* base : {"tetra", "octa", "icosa", "cube"}) {
+    const double c = coverage(draw({{"seed", "5"}, {"base", base}}, {{"width", "200"}, {"height", "200"}}));
+    EXPECT_GT(c, 0.15) << base;
+    EXPECT_LT(c, 0.85) << base;
+  }
+  // Wide and tall frames keep the whole rock: its border rows and columns are background.
+  for (auto [w, h] : {std::pair{400, 100}, std::pair{100, 400}}) {
+    const Image im = draw({{"seed", "6"}}, {{"width", std::to_string(w)}, {"height", std::to_string(h)}});
+    for (int x = 0; x < w; ++x) EXPECT_EQ(im.rgba[x * 4], im.rgba[0]) << "top row touched at " << x;
+    EXPECT_GT(coverage(im), 0.05);
+  }
+}
+
+TEST_F(Render, GraniteHasGrainGreenDoesNotAndWireAddsEdges) {
+  const std::vector<RawParam> rock = {{"seed", "7"}, {"iterations", "3"}};
+  const double granite = grain(draw(rock, {{"width", "256"}, {"height", "256"}}));
+  const double green = grain(draw(rock, {{"width", "256"}, {"height", "256"}, {"shader", "green"}}));
+  EXPECT_GT(granite, 3 * green) << "granite " << granite << " vs green " << green;
+  const Image plain = draw(rock, {{"width", "256"}, {"height", "256"}, {"shader", "green"}});
+  const Image wired = draw(rock, {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}});
+  std::size_t bluish = 0, changed = 0;
+  for (std::size_t i = 0; i < wired.rgba.size(); i += 4) {
+    changed += wired.rgba[i + 2] != plain.rgba[i + 2];
+    bluish += wired.rgba[i + 2] > wired.rgba[i + 1] + 20;
+  }
+  EXPECT_GT(changed, wired.rgba.size() / 4 / 20);  // edges on more than 5% of the frame
+  EXPECT_GT(bluish, 500u);
+  // `grain` scales the pattern: the same rock at another grain is visibly another image. (Very
+  // fine grains blur through the texture's mipmaps instead of aliasing, as in the thesis's
+  // fig. 23c, so "finer" does not mean "more contrast".)
+  const Image coarse = draw(rock, {{"width", "256"}, {"height", "256"}, {"grain", "1"}});
+  const Image fine = draw(rock, {{"width", "256"}, {"height", "256"}, {"grain", "4"}});
+  double diff = 0;
+  for (std::size_t i = 0; i < fine.rgba.size(); ++i) diff += std::abs(fine.rgba[i] - coarse.rgba[i]);
+  EXPECT_GT(diff / fine.rgba.size(), 3.0);
+}
+
+TEST_F(Render, PngRoundTripsAndTransparencyIsKept) {
+  const Image im = draw({{"seed", "8"}, {"iterations", "2"}}, {{"width", "64"}, {"height", "48"}, {"background", "transparent"}});
+  const Image back = decode_png(encode_png(im));
+  EXPECT_EQ(back.width, 64);
+  EXPECT_EQ(back.height, 48);
+  EXPECT_EQ(back.rgba, im.rgba);
+  EXPECT_EQ(im.rgba[3], 0);  // the corner is background: fully transparent
+}
+
+TEST_F(Render, ContextReportsItsPlatform) {
+  EXPECT_FALSE(context_->renderer().empty());
+  EXPECT_TRUE(context_->platform() == "device" || context_->platform() == "surfaceless" || context_->platform() == "default");
+}
+
+}  // namespace
+}  // namespace rock::render
