@@ -110,6 +110,66 @@ paths:
         '304': {$ref: '#/components/responses/NotModified'}
         '400': {$ref: '#/components/responses/BadRequest'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /rock/preview.png:
+    get:
+      summary: A PNG preview rendered headless (EGL, OpenGL 3.3) with the thesis shaders.
+      description: |
+        Takes every mesh parameter plus the view. Rendered on dedicated render threads; cached in
+        its own LRU (--preview-cache-mb) under a key that extends the rock's. If the renderer is
+        disabled (--no-renderer) or could not start, the answer is 503 and meshes are still served.
+      operationId: getPreview
+      parameters:
+        - $ref: '#/components/parameters/seed'
+        - $ref: '#/components/parameters/preset'
+        - $ref: '#/components/parameters/method'
+        - $ref: '#/components/parameters/base'
+        - $ref: '#/components/parameters/iterations'
+        - $ref: '#/components/parameters/phase1'
+        - $ref: '#/components/parameters/movement'
+        - $ref: '#/components/parameters/k'
+        - $ref: '#/components/parameters/smoothing'
+        - $ref: '#/components/parameters/growth'
+        - $ref: '#/components/parameters/squash_y'
+        - $ref: '#/components/parameters/squash_z'
+        - $ref: '#/components/parameters/roughness'
+        - $ref: '#/components/parameters/size'
+        - $ref: '#/components/parameters/mix'
+        - $ref: '#/components/parameters/width'
+        - $ref: '#/components/parameters/height'
+        - $ref: '#/components/parameters/yaw'
+        - $ref: '#/components/parameters/pitch'
+        - $ref: '#/components/parameters/shader'
+        - $ref: '#/components/parameters/grain'
+        - $ref: '#/components/parameters/wire'
+        - $ref: '#/components/parameters/background'
+        - $ref: '#/components/parameters/IfNoneMatch'
+      responses:
+        '200':
+          description: The image.
+          headers: *bodyHeaders
+          content:
+            image/png: {schema: {type: string, format: binary}}
+        '304': {$ref: '#/components/responses/NotModified'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /:
+    get:
+      summary: The web gallery (a grid of previews, controls, a three.js 3D view of the GLB).
+      operationId: getGallery
+      responses:
+        '200':
+          description: HTML
+          content:
+            text/html: {schema: {type: string}}
+  /vendor/three/{path}:
+    get:
+      summary: The three.js npm package, served for the gallery (no CDN).
+      operationId: getThree
+      parameters:
+        - {name: path, in: path, required: true, schema: {type: string}}
+      responses:
+        '200': {description: A file of the package.}
+        '404': {description: No such file, or three.js is not installed (--three-dir).}
   /healthz:
     get:
       summary: Liveness and state.
@@ -145,7 +205,12 @@ paths:
                     type: object
                     properties:
                       state: {type: string, enum: [ready, unavailable, disabled]}
-                      reason: {type: string}
+                      reason: {type: string, description: Why it is not ready.}
+                      platform: {type: string, enum: [device, surfaceless, default], description: The EGL platform used.}
+                      vendor: {type: string}
+                      renderer: {type: string, description: 'GL_RENDERER, e.g. llvmpipe (LLVM 15.0.6, 256 bits)'}
+                      threads: {type: integer}
+                      noise_ms: {type: number, description: Time to precompute the granite noise texture.}
   /metrics:
     get:
       summary: Prometheus metrics (text format 0.0.4).
@@ -260,6 +325,46 @@ components:
       in: query
       description: Exported PBR material, rough granite grey or a glossy gem.
       schema: {type: string, enum: [granite, gem], default: granite}
+    width:
+      name: width
+      in: query
+      description: Image width in pixels.
+      schema: {type: integer, minimum: 16, maximum: 2048, default: 512}
+    height:
+      name: height
+      in: query
+      description: Image height in pixels.
+      schema: {type: integer, minimum: 16, maximum: 2048, default: 512}
+    yaw:
+      name: yaw
+      in: query
+      description: Camera angle around the vertical axis, degrees.
+      schema: {type: number, minimum: -360, maximum: 360, default: 35}
+    pitch:
+      name: pitch
+      in: query
+      description: Camera elevation, degrees.
+      schema: {type: number, minimum: -90, maximum: 90, default: 20}
+    shader:
+      name: shader
+      in: query
+      description: granite (Perlin-noise 3D texture, 3.4.3), green (the thesis's modelling view), normals (as colours). The preview's flat↔phong weight is `mix`.
+      schema: {type: string, enum: [granite, green, normals], default: granite}
+    grain:
+      name: grain
+      in: query
+      description: Granite texture scale (repeats across the rock).
+      schema: {type: number, minimum: 0.5, maximum: 64, default: 4}
+    wire:
+      name: wire
+      in: query
+      description: Overlay the triangle edges.
+      schema: {type: boolean, default: false}
+    background:
+      name: background
+      in: query
+      description: Background colour as rrggbb or rrggbbaa hex (a leading '#' is allowed), or transparent.
+      schema: {type: string, default: 1e2228}
     Accept:
       name: Accept
       in: header
@@ -326,7 +431,7 @@ components:
       content:
         application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}
     Overloaded:
-      description: Every generation slot is busy and the queue is full; cached rocks are still served.
+      description: Every generation slot is busy and the queue is full, the render queue is full or its deadline passed, the renderer is unavailable or disabled, or rockd is shutting down; cached rocks are still served.
       headers:
         Retry-After: {$ref: '#/components/headers/RetryAfter'}
       content:

@@ -4,6 +4,7 @@
 // of output bytes, measured in the same run, since the machines here are shared and noisy.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <vector>
@@ -12,6 +13,9 @@
 #include "rock/generate.hpp"
 #include "rock/normals.hpp"
 #include "allocator_tuning.hpp"
+#include "rock/render/gl_context.hpp"
+#include "rock/render/mesh_renderer.hpp"
+#include "rock/render/png.hpp"
 
 namespace {
 
@@ -110,6 +114,59 @@ void BM_EncodeObj(benchmark::State& state) {
   report(state, start, mesh.triangles.size(), bytes);
 }
 BENCHMARK(BM_EncodeObj)->Arg(5)->Unit(benchmark::kMicrosecond);
+
+double p50(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// A 512×512 granite preview on whatever GL the machine has (llvmpipe here): p50 of upload, draw,
+// readback and PNG encode over 31 frames, the total, and the total as a ratio to readback +
+// encode of an empty frame of the same size (the floor any preview pays). Also the time to
+// precompute the granite noise texture at 64³ and 128³ (thesis 4.5: 610 ms and 4,307 ms).
+void BM_Preview512Granite(benchmark::State& state) {
+  std::string error;
+  auto context = rock::render::GlContext::create(&error);
+  auto renderer = context ? rock::render::MeshRenderer::create(&error, 64) : nullptr;
+  if (!renderer) {
+    state.SkipWithError(("no GL: " + error).c_str());
+    return;
+  }
+  const double noise64 = renderer->noise_ms();
+  const double noise128 = rock::render::MeshRenderer::create(&error, 128)->noise_ms();
+  const rock::Mesh mesh = rock::generate(icosa(static_cast<int>(state.range(0))));
+  rock::render::PreviewParams view;
+  std::vector<double> upload, draw, readback, encode, total, floor;
+  for (auto _ : state) {
+    for (int frame = 0; frame < 31; ++frame) {
+      rock::render::RenderTiming t;
+      const auto image = renderer->render(mesh, view, &t);
+      const auto e0 = Clock::now();
+      const std::string png = rock::render::encode_png(image);
+      const double e = std::chrono::duration<double, std::milli>(Clock::now() - e0).count();
+      upload.push_back(t.upload_ms);
+      draw.push_back(t.draw_ms);
+      readback.push_back(t.readback_ms);
+      encode.push_back(e);
+      total.push_back(t.upload_ms + t.draw_ms + t.readback_ms + e);
+      rock::render::RenderTiming empty;
+      const auto blank = renderer->render(rock::Mesh{}, view, &empty);
+      const auto b0 = Clock::now();
+      benchmark::DoNotOptimize(rock::render::encode_png(blank).size());
+      floor.push_back(empty.readback_ms + std::chrono::duration<double, std::milli>(Clock::now() - b0).count());
+    }
+  }
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+  state.counters["upload_ms"] = p50(upload);
+  state.counters["draw_ms"] = p50(draw);
+  state.counters["readback_ms"] = p50(readback);
+  state.counters["encode_ms"] = p50(encode);
+  state.counters["total_ms"] = p50(total);
+  state.counters["x_floor"] = p50(total) / p50(floor);
+  state.counters["noise64_ms"] = noise64;
+  state.counters["noise128_ms"] = noise128;
+}
+BENCHMARK(BM_Preview512Granite)->Arg(4)->Arg(6)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

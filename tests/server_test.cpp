@@ -12,6 +12,7 @@
 #include "rock/generate.hpp"
 #include "rockd/negotiation.hpp"
 #include "rockd/query.hpp"
+#include "rock/render/preview_params.hpp"
 #include "server_fixture.hpp"
 
 namespace rockd {
@@ -203,6 +204,7 @@ TEST(Server, OpenApiDocumentsEveryParameterAndNothingElse) {
   }
   std::set<std::string> accepted;
   for (const auto& spec : rock::param_specs()) accepted.insert(std::string(spec.name));
+  for (const auto& spec : rock::render::preview_param_specs()) accepted.insert(std::string(spec.name));
   EXPECT_EQ(documented, accepted);
   // And the server really accepts each of them (with its default value).
   RunningServer s;
