@@ -41,6 +41,14 @@ paths:
         - $ref: '#/components/parameters/normals'
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
+        - $ref: '#/components/parameters/box'
+        - $ref: '#/components/parameters/unit'
+        - $ref: '#/components/parameters/jitter'
+        - $ref: '#/components/parameters/chips'
+        - $ref: '#/components/parameters/rounds'
+        - $ref: '#/components/parameters/chip_depth'
+        - $ref: '#/components/parameters/chip_variation'
+        - $ref: '#/components/parameters/tessellation'
         - $ref: '#/components/parameters/Accept'
         - $ref: '#/components/parameters/AcceptEncoding'
         - $ref: '#/components/parameters/IfNoneMatch'
@@ -99,6 +107,14 @@ paths:
         - $ref: '#/components/parameters/normals'
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
+        - $ref: '#/components/parameters/box'
+        - $ref: '#/components/parameters/unit'
+        - $ref: '#/components/parameters/jitter'
+        - $ref: '#/components/parameters/chips'
+        - $ref: '#/components/parameters/rounds'
+        - $ref: '#/components/parameters/chip_depth'
+        - $ref: '#/components/parameters/chip_variation'
+        - $ref: '#/components/parameters/tessellation'
         - $ref: '#/components/parameters/IfNoneMatch'
       responses:
         '200':
@@ -134,6 +150,14 @@ paths:
         - $ref: '#/components/parameters/roughness'
         - $ref: '#/components/parameters/size'
         - $ref: '#/components/parameters/mix'
+        - $ref: '#/components/parameters/box'
+        - $ref: '#/components/parameters/unit'
+        - $ref: '#/components/parameters/jitter'
+        - $ref: '#/components/parameters/chips'
+        - $ref: '#/components/parameters/rounds'
+        - $ref: '#/components/parameters/chip_depth'
+        - $ref: '#/components/parameters/chip_variation'
+        - $ref: '#/components/parameters/tessellation'
         - $ref: '#/components/parameters/width'
         - $ref: '#/components/parameters/height'
         - $ref: '#/components/parameters/yaw'
@@ -242,13 +266,13 @@ components:
       description: |
         Named defaults; explicit parameters override them. boulder (icosa, edge movement, 3 steps),
         pebble (smooth oval, 2 steps), chunky (2 full + 1 half step, wide growth), lumpy (2 + 2 steps,
-        strong features), gem (smooth, faceted, glossy material). block and slab need method=chip,
-        which is not available yet (400).
-      schema: {type: string, enum: [boulder, pebble, chunky, lumpy, gem, block, slab]}
+        strong features), gem (smooth, faceted, glossy material); with method=chip: block (few
+        chips, crisp faces), slab (a flat box, chipped), eroded (several rounds of chipping).
+      schema: {type: string, enum: [boulder, pebble, chunky, lumpy, gem, block, slab, eroded]}
     method:
       name: method
       in: query
-      description: Sphere inflation (thesis 3.2) or segmented edges + corner chipping (3.3, not available yet).
+      description: Sphere inflation (thesis 3.2) or segmented edges, feature edges and corner chipping (3.3). Each method's key holds only its own parameters.
       schema: {type: string, enum: [inflate, chip], default: inflate}
     base:
       name: base
@@ -365,6 +389,46 @@ components:
       in: query
       description: Background colour as rrggbb or rrggbbaa hex (a leading '#' is allowed), or transparent.
       schema: {type: string, default: 1e2228}
+    box:
+      name: box
+      in: query
+      description: 'method=chip: "x,y,z", relative box dimensions, each within 0.1 … 1 (the longest becomes the size).'
+      schema: {type: string, pattern: '^[0-9.eE+-]+,[0-9.eE+-]+,[0-9.eE+-]+$', default: '1,0.75,0.55'}
+    unit:
+      name: unit
+      in: query
+      description: 'method=chip: S_unit, the feature-edge segment length relative to the box; every edge gets floor(L / S_unit) segments (3.3.1). Smaller means more triangles; over the server budget is a 400 naming unit.'
+      schema: {type: number, minimum: 0.02, maximum: 0.5, default: 0.08}
+    jitter:
+      name: jitter
+      in: query
+      description: 'method=chip: random shift of segment points along their edge, a fraction of S_unit.'
+      schema: {type: number, minimum: 0, maximum: 0.5, default: 0.2}
+    chips:
+      name: chips
+      in: query
+      description: 'method=chip: corners chipped per round (3.3.6).'
+      schema: {type: integer, minimum: 0, maximum: 8, default: 3}
+    rounds:
+      name: rounds
+      in: query
+      description: 'method=chip: rounds of chipping; round 1 picks among the box corners, each later round among the corners the last one made.'
+      schema: {type: integer, minimum: 0, maximum: 6, default: 1}
+    chip_depth:
+      name: chip_depth
+      in: query
+      description: 'method=chip: fraction of each of a corner''s three feature edges cut away.'
+      schema: {type: number, minimum: 0.05, maximum: 0.45, default: 0.25}
+    chip_variation:
+      name: chip_variation
+      in: query
+      description: 'method=chip: random relative variation of chip_depth per edge.'
+      schema: {type: number, minimum: 0, maximum: 0.9, default: 0.3}
+    tessellation:
+      name: tessellation
+      in: query
+      description: 'method=chip: face tessellation: delaunay (refined constrained Delaunay, no angle under 15°), earclip (3.3.2) or sharpest (3.3.3).'
+      schema: {type: string, enum: [delaunay, earclip, sharpest], default: delaunay}
     Accept:
       name: Accept
       in: header

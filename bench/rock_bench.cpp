@@ -115,6 +115,23 @@ void BM_EncodeObj(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeObj)->Arg(5)->Unit(benchmark::kMicrosecond);
 
+// method=chip: box, chips, segmentation and refined Delaunay tessellation, per output triangle.
+void BM_Chip(benchmark::State& state) {
+  const char* preset = state.range(0) == 0 ? "block" : "eroded";
+  const rock::Params p = rock::parse_params(std::vector<rock::RawParam>{{"preset", preset}, {"seed", "42"}}).value();
+  const std::size_t bytes = rock::encode_rock(rock::generate(p), p).size();
+  std::size_t tris = 0;
+  const auto start = Clock::now();
+  for (auto _ : state) {
+    rock::Mesh mesh = rock::generate(p);
+    benchmark::DoNotOptimize(mesh.positions.data());
+    tris = mesh.triangles.size();
+  }
+  report(state, start, tris, bytes);
+  state.SetLabel(preset);
+}
+BENCHMARK(BM_Chip)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 double p50(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];

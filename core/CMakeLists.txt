@@ -7,6 +7,8 @@ add_library(rock_core STATIC
   src/noise.cpp
   src/normals.cpp
   src/mesh_stats.cpp
+  src/chip.cpp
+  src/polygon_mesh.cpp
   src/generate.cpp
   src/export_gltf.cpp
   src/export_obj.cpp

@@ -1,6 +1,7 @@
 add_executable(rock_tests
   params_test.cpp
   inflate_test.cpp
+  chip_test.cpp
   export_test.cpp
 )
 target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)

@@ -41,6 +41,10 @@ expect_error bogus --bogus 1
 set +e; "$rockgen" --seed 1 -o "$dir/rock.stl" 2>/dev/null; rc=$?; set -e
 [ $rc -eq 2 ] || fail "unknown extension exit $rc"
 
-"$rockgen" --help | grep -q -- "--iterations" || fail "--help lacks --iterations"
-"$rockgen" --help | grep -q "0 … 8" || fail "--help lacks ranges"
+# (grep -q on a pipe would close it early and fail the writer under pipefail: read it whole)
+help=$("$rockgen" --help)
+grep -q -- "--iterations" <<< "$help" || fail "--help lacks --iterations"
+grep -q "0 … 8" <<< "$help" || fail "--help lacks ranges"
+grep -q -- "--tessellation" <<< "$help" || fail "--help lacks the chip parameters"
+grep -q -- "--preview" <<< "$help" || fail "--help lacks --preview"
 echo "rockgen CLI: all checks passed"

@@ -87,9 +87,7 @@ TEST(Params, EveryMalformedOrOutOfRangeValueNamesItsParameter) {
       {{{"format", "stl"}}, "format"},
       {{{"normals", "phong"}}, "normals"},
       {{{"method", "voxel"}}, "method"},
-      {{{"method", "chip"}}, "method"},  // not built yet: a clear error, not a stub
       {{{"preset", "granite"}}, "preset"},
-      {{{"preset", "block"}}, "method"},
       {{{"colour", "red"}}, "colour"},
       {{{"seed", "1"}, {"seed", "1"}}, "seed"},
   };
@@ -126,8 +124,9 @@ TEST(Params, PresetsFillDefaultsAndExplicitValuesWin) {
   EXPECT_EQ(parse({{"preset", "gem"}}).value().material, Material::gem);
   for (const Preset& preset : presets()) {
     const auto p = parse({{"preset", std::string(preset.name)}});
-    if (preset.name == "block" || preset.name == "slab") EXPECT_FALSE(p);  // need method=chip
-    else EXPECT_TRUE(p) << preset.name;
+    ASSERT_TRUE(p) << preset.name;
+    const bool chip = preset.name == "block" || preset.name == "slab" || preset.name == "eroded";
+    EXPECT_EQ(p.value().method, chip ? Method::chip : Method::inflate) << preset.name;
   }
 }
 

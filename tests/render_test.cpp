@@ -98,6 +98,8 @@ TEST_F(Render, MatchesTheGoldenImagesWithinTolerance) {
       {"boulder-granite", {{"preset", "boulder"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
       {"icosa-green-wire", {{"seed", "2"}, {"iterations", "3"}}, {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}}},
       {"cube-normals", {{"seed", "3"}, {"base", "cube"}}, {{"width", "192"}, {"height", "256"}, {"shader", "normals"}, {"yaw", "-60"}}},
+      {"block-granite", {{"preset", "block"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
+      {"eroded-green-wire", {{"preset", "eroded"}, {"seed", "2"}}, {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}, {"yaw", "120"}}},
       {"chunky-granite-flat", {{"preset", "chunky"}, {"seed", "4"}}, {{"width", "256"}, {"height", "192"}, {"mix", "0"}, {"pitch", "45"}, {"background", "transparent"}}},
   };
   const bool update = std::getenv("ROCK_UPDATE_GOLDEN") != nullptr;

@@ -10,7 +10,8 @@ cleanup() { [ -n "$pid" ] && kill -9 "$pid" 2>/dev/null; rm -rf "$dir"; }
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; cat "$dir/log" 2>/dev/null | tail -20; exit 1; }
 
-"$rockd" --help | grep -q -- "--max-triangles" || fail "--help lacks --max-triangles"
+help=$("$rockd" --help)
+grep -q -- "--max-triangles" <<< "$help" || fail "--help lacks --max-triangles"
 
 # Port 0 picks a free port; the start-up line says which. Flags come from ROCKD_* as well.
 ROCKD_PORT=0 ROCKD_CACHE_MB=16 ROCKD_LOG_FORMAT=json "$rockd" --host 127.0.0.1 --max-triangles 2000000 > "$dir/log" 2>&1 &
@@ -32,7 +33,7 @@ grep '"msg":"request"' "$dir/log" | head -1 | node -e 'JSON.parse(require("fs").
 curl -sf "$base/rock?seed=12&iterations=8" -o "$dir/slow.glb" &
 curl_pid=$!
 for _ in $(seq 200); do
-  curl -sf "$base/metrics" | grep -q '^rockd_inflight_generations 1' && break
+  metrics=$(curl -sf "$base/metrics" || true); grep -q '^rockd_inflight_generations 1' <<< "$metrics" && break
   sleep 0.01
 done
 kill -TERM "$pid"
@@ -50,7 +51,7 @@ for _ in $(seq 100); do grep -q "listening on" "$dir/log2" && break; sleep 0.05;
 port=$(grep -o 'listening on http://127.0.0.1:[0-9]*' "$dir/log2" | grep -o '[0-9]*$') || fail "no start-up line"
 code=$(curl -s -o "$dir/p.json" -w '%{http_code}' "http://127.0.0.1:$port/rock/preview.png?seed=1")
 [ "$code" = 503 ] || fail "preview with --no-renderer answered $code"
-curl -sf "http://127.0.0.1:$port/healthz" | grep -q '"disabled"' || fail "healthz does not say the renderer is disabled"
+health=$(curl -sf "http://127.0.0.1:$port/healthz"); grep -q '"disabled"' <<< "$health" || fail "healthz does not say the renderer is disabled"
 curl -sf "http://127.0.0.1:$port/rock?seed=1" -o /dev/null || fail "meshes not served without the renderer"
 kill -TERM "$pid"; wait "$pid"; pid=
 echo "rockd end-to-end: all checks passed"

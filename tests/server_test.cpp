@@ -73,6 +73,29 @@ TEST(Server, EveryFormatIsTheCoresBytesWithTheContractsHeaders) {
   }
 }
 
+TEST(Server, ChippedRocksAreServedLikeInflatedOnes) {
+  ServiceConfig config;
+  config.max_triangles = 30'000;
+  RunningServer s(config);
+  auto c = s.client();
+  for (const char* q : {"preset=block&seed=1", "preset=eroded&seed=2&format=obj", "method=chip&tessellation=sharpest&chips=8"}) {
+    auto r = c.Get(std::string("/rock?") + q);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << q << r->body;
+    const auto raw = parse_query(std::string("/rock?") + q);
+    EXPECT_EQ(r->body, expected_body(raw.value())) << q;
+  }
+  const auto j = nlohmann::json::parse(c.Get("/rock.json?preset=slab&seed=3")->body);
+  EXPECT_EQ(j["params"]["method"], "chip");
+  EXPECT_EQ(j["params"]["tessellation"], "delaunay");
+  EXPECT_FALSE(j["params"].contains("iterations"));
+  EXPECT_GT(j["triangles"].get<int>(), 100);
+  // The triangle budget names the parameter that sets the density of a chipped rock.
+  auto over = c.Get("/rock?method=chip&unit=0.02");
+  EXPECT_EQ(over->status, 400);
+  EXPECT_EQ(nlohmann::json::parse(over->body)["param"], "unit");
+}
+
 TEST(Server, MissThenHitThen304AndHeadHasHeadersOnly) {
   RunningServer s;
   auto c = s.client();
@@ -272,9 +295,11 @@ TEST(Server, HostileQueriesGetProblemJsonAndTheServerStaysHealthy) {
       {"/rock?format=stl", 400, "format"},
       {"/rock?normals=vertex", 400, "normals"},
       {"/rock?mix=1.5", 400, "mix"},
-      {"/rock?method=chip", 400, "method"},
+      {"/rock?method=chip&box=1,1", 400, "box"},
+      {"/rock?method=chip&unit=0.01", 400, "unit"},
+      {"/rock?method=chip&tessellation=voronoi", 400, "tessellation"},
       {"/rock?preset=../../etc/passwd", 400, "preset"},
-      {"/rock?preset=slab", 400, "method"},
+      {"/rock?preset=slab&chips=99", 400, "chips"},
       {"/rock?material=gold", 400, "material"},
       {"/rock?evil=1", 400, "evil"},
       {"/rock?%3Cscript%3E=1", 400, "<script>"},

@@ -17,15 +17,27 @@ std::vector<std::pair<std::string, std::string>> canonical_fields(const Params& 
   std::vector<std::pair<std::string, std::string>> f;
   f.reserve(18);
   f.emplace_back("method", to_string(p.method));
-  f.emplace_back("base", to_string(p.base));
-  f.emplace_back("iterations", std::to_string(p.iterations));
-  f.emplace_back("phase1", std::to_string(p.phase1));
-  f.emplace_back("movement", to_string(p.movement));
-  if (p.movement == Movement::edge) f.emplace_back("k", format_number(p.k));
-  f.emplace_back("smoothing", p.smoothing ? "true" : "false");
-  f.emplace_back("growth", interval(p.growth));
-  f.emplace_back("squash_y", interval(p.squash_y));
-  f.emplace_back("squash_z", interval(p.squash_z));
+  // Only the parameters of the method in use: the others cannot change the bytes.
+  if (p.method == Method::inflate) {
+    f.emplace_back("base", to_string(p.base));
+    f.emplace_back("iterations", std::to_string(p.iterations));
+    f.emplace_back("phase1", std::to_string(p.phase1));
+    f.emplace_back("movement", to_string(p.movement));
+    if (p.movement == Movement::edge) f.emplace_back("k", format_number(p.k));
+    f.emplace_back("smoothing", p.smoothing ? "true" : "false");
+    f.emplace_back("growth", interval(p.growth));
+    f.emplace_back("squash_y", interval(p.squash_y));
+    f.emplace_back("squash_z", interval(p.squash_z));
+  } else {
+    f.emplace_back("box", format_number(p.box.x) + "," + format_number(p.box.y) + "," + format_number(p.box.z));
+    f.emplace_back("unit", format_number(p.unit));
+    f.emplace_back("jitter", format_number(p.jitter));
+    f.emplace_back("chips", std::to_string(p.chips));
+    f.emplace_back("rounds", std::to_string(p.rounds));
+    f.emplace_back("chip_depth", format_number(p.chip_depth));
+    f.emplace_back("chip_variation", format_number(p.chip_variation));
+    f.emplace_back("tessellation", to_string(p.tessellation));
+  }
   f.emplace_back("roughness", format_number(p.roughness));
   f.emplace_back("size", format_number(p.size));
   f.emplace_back("normals", to_string(p.normals));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "rock/chip.hpp"
 #include "rock/inflate.hpp"
 #include "rock/noise.hpp"
 
@@ -28,6 +29,11 @@ void scale_to_size(Mesh& mesh, double size) {
 }
 
 Mesh generate(const Params& params) {
+  if (params.method == Method::chip) {
+    Mesh mesh = std::move(chip_rock(params).mesh);  // roughened inside: it knows its corners
+    scale_to_size(mesh, params.size);
+    return mesh;
+  }
   Mesh mesh = inflate(params);
   roughen(mesh, params.roughness, params.seed);
   scale_to_size(mesh, params.size);

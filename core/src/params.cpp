@@ -6,6 +6,7 @@
 #include "rock/params.hpp"
 
 #include <array>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -18,7 +19,7 @@ constexpr int kMaxIterations = 8;
 
 constexpr std::array kSpecs = {
     ParamSpec{"seed", "integer", "0 … 18446744073709551615", "0", "random seed; the same parameters give byte-identical output"},
-    ParamSpec{"preset", "enum", "boulder|pebble|chunky|lumpy|gem|block|slab", "none", "named defaults; explicit parameters override them"},
+    ParamSpec{"preset", "enum", "boulder|pebble|chunky|lumpy|gem|block|slab|eroded", "none", "named defaults; explicit parameters override them"},
     ParamSpec{"method", "enum", "inflate|chip", "inflate", "sphere inflation (thesis 3.2) or segmented edges + corner chipping (3.3)"},
     ParamSpec{"base", "enum", "tetra|octa|icosa|cube", "icosa", "base solid of sphere inflation (3.2.1)"},
     ParamSpec{"iterations", "integer", "0 … 8", "4", "subdivision steps; inflation gives exactly B·4^iterations triangles"},
@@ -35,6 +36,14 @@ constexpr std::array kSpecs = {
     ParamSpec{"normals", "enum", "smooth|flat|mix", "smooth", "exported normals; mix interpolates flat and smooth by mix (3.4.2)"},
     ParamSpec{"mix", "number", "0 … 1", "0.5", "flat↔phong interpolation for normals=mix"},
     ParamSpec{"material", "enum", "granite|gem", "granite", "exported PBR material: rough granite grey, or a glossy gem (5.1.2)"},
+    ParamSpec{"box", "triple", "x,y,z each within 0.1 … 1", "1,0.75,0.55", "method=chip: relative box dimensions (3.3)"},
+    ParamSpec{"unit", "number", "0.02 … 0.5", "0.08", "method=chip: S_unit, the edge segment length relative to the box (3.3.1)"},
+    ParamSpec{"jitter", "number", "0 … 0.5", "0.2", "method=chip: random shift of segment points along their edge, a fraction of S_unit"},
+    ParamSpec{"chips", "integer", "0 … 8", "3", "method=chip: corners chipped per round (3.3.6)"},
+    ParamSpec{"rounds", "integer", "0 … 6", "1", "method=chip: rounds of chipping, each on the corners the last made"},
+    ParamSpec{"chip_depth", "number", "0.05 … 0.45", "0.25", "method=chip: fraction of each feature edge cut away at a corner"},
+    ParamSpec{"chip_variation", "number", "0 … 0.9", "0.3", "method=chip: random relative variation of chip_depth per edge"},
+    ParamSpec{"tessellation", "enum", "delaunay|earclip|sharpest", "delaunay", "method=chip: face tessellation (refined Delaunay; 3.3.2; 3.3.3)"},
 };
 
 constexpr std::array kPresets = {
@@ -45,8 +54,9 @@ constexpr std::array kPresets = {
     Preset{"lumpy", "base=icosa movement=edge iterations=4 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02", "two full and two half steps, strong features (fig. 32)"},
     Preset{"gem", "base=icosa movement=edge iterations=2 growth=0.8,1 squash_y=0.5,0.7 squash_z=0.7,1 normals=flat material=gem",
            "a smooth faceted gemstone with a glossy material (5.1.2)"},
-    Preset{"block", "method=chip", "an angular block chipped at a few corners (needs method=chip)"},
-    Preset{"slab", "method=chip", "a flat chipped slab (needs method=chip)"},
+    Preset{"block", "method=chip box=1,0.8,0.65 chips=3 rounds=1 chip_depth=0.22", "an angular block chipped at a few corners, crisp faces"},
+    Preset{"slab", "method=chip box=1,0.8,0.22 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5", "a flat slab with broken-off corners"},
+    Preset{"eroded", "method=chip box=1,0.8,0.7 chips=8 rounds=3 chip_depth=0.32 unit=0.06 roughness=0.01", "a rounder stone from several rounds of chipping"},
 };
 
 std::string join(std::string_view a, std::string_view b, std::string_view c = {}) {
@@ -160,6 +170,31 @@ std::optional<ParamError> set_param(Draft& d, std::string_view name, std::string
     return set_enum(name, text, std::array{Normals::smooth, Normals::flat, Normals::mix}, p.normals);
   } else if (name == "mix") {
     return set_number(name, text, 0, 1, p.mix);
+  } else if (name == "box") {
+    // Three numbers x,y,z, each within 0.1 … 1.
+    double v[3];
+    std::string_view rest = text;
+    for (int i = 0; i < 3; ++i) {
+      const auto comma = rest.find(',');
+      if ((i < 2) == (comma == std::string_view::npos) || !parse_double(rest.substr(0, comma), v[i]) || v[i] < 0.1 || v[i] > 1)
+        return range_error(name, "three numbers", text);
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+    p.box = {v[0] + 0.0, v[1] + 0.0, v[2] + 0.0};
+  } else if (name == "unit") {
+    return set_number(name, text, 0.02, 0.5, p.unit);
+  } else if (name == "jitter") {
+    return set_number(name, text, 0, 0.5, p.jitter);
+  } else if (name == "chips") {
+    if (!parse_int(text, p.chips) || p.chips < 0 || p.chips > 8) return range_error(name, "an integer in", text);
+  } else if (name == "rounds") {
+    if (!parse_int(text, p.rounds) || p.rounds < 0 || p.rounds > 6) return range_error(name, "an integer in", text);
+  } else if (name == "chip_depth") {
+    return set_number(name, text, 0.05, 0.45, p.chip_depth);
+  } else if (name == "chip_variation") {
+    return set_number(name, text, 0, 0.9, p.chip_variation);
+  } else if (name == "tessellation") {
+    return set_enum(name, text, std::array{Tessellation::delaunay, Tessellation::earclip, Tessellation::sharpest}, p.tessellation);
   } else if (name == "material") {
     return set_enum(name, text, std::array{Material::granite, Material::gem}, p.material);
   } else {
@@ -241,12 +276,19 @@ std::optional<ParamError> validate(const Params& p) {
   if (!(p.roughness >= 0 && p.roughness <= 0.25)) return ParamError{"roughness", "roughness must be a number in 0 … 0.25"};
   if (!(p.size >= 0.01 && p.size <= 1000)) return ParamError{"size", "size must be a number in 0.01 … 1000"};
   if (!(p.mix >= 0 && p.mix <= 1)) return ParamError{"mix", "mix must be a number in 0 … 1"};
-  if (p.method == Method::chip)
-    return ParamError{"method", "method=chip (segmented edges and corner chipping) is not available yet; use method=inflate"};
+  if (!(p.unit >= 0.02 && p.unit <= 0.5)) return ParamError{"unit", "unit must be a number in 0.02 … 0.5"};
   return std::nullopt;
 }
 
 std::uint64_t triangle_count(const Params& p) {
+  if (p.method == Method::chip) {
+    // Refined Delaunay triangles have circumradius ≤ 0.8·S_unit and angles ≥ 25° where it can
+    // insert points; 0.1·S² is well below their smallest area, so this bounds the count.
+    const double m = std::max({p.box.x, p.box.y, p.box.z});
+    const double x = p.box.x / m, y = p.box.y / m, z = p.box.z / m;
+    const double area = 2 * (x * y + y * z + z * x);
+    return static_cast<std::uint64_t>(area / (0.1 * p.unit * p.unit)) + 256;
+  }
   std::uint64_t base = 0;
   switch (p.base) {
     case Base::tetra: base = 4; break;
@@ -281,6 +323,14 @@ std::string_view to_string(Normals n) {
     case Normals::smooth: return "smooth";
     case Normals::flat: return "flat";
     case Normals::mix: return "mix";
+  }
+  return "?";
+}
+std::string_view to_string(Tessellation t) {
+  switch (t) {
+    case Tessellation::delaunay: return "delaunay";
+    case Tessellation::earclip: return "earclip";
+    case Tessellation::sharpest: return "sharpest";
   }
   return "?";
 }

@@ -61,13 +61,23 @@ nlohmann::json params_json(const rock::Params& p) {
   for (const auto& [name, value] : rock::canonical_fields(p)) j[name] = value;
   // Typed where the type is plain, so clients need not re-parse.
   j["seed"] = p.seed;
-  j["iterations"] = p.iterations;
-  j["phase1"] = p.phase1;
-  if (p.movement == rock::Movement::edge) j["k"] = p.k;
-  j["smoothing"] = p.smoothing;
-  j["growth"] = {p.growth.lo, p.growth.hi};
-  j["squash_y"] = {p.squash_y.lo, p.squash_y.hi};
-  j["squash_z"] = {p.squash_z.lo, p.squash_z.hi};
+  if (p.method == rock::Method::inflate) {
+    j["iterations"] = p.iterations;
+    j["phase1"] = p.phase1;
+    if (p.movement == rock::Movement::edge) j["k"] = p.k;
+    j["smoothing"] = p.smoothing;
+    j["growth"] = {p.growth.lo, p.growth.hi};
+    j["squash_y"] = {p.squash_y.lo, p.squash_y.hi};
+    j["squash_z"] = {p.squash_z.lo, p.squash_z.hi};
+  } else {
+    j["box"] = {p.box.x, p.box.y, p.box.z};
+    j["unit"] = p.unit;
+    j["jitter"] = p.jitter;
+    j["chips"] = p.chips;
+    j["rounds"] = p.rounds;
+    j["chip_depth"] = p.chip_depth;
+    j["chip_variation"] = p.chip_variation;
+  }
   j["roughness"] = p.roughness;
   j["size"] = p.size;
   if (p.normals == rock::Normals::mix) j["mix"] = p.mix;
@@ -148,6 +158,13 @@ std::shared_ptr<const rock::Mesh> RockService::mesh_for(const rock::Params& para
 bool RockService::over_budget(const rock::Params& params, httplib::Response& res) const {
   const auto tris = rock::triangle_count(params);
   if (tris <= config_.max_triangles) return false;
+  if (params.method == rock::Method::chip)
+    return send_problem(res, 400,
+                        "unit=" + rock::format_number(params.unit) + " may make up to " + std::to_string(tris) +
+                            " triangles; this server allows at most " + std::to_string(config_.max_triangles) +
+                            " (--max-triangles): use a larger unit",
+                        "unit"),
+           true;
   send_problem(res, 400,
                "iterations=" + std::to_string(params.iterations) + " with base=" + std::string(rock::to_string(params.base)) +
                    " makes " + std::to_string(tris) + " triangles; this server allows at most " +

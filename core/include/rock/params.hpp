@@ -24,12 +24,18 @@ enum class Movement { edge, half };
 enum class Format { glb, gltf, obj };
 enum class Normals { smooth, flat, mix };
 enum class Material { granite, gem };
+enum class Tessellation { delaunay, earclip, sharpest };  // method=chip face tessellation
 
 // A closed interval [lo, hi] of a random draw (growth, squash_y, squash_z).
 struct Interval {
   double lo = 0;
   double hi = 0;
   bool operator==(const Interval&) const = default;
+};
+
+struct Vec3d {
+  double x = 0, y = 0, z = 0;
+  bool operator==(const Vec3d&) const = default;
 };
 
 // Every parameter of a rock after the preset and the defaults are applied.
@@ -51,6 +57,16 @@ struct Params {
   Normals normals = Normals::smooth;
   double mix = 0.5;       // 0 … 1, flat↔phong for normals=mix
   Material material = Material::granite;  // exported PBR material: rough grey granite or glossy gem
+
+  // method=chip (thesis 3.3): a box of relative dimensions, segmented edges, corner chipping.
+  Vec3d box{1.0, 0.75, 0.55};     // each 0.1 … 1, scaled so the longest is 1
+  double unit = 0.08;             // 0.02 … 0.5: S_unit, the segment length, relative to the box
+  double jitter = 0.2;            // 0 … 0.5: random shift of segment points, a fraction of S_unit
+  int chips = 3;                  // 0 … 8 corners chipped per round
+  int rounds = 1;                 // 0 … 6 rounds, each on the corners the last one made
+  double chip_depth = 0.25;       // 0.05 … 0.45: fraction of each feature edge cut away
+  double chip_variation = 0.3;    // 0 … 0.9: random relative variation of the depth per edge
+  Tessellation tessellation = Tessellation::delaunay;
 
   bool operator==(const Params&) const = default;
 };
@@ -106,7 +122,8 @@ Expected<Params> parse_params(std::span<const RawParam> raw);
 // Checks cross-field constraints and ranges of an already-built Params (parse_params calls it).
 std::optional<ParamError> validate(const Params& params);
 
-// Triangles the parameters produce (exact for method=inflate), computed without generating.
+// Triangles the parameters produce, computed without generating: exact for method=inflate, an
+// upper estimate for method=chip (from the box's area and S_unit).
 std::uint64_t triangle_count(const Params& params);
 
 std::string_view to_string(Method);
@@ -115,6 +132,7 @@ std::string_view to_string(Movement);
 std::string_view to_string(Format);
 std::string_view to_string(Normals);
 std::string_view to_string(Material);
+std::string_view to_string(Tessellation);
 
 // File extension and MIME type of a body format.
 std::string_view file_extension(Format);

@@ -1,0 +1,301 @@
+// Segmented edges, feature edges and corner chipping: Söderlund (2015), section 3.3, which the
+// thesis left unfinished; the contract is in rock/chip.hpp.
+//
+// Why the exact polyhedron first: the thesis cut whole mesh edges only and then had to find the
+// new feature edges in a tessellated mesh, which is where its geometry bug lived. Cutting the
+// convex polyhedron by a plane is exact, every vertex of it stays a corner of degree three, and
+// tessellation afterwards sees only planar convex faces with fixed, shared boundaries.
+#include "rock/chip.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "rock/generate.hpp"
+#include "rock/polygon_mesh.hpp"
+#include "rock/random.hpp"
+
+namespace rock {
+namespace {
+
+enum Stream : std::uint64_t { kChipOrder = 11, kChipDepth, kSegmentJitter };
+
+Vec3 newell_normal(const Polyhedron& p, const std::vector<std::uint32_t>& f) {
+  Vec3 n;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Vec3 a = p.vertices[f[i]], b = p.vertices[f[(i + 1) % f.size()]];
+    n = n + Vec3{(a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y)};
+  }
+  return normalize(n);
+}
+
+std::uint64_t edge_id(std::uint32_t a, std::uint32_t b) {
+  return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+}
+
+}  // namespace
+
+Polyhedron make_box(Vec3 box) {
+  const double m = std::max({box.x, box.y, box.z});
+  const double x = box.x / m / 2, y = box.y / m / 2, z = box.z / m / 2;
+  Polyhedron p;
+  p.vertices = {{-x, -y, -z}, {x, -y, -z}, {x, y, -z}, {-x, y, -z}, {-x, -y, z}, {x, -y, z}, {x, y, z}, {-x, y, z}};
+  p.faces = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  return p;
+}
+
+std::string check_features(const Polyhedron& p) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  std::map<std::uint32_t, std::set<std::uint32_t>> neighbours;
+  for (std::size_t fi = 0; fi < p.faces.size(); ++fi) {
+    const auto& f = p.faces[fi];
+    if (f.size() < 3) return "face " + std::to_string(fi) + " has fewer than three corners";
+    const Vec3 n = newell_normal(p, f);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::uint32_t a = f[i], b = f[(i + 1) % f.size()], c = f[(i + 2) % f.size()];
+      if (++directed[{a, b}] > 1) return "edge used twice in one direction";
+      neighbours[a].insert(b);
+      neighbours[b].insert(a);
+      const Vec3 pa = p.vertices[a], pb = p.vertices[b], pc = p.vertices[c];
+      if (std::abs(dot(pb - p.vertices[f[0]], n)) > 1e-9) return "face " + std::to_string(fi) + " is not planar";
+      if (dot(cross(pb - pa, pc - pb), n) <= 0) return "face " + std::to_string(fi) + " is not strictly convex";
+    }
+  }
+  for (const auto& [edge, count] : directed)
+    if (!directed.count({edge.second, edge.first})) return "edge borders only one face";
+  for (const auto& [v, ns] : neighbours)
+    if (ns.size() != 3) return "vertex " + std::to_string(v) + " has " + std::to_string(ns.size()) + " feature edges, not 3";
+  return {};
+}
+
+bool chip_corner(Polyhedron& p, std::uint32_t v, const std::array<double, 3>& t, double min_edge) {
+  // The three faces around v, and its three neighbours in ascending order.
+  std::vector<std::size_t> around;
+  std::vector<std::uint32_t> ns;
+  for (std::size_t fi = 0; fi < p.faces.size(); ++fi) {
+    const auto& f = p.faces[fi];
+    const auto it = std::find(f.begin(), f.end(), v);
+    if (it == f.end()) continue;
+    around.push_back(fi);
+    ns.push_back(f[(static_cast<std::size_t>(it - f.begin()) + 1) % f.size()]);
+  }
+  if (around.size() != 3) return false;
+  std::sort(ns.begin(), ns.end());
+  const Vec3 pv = p.vertices[v];
+  Vec3 dir[3];
+  double len[3], d[3];
+  for (int i = 0; i < 3; ++i) {
+    dir[i] = normalize(p.vertices[ns[i]] - pv);
+    len[i] = length(p.vertices[ns[i]] - pv);
+    d[i] = t[i] * len[i];
+  }
+  // The smallest angle of the cut: at the cap's corners and where the cut meets each old face.
+  // A sharp one could not be tessellated well (no triangle can beat the polygon's own corner).
+  auto sharpest_corner = [&](const double* dist) {
+    Vec3 q[3];
+    for (int i = 0; i < 3; ++i) q[i] = pv + dir[i] * dist[i];
+    double worst = -1;  // the largest cosine
+    for (int i = 0; i < 3; ++i) {
+      // At q[i]: the cap's corner between a and b, and the cut lines a and b meeting edge i —
+      // at no less than 30° either way, so neither the old faces nor what is cut away leaves
+      // a sliver beside the cut.
+      const Vec3 a = normalize(q[(i + 1) % 3] - q[i]), b = normalize(q[(i + 2) % 3] - q[i]);
+      worst = std::max({worst, dot(a, b), std::abs(dot(a, dir[i])), std::abs(dot(b, dir[i]))});
+    }
+    return worst;
+  };
+  constexpr double kCos30 = 0.8660254037844387;
+  if (sharpest_corner(d) > kCos30) {
+    // Fractions of very unequal edges (a corner made by an earlier chip) give a sliver of a
+    // cap; equal distances along the three edges give a well-shaped one.
+    const double mean = (d[0] + d[1] + d[2]) / 3;
+    for (int i = 0; i < 3; ++i) d[i] = std::min(mean, 0.45 * std::min({len[0], len[1], len[2]}));
+    if (sharpest_corner(d) > kCos30) return false;
+  }
+  Vec3 q[3];
+  for (int i = 0; i < 3; ++i) {
+    q[i] = pv + dir[i] * d[i];
+    if (len[i] - d[i] < min_edge) return false;
+  }
+  for (int i = 0; i < 3; ++i)
+    if (length(q[i] - q[(i + 1) % 3]) < min_edge) return false;
+  Vec3 normal = normalize(cross(q[1] - q[0], q[2] - q[0]));
+  const bool flipped = dot(normal, pv - q[0]) < 0;
+  if (flipped) normal = normal * -1.0;
+  // Only v may lie outside the cut, with a margin, and the origin must stay well inside: the
+  // rock stays star-shaped about it.
+  const double margin = 0.05 * min_edge;
+  if (dot(normal, Vec3{} - q[0]) > -margin) return false;
+  std::set<std::uint32_t> used;
+  for (const auto& f : p.faces) used.insert(f.begin(), f.end());
+  for (std::uint32_t w : used)
+    if (w != v && dot(normal, p.vertices[w] - q[0]) > -margin) return false;
+
+  const std::uint32_t first = static_cast<std::uint32_t>(p.vertices.size());
+  for (const Vec3& x : q) p.vertices.push_back(x);
+  auto cut_on = [&](std::uint32_t n) {
+    return first + static_cast<std::uint32_t>(std::find(ns.begin(), ns.end(), n) - ns.begin());
+  };
+  for (std::size_t fi : around) {
+    auto& f = p.faces[fi];
+    const std::size_t k = static_cast<std::size_t>(std::find(f.begin(), f.end(), v) - f.begin());
+    const std::uint32_t prev = f[(k + f.size() - 1) % f.size()], next = f[(k + 1) % f.size()];
+    f[k] = cut_on(prev);  // … prev → (cut on v–prev) → (cut on v–next) → next …
+    f.insert(f.begin() + static_cast<std::ptrdiff_t>(k) + 1, cut_on(next));
+  }
+  // The cap: the cut triangle, counter-clockwise seen from outside (from the side v was on).
+  p.faces.push_back(flipped ? std::vector<std::uint32_t>{first, first + 2, first + 1}
+                            : std::vector<std::uint32_t>{first, first + 1, first + 2});
+  return true;
+}
+
+ChipRock chip_rock(const Params& params) {
+  Polyhedron poly = make_box({params.box.x, params.box.y, params.box.z});
+  const double unit = params.unit;
+  const double min_edge = 0.6 * unit;
+
+  // Rounds of chipping: round 1 picks among the box's corners, every later round among the
+  // corners the round before it made (3.3.6: many rounds erode, few break off blocks).
+  std::vector<std::uint32_t> candidates = {0, 1, 2, 3, 4, 5, 6, 7};
+  Rng order(params.seed, kChipOrder);
+  Rng depth(params.seed, kChipDepth);
+  for (int round = 0; round < params.rounds && !candidates.empty(); ++round) {
+    for (std::uint32_t i = static_cast<std::uint32_t>(candidates.size()) - 1; i > 0; --i)
+      std::swap(candidates[i], candidates[order.below(i + 1)]);
+    std::vector<std::uint32_t> made;
+    int chipped = 0;
+    for (std::uint32_t v : candidates) {
+      if (chipped == params.chips) break;
+      std::array<double, 3> t;
+      for (double& x : t) x = params.chip_depth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
+      const std::uint32_t before = static_cast<std::uint32_t>(poly.vertices.size());
+      if (!chip_corner(poly, v, t, min_edge)) continue;
+      ++chipped;
+      for (std::uint32_t w = before; w < poly.vertices.size(); ++w) made.push_back(w);
+    }
+    // A corner made this round may have been cut away again by a later chip of the same round.
+    std::set<std::uint32_t> used;
+    for (const auto& f : poly.faces) used.insert(f.begin(), f.end());
+    candidates.clear();
+    for (std::uint32_t w : made)
+      if (used.count(w)) candidates.push_back(w);
+  }
+
+  // Mesh vertices: the polyhedron's corners, then the segment points of every feature edge.
+  ChipRock out;
+  std::map<std::uint32_t, std::uint32_t> corner_index;
+  for (const auto& f : poly.faces)
+    for (std::uint32_t v : f)
+      if (!corner_index.count(v)) {
+        corner_index[v] = static_cast<std::uint32_t>(out.mesh.positions.size());
+        out.mesh.positions.push_back(poly.vertices[v]);
+        out.corners.push_back(corner_index[v]);
+      }
+  // Each edge is segmented once, from its lower to its higher vertex index (3.3.1).
+  std::map<std::uint64_t, std::vector<std::uint32_t>> chains;
+  for (const auto& f : poly.faces)
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::uint32_t a = std::min(f[i], f[(i + 1) % f.size()]), b = std::max(f[i], f[(i + 1) % f.size()]);
+      const std::uint64_t id = edge_id(a, b);
+      if (chains.count(id)) continue;
+      const Vec3 pa = poly.vertices[a], pb = poly.vertices[b];
+      const double L = length(pb - pa);
+      const int n = std::max(1, static_cast<int>(std::floor(L / unit)));
+      std::vector<std::uint32_t> chain = {corner_index[a]};
+      for (int k = 1; k < n; ++k) {
+        // Jitter along the edge keeps the point on both faces; |shift| ≤ ¼·S ≤ ¼ segment.
+        const double shift = params.jitter * unit * (unit_at(params.seed, kSegmentJitter, id * 64 + static_cast<std::uint64_t>(k)) - 0.5);
+        const double s = static_cast<double>(k) / n + shift / L;
+        chain.push_back(static_cast<std::uint32_t>(out.mesh.positions.size()));
+        out.mesh.positions.push_back(pa + (pb - pa) * s);
+      }
+      chain.push_back(corner_index[b]);
+      chains[id] = std::move(chain);
+    }
+
+  // Each face in its own plane: the boundary from the chains, the inside from the tessellator.
+  // Where a face's refinement needs a boundary segment split, the chain is split at its
+  // midpoint — for both faces that share it — and the faces are tessellated again.
+  struct FaceFrame {
+    Vec3 o, u, w;
+  };
+  std::vector<FaceFrame> frames;
+  for (const auto& f : poly.faces) {
+    const Vec3 n = newell_normal(poly, f);
+    const Vec3 o = poly.vertices[f[0]];
+    const Vec3 u = normalize(poly.vertices[f[1]] - o);
+    frames.push_back({o, u, cross(n, u)});
+  }
+  auto boundary_of = [&](const std::vector<std::uint32_t>& f, std::vector<std::pair<std::uint64_t, std::size_t>>* where) {
+    std::vector<std::uint32_t> boundary;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::uint32_t a = f[i], b = f[(i + 1) % f.size()];
+      const auto& chain = chains[edge_id(a, b)];
+      for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+        boundary.push_back(a < b ? chain[k] : chain[chain.size() - 1 - k]);
+        // Segment `boundary.size() - 1` is segment (a < b ? k : size - 2 - k) of the chain.
+        if (where) where->emplace_back(edge_id(a, b), a < b ? k : chain.size() - 2 - k);
+      }
+    }
+    return boundary;
+  };
+  std::vector<PolygonMesh> meshes(poly.faces.size());
+  std::vector<std::vector<std::uint32_t>> boundaries(poly.faces.size());
+  constexpr int kPasses = 10;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    std::map<std::uint64_t, std::set<std::size_t>> splits;
+    for (std::size_t fi = 0; fi < poly.faces.size(); ++fi) {
+      std::vector<std::pair<std::uint64_t, std::size_t>> where;
+      boundaries[fi] = boundary_of(poly.faces[fi], &where);
+      const FaceFrame& fr = frames[fi];
+      std::vector<Point2> flat;
+      for (std::uint32_t v : boundaries[fi]) {
+        const Vec3 d = out.mesh.positions[v] - fr.o;
+        flat.push_back({dot(d, fr.u), dot(d, fr.w)});
+      }
+      std::vector<std::size_t> encroached;
+      meshes[fi] = tessellate_polygon(flat, unit, params.tessellation, &encroached);
+      for (std::size_t k : encroached) {
+        const auto& chain = chains[where[k].first];
+        const Vec3 a = out.mesh.positions[chain[where[k].second]], b = out.mesh.positions[chain[where[k].second + 1]];
+        if (length(b - a) > 0.3 * unit) splits[where[k].first].insert(where[k].second);
+      }
+    }
+    if (splits.empty() || pass == kPasses - 1) break;  // the last pass meshes what is there
+    for (auto& [id, segments] : splits) {
+      auto& chain = chains[id];
+      for (auto it = segments.rbegin(); it != segments.rend(); ++it) {  // back to front: indices stay valid
+        // A segment that starts or ends at a corner is split at unit·2^k from the corner
+        // (Ruppert's concentric shells): split points on the two sides of a corner then sit at
+        // equal distances, which stops the splits from chasing each other into the corner.
+        const Vec3 a = out.mesh.positions[chain[*it]], b = out.mesh.positions[chain[*it + 1]];
+        const double L = length(b - a);
+        double d = unit;
+        while (d > 0.75 * L) d *= 0.5;
+        while (d < 0.25 * L) d *= 2;
+        Vec3 m = (a + b) * 0.5;
+        if (*it == 0) m = a + (b - a) * (d / L);
+        else if (*it + 2 == chain.size()) m = b + (a - b) * (d / L);
+        chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(*it) + 1, static_cast<std::uint32_t>(out.mesh.positions.size()));
+        out.mesh.positions.push_back(m);
+      }
+    }
+  }
+  for (const auto& [id, chain] : chains)
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) out.feature_edges.emplace_back(chain[k], chain[k + 1]);
+  for (std::size_t fi = 0; fi < poly.faces.size(); ++fi) {
+    const PolygonMesh& pm = meshes[fi];
+    const FaceFrame& fr = frames[fi];
+    std::vector<std::uint32_t> global(boundaries[fi]);
+    for (std::size_t k = boundaries[fi].size(); k < pm.points.size(); ++k) {
+      global.push_back(static_cast<std::uint32_t>(out.mesh.positions.size()));
+      out.mesh.positions.push_back(fr.o + fr.u * pm.points[k].x + fr.w * pm.points[k].y);
+    }
+    for (const auto& t : pm.triangles) out.mesh.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
+  }
+  roughen(out.mesh, params.roughness, params.seed);
+  return out;
+}
+
+}  // namespace rock
