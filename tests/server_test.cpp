@@ -320,7 +320,9 @@ TEST(Server, HostileQueriesGetProblemJsonAndTheServerStaysHealthy) {
       const auto j = nlohmann::json::parse(r->body);
       EXPECT_EQ(j["status"], h.status);
       EXPECT_TRUE(j.contains("type") && j.contains("title") && j.contains("detail"));
-      if (!h.param.empty()) EXPECT_EQ(j.value("param", ""), h.param) << r->body;
+      if (!h.param.empty()) {
+        EXPECT_EQ(j.value("param", ""), h.param) << r->body;
+      }
     }
   }
   EXPECT_GE(std::size(cases), 40u);
