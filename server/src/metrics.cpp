@@ -60,12 +60,19 @@ std::string Metrics::prometheus_text(const Snapshot& s) const {
   generation_seconds_.write(out, "rockd_generation_duration_seconds", "");
   metric("rockd_generations_total", "counter", "Bodies generated (cache misses that did the work).", std::to_string(generations_.load()));
   metric("rockd_rejected_total", "counter", "Requests answered 503 because the generation queue was full.", std::to_string(rejected_.load()));
-  metric("rockd_cache_hits_total", "counter", "Mesh cache hits.", std::to_string(s.cache_hits));
-  metric("rockd_cache_misses_total", "counter", "Mesh cache misses.", std::to_string(s.cache_misses));
-  metric("rockd_cache_evictions_total", "counter", "Mesh cache evictions.", std::to_string(s.cache_evictions));
-  metric("rockd_cache_entries", "gauge", "Bodies in the mesh cache.", std::to_string(s.cache_entries));
-  metric("rockd_cache_bytes", "gauge", "Bytes held by the mesh cache.", std::to_string(s.cache_bytes));
-  metric("rockd_cache_capacity_bytes", "gauge", "Capacity of the mesh cache (--cache-mb).", std::to_string(s.cache_capacity));
+  // The body cache keeps its plain names; the preview and mesh caches carry a prefix.
+  auto cache = [&](const std::string& prefix, const char* what, const CacheStats& c) {
+    const std::string w = what;
+    metric(("rockd_" + prefix + "hits_total").c_str(), "counter", (w + " cache hits.").c_str(), std::to_string(c.hits));
+    metric(("rockd_" + prefix + "misses_total").c_str(), "counter", (w + " cache misses.").c_str(), std::to_string(c.misses));
+    metric(("rockd_" + prefix + "evictions_total").c_str(), "counter", (w + " cache evictions.").c_str(), std::to_string(c.evictions));
+    metric(("rockd_" + prefix + "entries").c_str(), "gauge", (w + " cache entries.").c_str(), std::to_string(c.entries));
+    metric(("rockd_" + prefix + "bytes").c_str(), "gauge", (w + " cache bytes held.").c_str(), std::to_string(c.bytes));
+    metric(("rockd_" + prefix + "capacity_bytes").c_str(), "gauge", (w + " cache capacity.").c_str(), std::to_string(c.capacity));
+  };
+  cache("cache_", "Body (GLB, glTF, OBJ, JSON)", s.bodies);
+  cache("preview_cache_", "Preview (PNG)", s.previews);
+  cache("mesh_cache_", "Generated-mesh", s.meshes);
   metric("rockd_inflight_generations", "gauge", "Generations running now.", std::to_string(s.inflight));
   metric("rockd_queued_generations", "gauge", "Requests waiting for a generation slot.", std::to_string(s.queued));
   metric("rockd_uptime_seconds", "gauge", "Seconds since start.", number(s.uptime_seconds));

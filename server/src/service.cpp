@@ -202,7 +202,7 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   if (etag_matches(req.get_header_value("If-None-Match"), etag)) {
     res.set_header("ETag", etag);
     res.set_header("Cache-Control", kImmutable);
-    res.set_header("X-Cache", cache_.get(identity_key + (want_gzip ? ".gz" : "")) ? "HIT" : "MISS");
+    res.set_header("X-Cache", "HIT");  // answered from the parameters alone: nothing was made
     res.status = 304;
     return;
   }
@@ -310,8 +310,8 @@ void RockService::handle_healthz(const httplib::Request&, httplib::Response& res
 void RockService::handle_metrics(const httplib::Request&, httplib::Response& res) {
   const auto c = cache_.stats();
   res.set_header("Cache-Control", "no-store");
-  res.set_content(metrics_.prometheus_text({c.entries, c.bytes, c.capacity, c.hits, c.misses, c.evictions,
-                                            admission_.inflight(), admission_.queued(), seconds_since(started_)}),
+  res.set_content(metrics_.prometheus_text({c, previews_.stats(), meshes_.stats(), admission_.inflight(), admission_.queued(),
+                                            seconds_since(started_)}),
                   "text/plain; version=0.0.4; charset=utf-8");
 }
 
@@ -340,6 +340,7 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
   if (etag_matches(req.get_header_value("If-None-Match"), etag)) {
     res.set_header("ETag", etag);
     res.set_header("Cache-Control", kImmutable);
+    res.set_header("X-Cache", "HIT");
     res.status = 304;
     return;
   }

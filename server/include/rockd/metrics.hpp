@@ -8,6 +8,8 @@
 #include <mutex>
 #include <string>
 
+#include "rockd/lru_cache.hpp"
+
 namespace rockd {
 
 // A histogram with fixed bucket bounds in seconds.
@@ -38,8 +40,7 @@ class Metrics {
 
   // Gauges and cache figures come from their owners at scrape time.
   struct Snapshot {
-    std::size_t cache_entries, cache_bytes, cache_capacity;
-    std::uint64_t cache_hits, cache_misses, cache_evictions;
+    CacheStats bodies, previews, meshes;
     std::size_t inflight, queued;
     double uptime_seconds;
   };
