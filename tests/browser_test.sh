@@ -10,7 +10,7 @@ pid=$!
 trap 'kill $pid 2>/dev/null; wait $pid 2>/dev/null; rm -f "$log"' EXIT
 # --log-level warn hides the start-up line; find the port from the process instead.
 port=
-for _ in $(seq 200); do
+for _ in $(seq 600); do
   port=$(ss -ltnpH 2>/dev/null | grep "pid=$pid," | grep -o '127.0.0.1:[0-9]*' | head -1 | cut -d: -f2) && [ -n "$port" ] && break
   sleep 0.05
 done

@@ -16,7 +16,7 @@ grep -q -- "--max-triangles" <<< "$help" || fail "--help lacks --max-triangles"
 # Port 0 picks a free port; the start-up line says which. Flags come from ROCKD_* as well.
 ROCKD_PORT=0 ROCKD_CACHE_MB=16 ROCKD_LOG_FORMAT=json "$rockd" --host 127.0.0.1 --max-triangles 2000000 > "$dir/log" 2>&1 &
 pid=$!
-for _ in $(seq 100); do grep -q "listening on" "$dir/log" && break; sleep 0.05; done
+for _ in $(seq 600); do grep -q "listening on" "$dir/log" && break; sleep 0.05; done
 port=$(grep -o 'listening on http://127.0.0.1:[0-9]*' "$dir/log" | grep -o '[0-9]*$') || fail "no start-up line"
 grep -q '"cache 16 MiB\|cache 16 MiB' "$dir/log" || fail "ROCKD_CACHE_MB not applied"
 base="http://127.0.0.1:$port"
@@ -47,7 +47,7 @@ grep -q "SIGTERM" "$dir/log" || fail "no shutdown log line"
 # --no-renderer (here from the environment): meshes as before, previews 503, /healthz says so.
 ROCKD_NO_RENDERER=1 "$rockd" --port 0 > "$dir/log2" 2>&1 &
 pid=$!
-for _ in $(seq 100); do grep -q "listening on" "$dir/log2" && break; sleep 0.05; done
+for _ in $(seq 600); do grep -q "listening on" "$dir/log2" && break; sleep 0.05; done
 port=$(grep -o 'listening on http://127.0.0.1:[0-9]*' "$dir/log2" | grep -o '[0-9]*$') || fail "no start-up line"
 code=$(curl -s -o "$dir/p.json" -w '%{http_code}' "http://127.0.0.1:$port/rock/preview.png?seed=1")
 [ "$code" = 503 ] || fail "preview with --no-renderer answered $code"

@@ -240,6 +240,12 @@ ChipRock chip_rock(const Params& params) {
     }
     return boundary;
   };
+  // Splits stop at 0.3 of the smaller of S_unit and the shortest feature edge: a face narrower
+  // than S_unit needs segments of its own width to be tessellated well.
+  double shortest = unit;
+  for (const auto& [id, chain] : chains)
+    shortest = std::min(shortest, length(out.mesh.positions[chain.back()] - out.mesh.positions[chain.front()]));
+  const double min_split = 0.3 * shortest;
   std::vector<PolygonMesh> meshes(poly.faces.size());
   std::vector<std::vector<std::uint32_t>> boundaries(poly.faces.size());
   constexpr int kPasses = 10;
@@ -259,7 +265,7 @@ ChipRock chip_rock(const Params& params) {
       for (std::size_t k : encroached) {
         const auto& chain = chains[where[k].first];
         const Vec3 a = out.mesh.positions[chain[where[k].second]], b = out.mesh.positions[chain[where[k].second + 1]];
-        if (length(b - a) > 0.3 * unit) splits[where[k].first].insert(where[k].second);
+        if (length(b - a) > min_split) splits[where[k].first].insert(where[k].second);
       }
     }
     if (splits.empty() || pass == kPasses - 1) break;  // the last pass meshes what is there
