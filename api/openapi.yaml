@@ -427,8 +427,8 @@ components:
     tessellation:
       name: tessellation
       in: query
-      description: 'method=chip: face tessellation: delaunay (refined constrained Delaunay, no angle under 15°), earclip (3.3.2) or sharpest (3.3.3).'
-      schema: {type: string, enum: [delaunay, earclip, sharpest], default: delaunay}
+      description: 'method=chip: face tessellation: delaunay (refined constrained Delaunay, no angle under 15° in the tested space), subdivide (recursive subdivision of segmented edges, 3.3.4), earclip (3.3.2) or sharpest (3.3.3).'
+      schema: {type: string, enum: [delaunay, subdivide, earclip, sharpest], default: delaunay}
     Accept:
       name: Accept
       in: header

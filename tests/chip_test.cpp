@@ -138,7 +138,7 @@ TEST(Chip, FeatureInvariantsHoldAfterEveryChip) {
 // Seeds × box shapes × chips/rounds × tessellations.
 TEST(Chip, EveryRockIsAClosedStarShapedGenusZeroManifoldWithItsFeatureEdges) {
   int cases = 0;
-  for (Tessellation tess : {Tessellation::delaunay, Tessellation::earclip, Tessellation::sharpest})
+  for (Tessellation tess : {Tessellation::delaunay, Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest})
     for (Vec3d box : {Vec3d{1, 0.75, 0.55}, Vec3d{1, 1, 1}, Vec3d{1, 0.8, 0.15}, Vec3d{0.3, 1, 0.2}})
       for (auto [chips, rounds] : {std::pair{0, 0}, std::pair{1, 1}, std::pair{3, 1}, std::pair{8, 2}, std::pair{8, 6}})
         for (std::uint64_t seed = 0; seed < 4; ++seed) {
@@ -160,14 +160,14 @@ TEST(Chip, EveryRockIsAClosedStarShapedGenusZeroManifoldWithItsFeatureEdges) {
           ASSERT_LE(r.mesh.triangles.size(), triangle_count(p));  // the budget estimate bounds the work
           ++cases;
         }
-  EXPECT_EQ(cases, 3 * 4 * 5 * 4);
+  EXPECT_EQ(cases, 4 * 4 * 5 * 4);
 }
 
 // The quality bar: with the default tessellation no triangle has an angle under 15°. The
 // figures for all three methods are printed for the README.
 TEST(Chip, DefaultTessellationHasNoTriangleUnderFifteenDegrees) {
   std::map<Tessellation, std::vector<double>> angles;
-  for (Tessellation tess : {Tessellation::delaunay, Tessellation::earclip, Tessellation::sharpest})
+  for (Tessellation tess : {Tessellation::delaunay, Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest})
     for (std::uint64_t seed = 0; seed < 120; ++seed) {
       Params p = chip_params(seed);
       p.tessellation = tess;
@@ -185,6 +185,9 @@ TEST(Chip, DefaultTessellationHasNoTriangleUnderFifteenDegrees) {
   }
   EXPECT_GE(angles[Tessellation::delaunay].front(), 15.0);
   EXPECT_GT(angles[Tessellation::delaunay][angles[Tessellation::delaunay].size() / 2], 40.0);
+  // And the default is the default because it is better than the thesis's own methods.
+  for (Tessellation other : {Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest})
+    EXPECT_GT(angles[Tessellation::delaunay][angles[Tessellation::delaunay].size() / 2], angles[other][angles[other].size() / 2]);
 }
 
 TEST(Chip, PresetsMakeBlocksSlabsAndErodedStones) {
@@ -206,7 +209,7 @@ TEST(Chip, ParametersAreValidatedAndOnlyTheMethodsOwnAreInTheKey) {
   const std::pair<const char*, const char*> bad[] = {
       {"box", "1,2,0.5"}, {"box", "1,0.5"}, {"box", "1,0.5,0.5,0.5"}, {"box", "0.05,1,1"}, {"unit", "0.01"},
       {"unit", "1"},      {"jitter", "0.6"}, {"chips", "9"},          {"rounds", "7"},       {"chip_depth", "0.5"},
-      {"chip_depth", "0.01"}, {"chip_variation", "1"}, {"tessellation", "subdivide"},
+      {"chip_depth", "0.01"}, {"chip_variation", "1"}, {"tessellation", "voronoi"},
   };
   for (auto [name, value] : bad) {
     const auto p = parse_params(std::vector<RawParam>{{"method", "chip"}, {name, value}});

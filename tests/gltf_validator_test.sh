@@ -20,7 +20,7 @@ for preset in boulder pebble chunky lumpy gem block slab eroded; do
 done
 "$rockgen" -q --seed 8 --iterations 7 --size 1000 --roughness 0.25 -o "$dir/big.glb"          # 32-bit indices
 "$rockgen" -q --seed 9 --size 0.01 --movement half --smoothing false --growth 0,2 -o "$dir/tiny.gltf"
-for tess in earclip sharpest; do
+for tess in subdivide earclip sharpest; do
   "$rockgen" -q --method chip --tessellation $tess --chips 8 --rounds 2 --seed 4 --normals mix -o "$dir/chip-$tess.gltf"
 done
 node "$here/tools/validate_gltf.mjs" "$dir"/*.glb "$dir"/*.gltf

@@ -8,6 +8,7 @@
 #include "rock/chip.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <map>
 #include <set>
@@ -171,6 +172,7 @@ ChipRock chip_rock(const Params& params) {
       for (double& x : t) x = params.chip_depth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
       const std::uint32_t before = static_cast<std::uint32_t>(poly.vertices.size());
       if (!chip_corner(poly, v, t, min_edge)) continue;
+      assert(check_features(poly).empty());  // debug builds check the invariant after every chip
       ++chipped;
       for (std::uint32_t w = before; w < poly.vertices.size(); ++w) made.push_back(w);
     }

@@ -43,7 +43,7 @@ constexpr std::array kSpecs = {
     ParamSpec{"rounds", "integer", "0 … 6", "1", "method=chip: rounds of chipping, each on the corners the last made"},
     ParamSpec{"chip_depth", "number", "0.05 … 0.45", "0.25", "method=chip: fraction of each feature edge cut away at a corner"},
     ParamSpec{"chip_variation", "number", "0 … 0.9", "0.3", "method=chip: random relative variation of chip_depth per edge"},
-    ParamSpec{"tessellation", "enum", "delaunay|earclip|sharpest", "delaunay", "method=chip: face tessellation (refined Delaunay; 3.3.2; 3.3.3)"},
+    ParamSpec{"tessellation", "enum", "delaunay|subdivide|earclip|sharpest", "delaunay", "method=chip: face tessellation (refined Delaunay; 3.3.4; 3.3.2; 3.3.3)"},
 };
 
 constexpr std::array kPresets = {
@@ -194,7 +194,7 @@ std::optional<ParamError> set_param(Draft& d, std::string_view name, std::string
   } else if (name == "chip_variation") {
     return set_number(name, text, 0, 0.9, p.chip_variation);
   } else if (name == "tessellation") {
-    return set_enum(name, text, std::array{Tessellation::delaunay, Tessellation::earclip, Tessellation::sharpest}, p.tessellation);
+    return set_enum(name, text, std::array{Tessellation::delaunay, Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest}, p.tessellation);
   } else if (name == "material") {
     return set_enum(name, text, std::array{Material::granite, Material::gem}, p.material);
   } else {
@@ -329,6 +329,7 @@ std::string_view to_string(Normals n) {
 std::string_view to_string(Tessellation t) {
   switch (t) {
     case Tessellation::delaunay: return "delaunay";
+    case Tessellation::subdivide: return "subdivide";
     case Tessellation::earclip: return "earclip";
     case Tessellation::sharpest: return "sharpest";
   }

@@ -242,6 +242,137 @@ PolygonMesh clip_ears(const std::vector<Point2>& boundary, double unit, bool sha
   return out;
 }
 
+// Recursive subdivision of segmented edges (thesis 3.3.4). The face is first cut into
+// triangle-like polygons by a fan of chords from its first corner; a triangle-like polygon —
+// a loop of points with three corners — is split into four by the points nearest the middle
+// of its three sides, joined by new segmented chords; a side of one segment cannot be split
+// without changing the neighbour's boundary, so a polygon with such a side is finished by
+// sharpest-ear clipping (3.3.3) instead.
+class Subdivider {
+ public:
+  Subdivider(const std::vector<Point2>& boundary, double unit) : unit_(unit) { out_.points = boundary; }
+
+  PolygonMesh run(const std::vector<std::uint32_t>& corners_of_face) {
+    const std::size_t B = out_.points.size();
+    const std::size_t k = corners_of_face.size();
+    // Fan: triangle-like pieces (c0, c_j, c_{j+1}), with chords c0→c_j for 2 ≤ j ≤ k−2.
+    std::vector<std::vector<std::uint32_t>> chords(k);  // chords[j]: c0 → c_j, inclusive
+    for (std::size_t j = 2; j + 1 < k; ++j) chords[j] = chord(corners_of_face[0], corners_of_face[j]);
+    auto along = [&](std::uint32_t from, std::uint32_t to) {  // boundary points from → to, inclusive
+      std::vector<std::uint32_t> side;
+      for (std::uint32_t i = from;; i = static_cast<std::uint32_t>((i + 1) % B)) {
+        side.push_back(i);
+        if (i == to) break;
+      }
+      return side;
+    };
+    for (std::size_t j = 1; j + 1 < k; ++j) {
+      const std::uint32_t c0 = corners_of_face[0], a = corners_of_face[j], b = corners_of_face[j + 1];
+      std::vector<std::uint32_t> loop;
+      std::array<std::size_t, 3> corner{};
+      // Side 1: c0 → a (boundary when j == 1, else the chord).
+      std::vector<std::uint32_t> s1 = j == 1 ? along(c0, a) : chords[j];
+      std::vector<std::uint32_t> s2 = along(a, b);
+      std::vector<std::uint32_t> s3 = j + 2 == k ? along(b, c0) : reversed(chords[j + 1]);
+      corner[0] = 0;
+      loop.insert(loop.end(), s1.begin(), s1.end() - 1);
+      corner[1] = loop.size();
+      loop.insert(loop.end(), s2.begin(), s2.end() - 1);
+      corner[2] = loop.size();
+      loop.insert(loop.end(), s3.begin(), s3.end() - 1);
+      split(loop, corner, 0);
+    }
+    return std::move(out_);
+  }
+
+ private:
+  static std::vector<std::uint32_t> reversed(std::vector<std::uint32_t> v) {
+    std::reverse(v.begin(), v.end());
+    return v;
+  }
+  // A new straight, segmented chord from a to b (N = floor(L / S_unit)), inclusive.
+  std::vector<std::uint32_t> chord(std::uint32_t a, std::uint32_t b) {
+    const Point2 pa = out_.points[a], pb = out_.points[b];
+    const int n = std::max(1, static_cast<int>(std::floor(std::sqrt(dist2(pa, pb)) / unit_)));
+    std::vector<std::uint32_t> c = {a};
+    for (int i = 1; i < n; ++i) {
+      c.push_back(static_cast<std::uint32_t>(out_.points.size()));
+      out_.points.push_back({pa.x + (pb.x - pa.x) * i / n, pa.y + (pb.y - pa.y) * i / n});
+    }
+    c.push_back(b);
+    return c;
+  }
+  // The loop index of the point nearest the middle (by length) of the side from corner i.
+  std::size_t middle(const std::vector<std::uint32_t>& loop, std::size_t from, std::size_t to) const {
+    const std::size_t n = loop.size();
+    std::vector<double> at = {0};
+    for (std::size_t i = from; i != to; i = (i + 1) % n)
+      at.push_back(at.back() + std::sqrt(dist2(out_.points[loop[i]], out_.points[loop[(i + 1) % n]])));
+    std::size_t best = 1;
+    for (std::size_t i = 1; i + 1 < at.size(); ++i)
+      if (std::abs(at[i] - at.back() / 2) < std::abs(at[best] - at.back() / 2)) best = i;
+    return (from + best) % n;
+  }
+
+  void split(const std::vector<std::uint32_t>& loop, std::array<std::size_t, 3> corner, int depth) {
+    const std::size_t n = loop.size();
+    auto side_points = [&](int i) { return (corner[(i + 1) % 3] + n - corner[i]) % n; };  // segments of side i
+    if (n == 3) {
+      emit_triangle(loop[0], loop[1], loop[2]);
+      return;
+    }
+    if (depth > 12 || side_points(0) < 2 || side_points(1) < 2 || side_points(2) < 2) {
+      finish_by_ears(loop);
+      return;
+    }
+    std::array<std::size_t, 3> d;
+    for (int i = 0; i < 3; ++i) d[i] = middle(loop, corner[i], corner[(i + 1) % 3]);
+    const std::vector<std::uint32_t> c01 = chord(loop[d[0]], loop[d[1]]), c12 = chord(loop[d[1]], loop[d[2]]),
+                                     c20 = chord(loop[d[2]], loop[d[0]]);
+    auto piece = [&](std::size_t from, std::size_t to, const std::vector<std::uint32_t>& back) {
+      // loop[from] … loop[to] along the parent, then back along a chord (its interior points).
+      std::vector<std::uint32_t> p;
+      for (std::size_t i = from; i != to; i = (i + 1) % n) p.push_back(loop[i]);
+      p.push_back(loop[to]);
+      p.insert(p.end(), back.rbegin() + 1, back.rend() - 1);
+      return p;
+    };
+    for (int i = 0; i < 3; ++i) {
+      // The corner piece around corner i+1: from d[i] to d[i+1] along the parent, back by chord.
+      const auto& c = i == 0 ? c01 : i == 1 ? c12 : c20;
+      const std::vector<std::uint32_t> p = piece(d[i], d[(i + 1) % 3], c);
+      const std::size_t corner_at = (corner[(i + 1) % 3] + n - d[i]) % n;
+      const std::size_t end_at = (d[(i + 1) % 3] + n - d[i]) % n;
+      split(p, {0, corner_at, end_at}, depth + 1);
+    }
+    std::vector<std::uint32_t> centre;
+    centre.insert(centre.end(), c01.begin(), c01.end() - 1);
+    const std::size_t at1 = centre.size();
+    centre.insert(centre.end(), c12.begin(), c12.end() - 1);
+    const std::size_t at2 = centre.size();
+    centre.insert(centre.end(), c20.begin(), c20.end() - 1);
+    split(centre, {0, at1, at2}, depth + 1);
+  }
+
+  void emit_triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    if (orient(out_.points[a], out_.points[b], out_.points[c]) > 0) out_.triangles.push_back({a, b, c});
+  }
+  void finish_by_ears(const std::vector<std::uint32_t>& loop) {
+    std::vector<Point2> pts;
+    for (std::uint32_t v : loop) pts.push_back(out_.points[v]);
+    const PolygonMesh m = clip_ears(pts, unit_, true);
+    std::vector<std::uint32_t> global(loop);
+    for (std::size_t i = loop.size(); i < m.points.size(); ++i) {
+      global.push_back(static_cast<std::uint32_t>(out_.points.size()));
+      out_.points.push_back(m.points[i]);
+    }
+    for (const auto& t : m.triangles) out_.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
+  }
+
+  double unit_;
+  PolygonMesh out_;
+};
+
 }  // namespace
 
 PolygonMesh tessellate_polygon(const std::vector<Point2>& boundary, double unit, Tessellation method,
@@ -250,6 +381,17 @@ PolygonMesh tessellate_polygon(const std::vector<Point2>& boundary, double unit,
     case Tessellation::delaunay: return delaunay(boundary, unit, encroached);
     case Tessellation::earclip: return clip_ears(boundary, unit, false);
     case Tessellation::sharpest: return clip_ears(boundary, unit, true);
+    case Tessellation::subdivide: {
+      // The polygon's corners: boundary points where it turns (the rest lie on straight sides).
+      std::vector<std::uint32_t> corners;
+      const std::size_t B = boundary.size();
+      double size2 = 0;
+      for (const Point2& q : boundary) size2 = std::max(size2, dist2(q, boundary[0]));
+      for (std::size_t i = 0; i < B; ++i)
+        if (orient(boundary[(i + B - 1) % B], boundary[i], boundary[(i + 1) % B]) > 1e-9 * size2)
+          corners.push_back(static_cast<std::uint32_t>(i));
+      return Subdivider(boundary, unit).run(corners);
+    }
   }
   return {};
 }

@@ -50,6 +50,16 @@ try {
     if (r.status() !== 200) fail(`${link} answered ${r.status()}`);
   }
 
+  // At phone width the grid reflows: nothing wider than the screen.
+  const phone = await browser.newPage({ viewport: { width: 390, height: 844 } });
+  phone.on('pageerror', (e) => errors.push(String(e)));
+  await phone.goto(base + '/', { waitUntil: 'load' });
+  const overflow = await phone.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  if (overflow > 0) fail(`the gallery is ${overflow}px wider than a phone screen`);
+  const columns = await phone.evaluate(() => getComputedStyle(document.querySelector('main')).gridTemplateColumns.split(' ').length);
+  if (columns !== 2) fail(`expected 2 columns at phone width, got ${columns}`);
+  await phone.close();
+
   await page.click('main .tile:first-child button');
   await page.waitForFunction(() => window.rockdViewerLoaded, null, { timeout: 60000 });
   await page.waitForTimeout(500);

@@ -24,7 +24,7 @@ enum class Movement { edge, half };
 enum class Format { glb, gltf, obj };
 enum class Normals { smooth, flat, mix };
 enum class Material { granite, gem };
-enum class Tessellation { delaunay, earclip, sharpest };  // method=chip face tessellation
+enum class Tessellation { delaunay, subdivide, earclip, sharpest };  // method=chip face tessellation
 
 // A closed interval [lo, hi] of a random draw (growth, squash_y, squash_z).
 struct Interval {
