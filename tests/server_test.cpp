@@ -396,6 +396,7 @@ TEST(Server, OverloadAnswers503WithRetryAfterWhileHitsStillSucceed) {
   config.threads = 12;
   config.max_inflight = 1;
   config.queue = 0;
+  config.max_triangles = 2'000'000;  // iterations=8: each miss takes long enough to overlap the others
   RunningServer s(config);
   ASSERT_EQ(s.client().Get("/rock?seed=1&iterations=2")->status, 200);  // cached before the storm
   std::atomic<int> ok{0}, overloaded{0}, other{0};
@@ -404,7 +405,7 @@ TEST(Server, OverloadAnswers503WithRetryAfterWhileHitsStillSucceed) {
   for (int i = 0; i < 8; ++i)
     clients.emplace_back([&, i] {
       auto c = s.client();
-      auto r = c.Get("/rock?iterations=7&seed=" + std::to_string(1000 + i));
+      auto r = c.Get("/rock?iterations=8&seed=" + std::to_string(1000 + i));
       if (!r) other++;
       else if (r->status == 200) ok++;
       else if (r->status == 503) {

@@ -23,8 +23,22 @@ using Clock = std::chrono::steady_clock;
 // Bytes handed to the socket per provider call: large, so a cached body goes out in few syscalls.
 constexpr std::size_t kChunk = 1 << 20;
 constexpr const char* kImmutable = "public, max-age=31536000, immutable";
-constexpr const char* kKnownRoutes[] = {"/", "/rock", "/rock.json", "/rock/preview.png", "/healthz", "/metrics", "/openapi.yaml"};
-// Bodies of the routes in kKnownRoutes are all produced here; the list is for metrics and 405s.
+
+// The route table: exact paths for GET and HEAD, also the labels of the metrics and the paths
+// where other methods get 405 instead of 404. It is served from the pre-routing handler:
+// httplib's own routing tries a std::regex per route on every request, which cost a fifth of a
+// cached hit.
+using Handler = void (RockService::*)(const httplib::Request&, httplib::Response&);
+struct Route {
+  const char* path;
+  Handler handler;
+};
+constexpr Route kRoutes[] = {
+    {"/rock", &RockService::handle_rock},       {"/rock.json", &RockService::handle_rock_json},
+    {"/rock/preview.png", &RockService::handle_preview}, {"/", &RockService::handle_gallery},
+    {"/healthz", &RockService::handle_healthz}, {"/metrics", &RockService::handle_metrics},
+    {"/openapi.yaml", &RockService::handle_openapi},
+};
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -113,8 +127,8 @@ void send_overloaded(httplib::Response& res) {
 }  // namespace
 
 std::string route_of(const std::string& path) {
-  for (const char* r : kKnownRoutes)
-    if (path == r) return r;
+  for (const Route& r : kRoutes)
+    if (path == r.path) return r.path;
   return "other";
 }
 
@@ -399,15 +413,6 @@ void RockService::install(httplib::Server& server) {
     if (config_.access_log) log_access(q, r, seconds);
   });
 
-  // GET and HEAD go through this exact-path table in the pre-routing handler: httplib's own
-  // routing tries a std::regex per route on every request, which cost a fifth of a cached hit.
-  using Handler = void (RockService::*)(const httplib::Request&, httplib::Response&);
-  static constexpr std::pair<const char*, Handler> kRoutes[] = {
-      {"/rock", &RockService::handle_rock},       {"/rock.json", &RockService::handle_rock_json},
-      {"/healthz", &RockService::handle_healthz}, {"/metrics", &RockService::handle_metrics},
-      {"/openapi.yaml", &RockService::handle_openapi}, {"/rock/preview.png", &RockService::handle_preview},
-      {"/", &RockService::handle_gallery},
-  };
   // three.js for the gallery's 3D view, from the npm package (no CDN: the gallery works offline).
   if (!config_.three_dir.empty()) server.set_mount_point("/vendor/three", config_.three_dir);
 
