@@ -2,7 +2,8 @@
 # HTTP benchmark of rockd against nginx serving the same bytes, with wrk, on loopback.
 #   bench/http.sh [seconds-per-run]      (default 10; needs scripts/build first)
 # (a) cached GLB hits at 64 connections, rockd vs nginx: requests/s and their ratio;
-# (b) p50/p99 latency of both; (c) cold misses for distinct seeds at iterations 4.
+# (b) p50/p99 latency of both; (c) cold misses for distinct seeds at iterations 4, at 64
+# connections (queueing on the cores) and at 2 (the latency of one miss).
 # Not a test: figures depend on the machine, so only ratios from one run mean much.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -54,7 +55,7 @@ summary() {
        $1=="50%" {p50=ms($2)} $1=="99%" {p99=ms($2)}
        END {printf "%.0f %.3f %.3f\n", rps, p50, p99}'
 }
-run() { wrk -t2 -c64 -d"${secs}s" --latency "$@" 2>&1; }
+run() { wrk -t2 -c${connections:-64} -d"${secs}s" --latency "$@" 2>&1; }
 
 read -r r_rps r_p50 r_p99 < <(run "http://127.0.0.1:$rockd_port/rock?$query" | summary)
 read -r n_rps n_p50 n_p99 < <(run "http://127.0.0.1:$nginx_port/rock.glb" | summary)
@@ -66,10 +67,12 @@ function init() n = 0 end
 function request() n = n + 1; return wrk.format("GET", "/rock?iterations=4&seed=" .. (base + n)) end
 LUA
 read -r m_rps m_p50 m_p99 < <(run -s "$dir/miss.lua" "http://127.0.0.1:$rockd_port/" | summary)
+read -r q_rps q_p50 q_p99 < <(connections=2 run -s "$dir/miss.lua" "http://127.0.0.1:$rockd_port/" | summary)
 
 echo "wrk -t2 -c64 -d${secs}s on $(nproc) cores; GLB of $query: $(stat -c %s "$dir/rock.glb") bytes"
 printf "%-28s %12s %10s %10s\n" "" "requests/s" "p50 ms" "p99 ms"
 printf "%-28s %12s %10s %10s\n" "rockd, cached hits" "$r_rps" "$r_p50" "$r_p99"
 printf "%-28s %12s %10s %10s\n" "nginx, same bytes (static)" "$n_rps" "$n_p50" "$n_p99"
 printf "%-28s %12s %10s %10s\n" "rockd, cold misses (it=4)" "$m_rps" "$m_p50" "$m_p99"
+printf "%-28s %12s %10s %10s\n" "  … at 2 connections" "$q_rps" "$q_p50" "$q_p99"
 awk -v a="$r_rps" -v b="$n_rps" 'BEGIN {printf "rockd / nginx hit throughput: %.2f\n", a / b}'

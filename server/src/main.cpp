@@ -3,7 +3,10 @@
 #include <CLI/CLI.hpp>
 #include <httplib.h>
 #include <malloc.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
@@ -13,6 +16,29 @@
 #include "rockd/logging.hpp"
 #include "rock/render/render_pool.hpp"
 #include "rockd/service.hpp"
+
+namespace {
+
+// Debian's cpp-httplib is built with a listen backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG): when more
+// clients connect at once the kernel drops their SYNs and they retry a second later, which showed
+// up as 1.1 s p99 latencies under wrk. The library does not expose its socket, so find it — the
+// one listening socket of this process on our port — and listen() again: Linux then takes the
+// larger backlog (capped by net.core.somaxconn).
+void widen_listen_backlog(int port) {
+  for (int fd = 3; fd < 1024; ++fd) {
+    int listening = 0;
+    socklen_t len = sizeof listening;
+    if (getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &len) != 0 || !listening) continue;
+    sockaddr_storage addr{};
+    socklen_t alen = sizeof addr;
+    if (getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &alen) != 0) continue;
+    const int p = addr.ss_family == AF_INET ? ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port)
+                : addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port) : -1;
+    if (p == port) listen(fd, 1024);
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // SIGINT and SIGTERM go to one thread that drains the requests in flight (new ones get 503),
@@ -100,6 +126,7 @@ int main(int argc, char** argv) {
     spdlog::critical("cannot listen on {}:{}", host, port);
     return 1;
   }
+  widen_listen_backlog(bound);
   std::thread stopper([&] {
     int sig = 0;
     sigwait(&signals, &sig);

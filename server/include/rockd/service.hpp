@@ -39,10 +39,10 @@ struct ServiceConfig {
   // Connection limits, set explicitly instead of the library's compile-time defaults.
   // HTTP worker threads. httplib serves a keep-alive connection on one thread until it closes,
   // so this is also the number of clients served at once; idle threads cost only memory.
-  std::size_t threads = 64;
+  std::size_t threads = 128;
   int read_timeout_s = 10;              // a slow client cannot hold a worker longer
   int write_timeout_s = 10;
-  std::size_t keep_alive_max = 100;     // requests per connection
+  std::size_t keep_alive_max = 1000;    // requests per connection (each reconnect may wait for a free worker)
   int keep_alive_timeout_s = 5;
   bool access_log = true;
 };
