@@ -56,7 +56,9 @@ TEST(HandlerFuzz, MutatedQueriesGetAKnownStatusAndProblemJson) {
       ASSERT_EQ(res.get_header_value("Content-Type"), "application/problem+json") << req.target;
       const auto j = nlohmann::json::parse(res.body);
       ASSERT_EQ(j["status"], res.status);
-      if (res.status == 400) ASSERT_TRUE(j.contains("param")) << req.target << " " << res.body;
+      if (res.status == 400) {
+        ASSERT_TRUE(j.contains("param")) << req.target << " " << res.body;
+      }
     }
   }
   EXPECT_GT(statuses[200], 100);
