@@ -194,6 +194,14 @@ ChipRock chip_rock(const Params& params) {
         out.mesh.positions.push_back(poly.vertices[v]);
         out.corners.push_back(corner_index[v]);
       }
+  // The shortest feature edge: a face narrower than S_unit needs its jitter and its segment
+  // splits scaled to its own width to be tessellated well.
+  double shortest = unit;
+  for (const auto& f : poly.faces)
+    for (std::size_t i = 0; i < f.size(); ++i)
+      shortest = std::min(shortest, length(poly.vertices[f[(i + 1) % f.size()]] - poly.vertices[f[i]]));
+  const double jitter_scale = std::min(unit, shortest);
+
   // Each edge is segmented once, from its lower to its higher vertex index (3.3.1).
   std::map<std::uint64_t, std::vector<std::uint32_t>> chains;
   for (const auto& f : poly.faces)
@@ -207,7 +215,7 @@ ChipRock chip_rock(const Params& params) {
       std::vector<std::uint32_t> chain = {corner_index[a]};
       for (int k = 1; k < n; ++k) {
         // Jitter along the edge keeps the point on both faces; |shift| ≤ ¼·S ≤ ¼ segment.
-        const double shift = params.jitter * unit * (unit_at(params.seed, kSegmentJitter, id * 64 + static_cast<std::uint64_t>(k)) - 0.5);
+        const double shift = params.jitter * jitter_scale * (unit_at(params.seed, kSegmentJitter, id * 64 + static_cast<std::uint64_t>(k)) - 0.5);
         const double s = static_cast<double>(k) / n + shift / L;
         chain.push_back(static_cast<std::uint32_t>(out.mesh.positions.size()));
         out.mesh.positions.push_back(pa + (pb - pa) * s);
@@ -242,15 +250,10 @@ ChipRock chip_rock(const Params& params) {
     }
     return boundary;
   };
-  // Splits stop at 0.3 of the smaller of S_unit and the shortest feature edge: a face narrower
-  // than S_unit needs segments of its own width to be tessellated well.
-  double shortest = unit;
-  for (const auto& [id, chain] : chains)
-    shortest = std::min(shortest, length(out.mesh.positions[chain.back()] - out.mesh.positions[chain.front()]));
-  const double min_split = 0.3 * shortest;
+  const double min_split = 0.3 * shortest;  // splits stop there
   std::vector<PolygonMesh> meshes(poly.faces.size());
   std::vector<std::vector<std::uint32_t>> boundaries(poly.faces.size());
-  constexpr int kPasses = 10;
+  constexpr int kPasses = 16;
   for (int pass = 0; pass < kPasses; ++pass) {
     std::map<std::uint64_t, std::set<std::size_t>> splits;
     for (std::size_t fi = 0; fi < poly.faces.size(); ++fi) {
