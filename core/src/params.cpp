@@ -1,8 +1,6 @@
 // Parameter parsing, presets and validation (shared/CONTRACT.md, "Parameters").
 //
-// Every value is parsed with std::from_chars: locale-independent, no leading '+' or spaces, no
-// trailing garbage, and overflow is reported rather than wrapped. from_chars accepts "inf" and
-// "nan", so finiteness is checked explicitly.
+// Every value is parsed by rock/strict_number.hpp (std::from_chars, finite, nothing trailing).
 #include "rock/params.hpp"
 
 #include <array>
@@ -11,6 +9,8 @@
 #include <cmath>
 #include <functional>
 #include <string>
+
+#include "rock/strict_number.hpp"
 
 namespace rock {
 namespace {
@@ -76,24 +76,9 @@ ParamError range_error(std::string_view name, std::string_view what, std::string
   return {std::string(name), std::move(detail)};
 }
 
-bool parse_double(std::string_view text, double& out) {
-  if (text.empty()) return false;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, out);
-  return ec == std::errc() && ptr == end && std::isfinite(out);
-}
-
-template <class Int>
-bool parse_int(std::string_view text, Int& out) {
-  if (text.empty()) return false;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, out);
-  return ec == std::errc() && ptr == end;
-}
-
 std::optional<ParamError> set_number(std::string_view name, std::string_view text, double lo, double hi, double& out) {
   double v;
-  if (!parse_double(text, v) || v < lo || v > hi) return range_error(name, "a number in", text);
+  if (!parse_strict(text, v) || v < lo || v > hi) return range_error(name, "a number in", text);
   out = v + 0.0;  // + 0.0 folds -0 into +0, so "-0" and "0" have one canonical key
   return std::nullopt;
 }
@@ -101,8 +86,8 @@ std::optional<ParamError> set_number(std::string_view name, std::string_view tex
 std::optional<ParamError> set_interval(std::string_view name, std::string_view text, double lo, double hi, Interval& out) {
   const auto comma = text.find(',');
   Interval v;
-  if (comma == std::string_view::npos || !parse_double(text.substr(0, comma), v.lo) ||
-      !parse_double(text.substr(comma + 1), v.hi) || v.lo < lo || v.hi > hi || v.lo > v.hi)
+  if (comma == std::string_view::npos || !parse_strict(text.substr(0, comma), v.lo) ||
+      !parse_strict(text.substr(comma + 1), v.hi) || v.lo < lo || v.hi > hi || v.lo > v.hi)
     return range_error(name, "two numbers with lo ≤ hi as", text);
   out = {v.lo + 0.0, v.hi + 0.0};
   return std::nullopt;
@@ -136,17 +121,17 @@ struct Draft {
 std::optional<ParamError> set_param(Draft& d, std::string_view name, std::string_view text) {
   Params& p = d.p;
   if (name == "seed") {
-    if (!parse_int(text, p.seed)) return range_error(name, "an integer in", text);
+    if (!parse_strict(text, p.seed)) return range_error(name, "an integer in", text);
   } else if (name == "method") {
     if (auto e = set_enum(name, text, std::array{Method::inflate, Method::chip}, p.method)) return e;
   } else if (name == "base") {
     if (auto e = set_enum(name, text, std::array{Base::tetra, Base::octa, Base::icosa, Base::cube}, p.base)) return e;
   } else if (name == "iterations") {
-    if (!parse_int(text, p.iterations) || p.iterations < 0 || p.iterations > kMaxIterations)
+    if (!parse_strict(text, p.iterations) || p.iterations < 0 || p.iterations > kMaxIterations)
       return range_error(name, "an integer in", text);
   } else if (name == "phase1") {
     int v;
-    if (!parse_int(text, v) || v < 0 || v > kMaxIterations) return range_error(name, "an integer in", text);
+    if (!parse_strict(text, v) || v < 0 || v > kMaxIterations) return range_error(name, "an integer in", text);
     d.phase1 = v;
   } else if (name == "movement") {
     if (auto e = set_enum(name, text, std::array{Movement::edge, Movement::half}, p.movement)) return e;
@@ -176,7 +161,7 @@ std::optional<ParamError> set_param(Draft& d, std::string_view name, std::string
     std::string_view rest = text;
     for (int i = 0; i < 3; ++i) {
       const auto comma = rest.find(',');
-      if ((i < 2) == (comma == std::string_view::npos) || !parse_double(rest.substr(0, comma), v[i]) || v[i] < 0.1 || v[i] > 1)
+      if ((i < 2) == (comma == std::string_view::npos) || !parse_strict(rest.substr(0, comma), v[i]) || v[i] < 0.1 || v[i] > 1)
         return range_error(name, "three numbers", text);
       rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
     }
@@ -186,9 +171,9 @@ std::optional<ParamError> set_param(Draft& d, std::string_view name, std::string
   } else if (name == "jitter") {
     return set_number(name, text, 0, 0.5, p.jitter);
   } else if (name == "chips") {
-    if (!parse_int(text, p.chips) || p.chips < 0 || p.chips > 8) return range_error(name, "an integer in", text);
+    if (!parse_strict(text, p.chips) || p.chips < 0 || p.chips > 8) return range_error(name, "an integer in", text);
   } else if (name == "rounds") {
-    if (!parse_int(text, p.rounds) || p.rounds < 0 || p.rounds > 6) return range_error(name, "an integer in", text);
+    if (!parse_strict(text, p.rounds) || p.rounds < 0 || p.rounds > 6) return range_error(name, "an integer in", text);
   } else if (name == "chip_depth") {
     return set_number(name, text, 0.05, 0.45, p.chip_depth);
   } else if (name == "chip_variation") {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rock/canonical_key.hpp"
+#include "rock/strict_number.hpp"
 
 namespace rock::render {
 namespace {
@@ -31,17 +32,8 @@ ParamError error(std::string_view name, std::string_view got) {
   return {std::string(name), "unknown preview parameter"};
 }
 
-bool number(std::string_view t, double lo, double hi, double& out) {
-  if (t.empty()) return false;
-  auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
-  return ec == std::errc() && p == t.data() + t.size() && std::isfinite(out) && out >= lo && out <= hi;
-}
-
-bool integer(std::string_view t, int lo, int hi, int& out) {
-  if (t.empty()) return false;
-  auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
-  return ec == std::errc() && p == t.data() + t.size() && out >= lo && out <= hi;
-}
+bool number(std::string_view t, double lo, double hi, double& out) { return parse_strict(t, out) && out >= lo && out <= hi; }
+bool integer(std::string_view t, int lo, int hi, int& out) { return parse_strict(t, out) && out >= lo && out <= hi; }
 
 int hex_digit(char c) {
   if (c >= '0' && c <= '9') return c - '0';
