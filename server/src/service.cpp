@@ -288,7 +288,8 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
     auto body = std::make_shared<Body>();
     body->bytes = j.dump(2) + "\n";
     body->content_type = "application/json";
-    body->etag = "\"" + key.hex() + ".json\"";
+    // The links name the host, so each host's body is its own representation with its own tag.
+    body->etag = "\"" + key.hex() + ".json-" + rock::hex16(rock::hash_text(host)).substr(0, 8) + "\"";
     body->key = key.hex();
     return {std::move(body), 200};
   });
