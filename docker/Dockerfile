@@ -1,5 +1,6 @@
 # rockd in a container: a Debian bookworm build stage running the project's own scripts, and a
-# slim runtime stage with only the shared libraries rockd links. Build from the repository root:
+# slim runtime stage with only the shared libraries rockd links (and Mesa, whose llvmpipe renders
+# the previews where the container has no GPU). Build from the repository root:
 #   docker build -f docker/Dockerfile -t rockd .
 #   docker run --rm -p 8080:8080 rockd
 FROM debian:bookworm AS build
@@ -10,7 +11,8 @@ RUN ROCK_BOOTSTRAP_BUILD_ONLY=1 scripts/bootstrap && scripts/build && strip buil
 
 FROM debian:bookworm-slim
 RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends \
-      libcpp-httplib0.11 libspdlog1.10 libfmt9 libxxhash0 zlib1g libssl3 libbrotli1 curl && \
+      libcpp-httplib0.11 libspdlog1.10 libfmt9 libxxhash0 zlib1g libssl3 libbrotli1 curl \
+      libegl1 libopengl0 libspng0 libegl-mesa0 libgl1-mesa-dri && \
     rm -rf /var/lib/apt/lists/* && \
     useradd --system --no-create-home --shell /usr/sbin/nologin rockd
 COPY --from=build /src/build/bin/rockd /src/build/bin/rockgen /usr/local/bin/

@@ -46,7 +46,8 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh) {
 
 VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
   VertexBuffer vb;
-  const std::vector<Vec3> smooth = vertex_normals(mesh);
+  // Flat normals need no vertex normals at all.
+  const std::vector<Vec3> smooth = mode == Normals::flat ? std::vector<Vec3>{} : vertex_normals(mesh);
   auto put = [](float* out, Vec3 v) {
     out[0] = static_cast<float>(v.x);
     out[1] = static_cast<float>(v.y);

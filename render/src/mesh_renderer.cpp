@@ -104,12 +104,7 @@ struct MeshRenderer::Gl {
 
   void resize(int w, int h) {
     if (w == fbo_width && h == fbo_height) return;
-    if (msaa_fbo) {
-      glDeleteFramebuffers(1, &msaa_fbo);
-      glDeleteFramebuffers(1, &resolve_fbo);
-      GLuint rbs[3] = {msaa_color, msaa_depth, resolve_color};
-      glDeleteRenderbuffers(3, rbs);
-    }
+    release_framebuffers();
     glGenFramebuffers(1, &msaa_fbo);
     glGenRenderbuffers(1, &msaa_color);
     glGenRenderbuffers(1, &msaa_depth);
@@ -136,12 +131,16 @@ struct MeshRenderer::Gl {
     glDeleteTextures(1, &noise_texture);
     glDeleteBuffers(1, &vbo);
     glDeleteVertexArrays(1, &vao);
-    if (msaa_fbo) {
-      glDeleteFramebuffers(1, &msaa_fbo);
-      glDeleteFramebuffers(1, &resolve_fbo);
-      GLuint rbs[3] = {msaa_color, msaa_depth, resolve_color};
-      glDeleteRenderbuffers(3, rbs);
-    }
+    release_framebuffers();
+  }
+
+  void release_framebuffers() {
+    if (!msaa_fbo) return;
+    glDeleteFramebuffers(1, &msaa_fbo);
+    glDeleteFramebuffers(1, &resolve_fbo);
+    const GLuint renderbuffers[3] = {msaa_color, msaa_depth, resolve_color};
+    glDeleteRenderbuffers(3, renderbuffers);
+    msaa_fbo = 0;
   }
 };
 

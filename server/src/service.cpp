@@ -169,22 +169,24 @@ std::shared_ptr<const rock::Mesh> RockService::mesh_for(const rock::Params& para
   return outcome.value ? *outcome.value : nullptr;
 }
 
-bool RockService::over_budget(const rock::Params& params, httplib::Response& res) const {
+std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const {
+  const auto parsed = rock::parse_params(raw);
+  if (!parsed) {
+    send_problem(res, 400, parsed.error().detail, parsed.error().param);
+    return std::nullopt;
+  }
+  const rock::Params& params = parsed.value();
   const auto tris = rock::triangle_count(params);
-  if (tris <= config_.max_triangles) return false;
+  if (tris <= config_.max_triangles) return params;
+  const std::string limit = " triangles; this server allows at most " + std::to_string(config_.max_triangles) + " (--max-triangles)";
   if (params.method == rock::Method::chip)
-    return send_problem(res, 400,
-                        "unit=" + rock::format_number(params.unit) + " may make up to " + std::to_string(tris) +
-                            " triangles; this server allows at most " + std::to_string(config_.max_triangles) +
-                            " (--max-triangles): use a larger unit",
-                        "unit"),
-           true;
-  send_problem(res, 400,
-               "iterations=" + std::to_string(params.iterations) + " with base=" + std::string(rock::to_string(params.base)) +
-                   " makes " + std::to_string(tris) + " triangles; this server allows at most " +
-                   std::to_string(config_.max_triangles) + " (--max-triangles)",
-               "iterations");
-  return true;
+    send_problem(res, 400, "unit=" + rock::format_number(params.unit) + " may make up to " + std::to_string(tris) + limit +
+                               ": use a larger unit", "unit");
+  else
+    send_problem(res, 400, "iterations=" + std::to_string(params.iterations) + " with base=" +
+                               std::string(rock::to_string(params.base)) + " makes " + std::to_string(tris) + limit,
+                 "iterations");
+  return std::nullopt;
 }
 
 void RockService::handle_rock(const httplib::Request& req, httplib::Response& res) {
@@ -198,10 +200,9 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
       return send_problem(res, 406, "Accept names no format rockd makes: model/gltf-binary, model/gltf+json or model/obj", "format");
     raw.value().emplace_back("format", std::string(rock::to_string(*negotiated)));
   }
-  const auto parsed = rock::parse_params(raw.value());
-  if (!parsed) return send_problem(res, 400, parsed.error().detail, parsed.error().param);
-  const rock::Params& params = parsed.value();
-  if (over_budget(params, res)) return;
+  const auto accepted = accept_rock(raw.value(), res);
+  if (!accepted) return;
+  const rock::Params& params = *accepted;
 
   const rock::CanonicalKey key = rock::canonical_key(params);
   const std::string ext(rock::file_extension(params.format));
@@ -254,10 +255,9 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
 void RockService::handle_rock_json(const httplib::Request& req, httplib::Response& res) {
   auto raw = parse_query(req.target);
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
-  const auto parsed = rock::parse_params(raw.value());
-  if (!parsed) return send_problem(res, 400, parsed.error().detail, parsed.error().param);
-  const rock::Params& params = parsed.value();
-  if (over_budget(params, res)) return;
+  const auto accepted = accept_rock(raw.value(), res);
+  if (!accepted) return;
+  const rock::Params& params = *accepted;
   const rock::CanonicalKey key = rock::canonical_key(params);
   const std::string host = link_host(req, config_.public_host);
   const std::string cache_key = key.hex() + ".json@" + host;
@@ -339,12 +339,11 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
   auto raw = parse_query(req.target);
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
   const auto [mesh_raw, preview_raw] = rock::render::split_preview_params(raw.value());
-  const auto parsed = rock::parse_params(mesh_raw);
-  if (!parsed) return send_problem(res, 400, parsed.error().detail, parsed.error().param);
+  const auto accepted = accept_rock(mesh_raw, res);
+  if (!accepted) return;
   const auto preview = rock::render::parse_preview_params(preview_raw);
   if (!preview) return send_problem(res, 400, preview.error().detail, preview.error().param);
-  const rock::Params& params = parsed.value();
-  if (over_budget(params, res)) return;
+  const rock::Params& params = *accepted;
 
   // The preview's key extends the rock's: same rock, same view, same bytes.
   const rock::CanonicalKey key = rock::canonical_key(params);

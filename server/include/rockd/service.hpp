@@ -12,6 +12,8 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 
 #include "rockd/admission.hpp"
@@ -89,7 +91,9 @@ class RockService {
   // The mesh of `params`: from the mesh cache, from a generation under way, or generated now
   // within the admission limits (nullptr when no slot was free in time).
   std::shared_ptr<const rock::Mesh> mesh_for(const rock::Params& params, const std::string& key);
-  bool over_budget(const rock::Params& params, httplib::Response& res) const;
+  // The rock's parameters, or nullopt after answering 400: malformed, out of range, or over
+  // --max-triangles (naming iterations, or unit for method=chip).
+  std::optional<rock::Params> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;
   nlohmann::json renderer_state() const;
 
   ServiceConfig config_;
