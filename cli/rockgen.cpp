@@ -40,28 +40,25 @@ std::string extension_of(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rockgen: procedural rocks by sphere inflation (Söderlund 2015), as glTF/GLB/OBJ.\n"
+  CLI::App app{"rockgen: procedural rocks by sphere inflation or corner chipping (Söderlund 2015), as GLB, glTF or OBJ.\n"
                "Parameters match the rockd HTTP query; ranges are hard limits.",
                "rockgen"};
   app.get_formatter()->column_width(34);
 
-  std::map<std::string, std::string> given;
-  for (const rock::ParamSpec& spec : rock::param_specs()) {
-    const std::string name(spec.name);
-    std::string help = std::string(spec.help) + " [" + std::string(spec.range) + "; default " + std::string(spec.default_text) + "]";
-    app.add_option_function<std::string>("--" + name, [&given, name](const std::string& v) { given[name] = v; }, help)
-        ->type_name(std::string(spec.type) == "enum" ? "NAME" : "VALUE")
-        ->group("Rock parameters");
-  }
-  std::map<std::string, std::string> preview_given;
-  for (const auto& spec : rock::render::preview_param_specs()) {
-    const std::string name(spec.name);
-    app.add_option_function<std::string>("--" + name, [&preview_given, name](const std::string& v) { preview_given[name] = v; },
-                                         std::string(spec.help) + " [" + std::string(spec.range) + "; default " +
-                                             std::string(spec.default_text) + "]")
-        ->type_name("VALUE")
-        ->group("Preview parameters (with --preview)");
-  }
+  // One option per row of the parameter tables; the values go to the same parser as HTTP's.
+  std::map<std::string, std::string> given, preview_given;
+  auto add_options = [&app](const auto& fields, std::map<std::string, std::string>& into, const char* group) {
+    for (const auto& f : fields) {
+      const std::string name(f.name), range = rock::range_text(f), fallback = rock::default_text(f);
+      const std::string methods = f.applies == rock::Applies::all ? "" : "method=" + std::string(rock::to_string(f.applies)) + ": ";
+      app.add_option_function<std::string>("--" + name, [&into, name](const std::string& v) { into[name] = v; },
+                                           methods + std::string(f.help) + " [" + range + "; default " + fallback + "]")
+          ->type_name(f.type == rock::ParamType::enumeration ? "NAME" : "VALUE")
+          ->group(group);
+    }
+  };
+  add_options(rock::param_fields(), given, "Rock parameters");
+  add_options(rock::render::preview_fields(), preview_given, "Preview parameters (with --preview)");
   std::string preview_output;
   app.add_option("--preview", preview_output, "also render a PNG preview with the thesis shaders (headless EGL)");
   std::string output;
@@ -95,8 +92,7 @@ int main(int argc, char** argv) {
   const auto parsed = rock::parse_params(raw);
   if (!parsed) return fail(parsed.error().detail);
   std::vector<rock::RawParam> preview_raw(preview_given.begin(), preview_given.end());
-  if (given.count("mix")) preview_raw.emplace_back("mix", given["mix"]);
-  const auto preview = rock::render::parse_preview_params(preview_raw);
+  const auto preview = rock::render::parse_preview_params(preview_raw, parsed.value().mix);
   if (!preview) return fail(preview.error().detail);
   if (!preview_given.empty() && preview_output.empty()) return fail("preview parameters need --preview FILE");
   const rock::Params& params = parsed.value();

@@ -1,5 +1,6 @@
 # rock_core: pure generation and export. No I/O, no logging, no GL, no HTTP.
 add_library(rock_core STATIC
+  src/schema.cpp
   src/params.cpp
   src/canonical_key.cpp
   src/base_solid.cpp

@@ -10,6 +10,7 @@ add_library(rockd_service STATIC
   src/problem.cpp
   src/gzip.cpp
   src/logging.cpp
+  src/schema_json.cpp
   src/service.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/gallery_html.cpp

@@ -3,13 +3,14 @@ add_executable(rock_tests
   inflate_test.cpp
   chip_test.cpp
   export_test.cpp
+  golden_test.cpp
 )
 target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 add_executable(rockd_tests server_test.cpp preview_server_test.cpp handler_fuzz_test.cpp)
 target_link_libraries(rockd_tests PRIVATE rockd_service GTest::gtest_main nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(rockd_tests PRIVATE ROCKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(render_tests render_test.cpp)
+add_executable(render_tests render_test.cpp schema_test.cpp)
 target_link_libraries(render_tests PRIVATE rock_render GTest::gtest_main PkgConfig::SPNG)
 target_compile_definitions(render_tests PRIVATE ROCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 

@@ -138,27 +138,6 @@ TEST(Export, VertexBufferNormalsAreUnitAndFlatOnesPerFace) {
   }
 }
 
-// Golden hashes pin the bytes: the same parameters must give the same file in every build type,
-// with and without sanitizers, on every machine. A deliberate change of the generator bumps
-// kGeneratorVersion (which changes every key) and these values together.
-TEST(Determinism, OutputBytesMatchTheGoldenHashes) {
-  struct Golden {
-    std::vector<RawParam> raw;
-    std::uint64_t hash;
-  };
-  const Golden golden[] = {
-      {{{"seed", "42"}}, 0x7748ca98c36422b1ull},
-      {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}}, 0xcf76feff4581c437ull},
-      {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x09d2bdaf74c3e1d5ull},
-  };
-  for (const auto& g : golden) {
-    const Params p = params(g.raw);
-    const std::string bytes = encode_rock(generate(p), p);
-    const std::uint64_t h = XXH3_64bits(bytes.data(), bytes.size());
-    EXPECT_EQ(h, g.hash) << canonical_key(p).text << " → 0x" << std::hex << h;
-  }
-}
-
 TEST(Noise, IsZeroAtLatticePointsSmoothAndSeeded) {
   const GradientNoise a(1), b(2);
   EXPECT_EQ(a.at(3, 4, 5), 0.0);

@@ -132,7 +132,7 @@ TEST(Params, PresetsFillDefaultsAndExplicitValuesWin) {
 
 TEST(Params, EveryParameterIsListedOnce) {
   std::vector<std::string_view> names;
-  for (const auto& s : param_specs()) names.push_back(s.name);
+  for (const auto& f : param_fields()) names.push_back(f.name);
   for (const char* required : {"seed", "preset", "method", "base", "iterations", "phase1", "movement", "k", "smoothing",
                                "growth", "squash_y", "squash_z", "roughness", "size", "format", "normals", "mix"})
     EXPECT_EQ(std::count(names.begin(), names.end(), required), 1) << required;

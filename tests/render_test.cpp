@@ -54,11 +54,18 @@ class Render : public testing::Test {
     delete renderer_;
     delete context_;
   }
+  // Mesh and preview parameters in one query, as rockd gets them (mix belongs to the mesh).
   static Image draw(std::vector<RawParam> mesh_raw, std::vector<RawParam> preview_raw) {
-    const auto p = parse_params(mesh_raw);
-    const auto v = parse_preview_params(preview_raw);
-    EXPECT_TRUE(p && v);
-    return renderer_->render(generate(p.value()), v.value());
+    mesh_raw.insert(mesh_raw.end(), preview_raw.begin(), preview_raw.end());
+    const auto [mesh_only, view] = split_preview_params(mesh_raw);
+    const auto p = parse_params(mesh_only);
+    EXPECT_TRUE(p) << p.error().detail;
+    const auto v = parse_preview_params(view, p.value().mix);
+    EXPECT_TRUE(v) << v.error().detail;
+    std::string gl_error;
+    Image image = renderer_->render(generate(p.value()), v.value(), nullptr, &gl_error);
+    EXPECT_EQ(gl_error, "");
+    return image;
   }
   static GlContext* context_;
   static MeshRenderer* renderer_;

@@ -13,6 +13,7 @@
 #include "rockd/negotiation.hpp"
 #include "rockd/query.hpp"
 #include "rock/render/preview_params.hpp"
+#include "schema_cases.hpp"
 #include "server_fixture.hpp"
 
 namespace rockd {
@@ -216,30 +217,66 @@ TEST(Server, HealthzMetricsAndOpenApi) {
   EXPECT_EQ(o->body.rfind("openapi: 3.1", 0), 0u);
 }
 
-// The OpenAPI document lists exactly the query parameters the server accepts.
-TEST(Server, OpenApiDocumentsEveryParameterAndNothingElse) {
-  std::ifstream in(ROCKD_SOURCE_DIR "/api/openapi.yaml");
-  std::string line, pending;
-  std::set<std::string> documented;
-  while (std::getline(in, line)) {
-    if (line.rfind("      name: ", 0) == 0) pending = line.substr(12);
-    if (line == "      in: query" && !pending.empty()) documented.insert(pending);
-  }
-  std::set<std::string> accepted;
-  for (const auto& spec : rock::param_specs()) accepted.insert(std::string(spec.name));
-  for (const auto& spec : rock::render::preview_param_specs()) accepted.insert(std::string(spec.name));
-  EXPECT_EQ(documented, accepted);
-  // And the server really accepts each of them (with its default value).
+// Every row of the tables over HTTP: its limits accepted, just outside them a 400 naming it.
+// If-None-Match: * answers an accepted rock 304 from its parameters alone, so nothing is generated.
+TEST(Server, EveryParameterRowHoldsItsLimitsOverHttp) {
+  ServiceConfig config;
+  config.max_triangles = std::uint64_t{1} << 40;  // the budget is tested on its own
+  RunningServer s(config);
+  auto c = s.client();
+  auto check = [&](const std::string& route, const rock::ParamInfo& f, std::uint64_t bound) {
+    for (const auto& limit : rock::testing::limit_cases(f, bound)) {
+      const std::string target = route + "?" + std::string(f.name) + "=" + httplib::detail::encode_query_param(limit.value);
+      auto r = c.Get(target, {{"If-None-Match", "*"}});
+      ASSERT_TRUE(r) << target;
+      if (limit.accepted) {
+        EXPECT_EQ(r->status, 304) << target << " " << r->body;
+        continue;
+      }
+      EXPECT_EQ(r->status, 400) << target;
+      EXPECT_EQ(nlohmann::json::parse(r->body).value("param", ""), f.name) << target << " " << r->body;
+    }
+  };
+  for (const auto& f : rock::param_fields())
+    check("/rock", f, f.bound.empty() ? 0 : rock::find_field(rock::param_fields(), f.bound)->get(rock::Params{}).integer);
+  for (const auto& f : rock::render::preview_fields()) check("/rock/preview.png", f, 0);
+}
+
+// GET /params.json is the tables themselves: every row, typed limits and defaults, presets.
+TEST(Server, ParamsJsonPublishesEveryRow) {
   RunningServer s;
   auto c = s.client();
-  for (const auto& spec : rock::param_specs()) {
-    std::string value(spec.default_text);
-    if (spec.name == "preset") value = "boulder";
-    if (spec.name == "phase1") value = "4";
-    auto r = c.Get("/rock.json?" + std::string(spec.name) + "=" + value + (spec.name == "iterations" ? "" : "&iterations=4"));
-    ASSERT_TRUE(r);
-    EXPECT_EQ(r->status, 200) << spec.name << "=" << value << " " << r->body;
+  auto r = c.Get("/params.json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+  const auto j = nlohmann::json::parse(r->body);
+  EXPECT_EQ(j["generator"], rock::kGeneratorVersion);
+  ASSERT_EQ(j["mesh"].size(), rock::param_fields().size());
+  for (std::size_t i = 0; i < rock::param_fields().size(); ++i) {
+    const auto& f = rock::param_fields()[i];
+    const auto& row = j["mesh"][i];
+    EXPECT_EQ(row["name"], f.name);
+    EXPECT_EQ(row["type"], rock::to_string(f.type));
+    EXPECT_EQ(row["range"], rock::range_text(f));
+    EXPECT_EQ(row["default_text"], rock::default_text(f));
+    EXPECT_EQ(row["in_key"], f.in_key);
   }
+  const auto& iterations = j["mesh"][3];
+  EXPECT_EQ(iterations["name"], "iterations");
+  EXPECT_EQ(iterations["minimum"], 0);
+  EXPECT_EQ(iterations["maximum"], 8);
+  EXPECT_EQ(iterations["default"], 4);
+  EXPECT_EQ(iterations["methods"], nlohmann::json({"inflate"}));
+  EXPECT_EQ(j["mesh"][4]["bound"], "iterations");
+  ASSERT_EQ(j["preview"].size(), rock::render::preview_fields().size());
+  ASSERT_EQ(j["presets"].size(), rock::presets().size());
+  EXPECT_EQ(j["presets"][0]["name"], "boulder");
+  EXPECT_EQ(j["presets"][0]["settings"]["iterations"], 3);
+  // Every preset's settings are rows of the mesh table.
+  for (const auto& preset : j["presets"])
+    for (const auto& [name, value] : preset["settings"].items())
+      EXPECT_TRUE(rock::find_field(rock::param_fields(), name)) << preset["name"] << " sets " << name;
 }
 
 struct Hostile {

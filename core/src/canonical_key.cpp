@@ -12,39 +12,23 @@ std::string format_number(double value) {
   return ec == std::errc() ? std::string(buf, end) : std::string("0");
 }
 
+// The rows in table order that can change the bytes: in the key, of the method in use, and
+// with their condition (k under movement=edge, mix under normals=mix) met.
+bool affects_bytes(const ParamField<Params>& f, const Params& p) {
+  if (!f.in_key) return false;
+  if (f.applies == Applies::inflate && p.method != Method::inflate) return false;
+  if (f.applies == Applies::chip && p.method != Method::chip) return false;
+  if (f.only_when.param.empty()) return true;
+  const ParamField<Params>* c = find_field(param_fields(), f.only_when.param);
+  return c && format_value(*c, c->get(p)) == f.only_when.value;
+}
+
 std::vector<std::pair<std::string, std::string>> canonical_fields(const Params& p) {
-  auto interval = [](Interval v) { return format_number(v.lo) + "," + format_number(v.hi); };
-  std::vector<std::pair<std::string, std::string>> f;
-  f.reserve(18);
-  f.emplace_back("method", to_string(p.method));
-  // Only the parameters of the method in use: the others cannot change the bytes.
-  if (p.method == Method::inflate) {
-    f.emplace_back("base", to_string(p.base));
-    f.emplace_back("iterations", std::to_string(p.iterations));
-    f.emplace_back("phase1", std::to_string(p.phase1));
-    f.emplace_back("movement", to_string(p.movement));
-    if (p.movement == Movement::edge) f.emplace_back("k", format_number(p.k));
-    f.emplace_back("smoothing", p.smoothing ? "true" : "false");
-    f.emplace_back("growth", interval(p.growth));
-    f.emplace_back("squash_y", interval(p.squash_y));
-    f.emplace_back("squash_z", interval(p.squash_z));
-  } else {
-    f.emplace_back("box", format_number(p.box.x) + "," + format_number(p.box.y) + "," + format_number(p.box.z));
-    f.emplace_back("unit", format_number(p.unit));
-    f.emplace_back("jitter", format_number(p.jitter));
-    f.emplace_back("chips", std::to_string(p.chips));
-    f.emplace_back("rounds", std::to_string(p.rounds));
-    f.emplace_back("chip_depth", format_number(p.chip_depth));
-    f.emplace_back("chip_variation", format_number(p.chip_variation));
-    f.emplace_back("tessellation", to_string(p.tessellation));
-  }
-  f.emplace_back("roughness", format_number(p.roughness));
-  f.emplace_back("size", format_number(p.size));
-  f.emplace_back("normals", to_string(p.normals));
-  if (p.normals == Normals::mix) f.emplace_back("mix", format_number(p.mix));
-  f.emplace_back("material", to_string(p.material));
-  f.emplace_back("seed", std::to_string(p.seed));
-  return f;
+  std::vector<std::pair<std::string, std::string>> out;
+  out.reserve(param_fields().size());
+  for (const auto& f : param_fields())
+    if (affects_bytes(f, p)) out.emplace_back(f.name, format_value(f, f.get(p)));
+  return out;
 }
 
 CanonicalKey canonical_key(const Params& p) {

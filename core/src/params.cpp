@@ -1,50 +1,24 @@
-// Parameter parsing, presets and validation (shared/CONTRACT.md, "Parameters").
+// The mesh parameter table, presets, strict parsing and validation (rock/params.hpp).
 //
-// Every value is parsed by rock/strict_number.hpp (std::from_chars, finite, nothing trailing).
+// Every value is parsed by its row (rock/schema.hpp, std::from_chars, finite, nothing trailing).
 #include "rock/params.hpp"
 
-#include <array>
 #include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <functional>
+#include <array>
+#include <cstdint>
 #include <string>
-
-#include "rock/strict_number.hpp"
 
 namespace rock {
 namespace {
 
-constexpr int kMaxIterations = 8;
-
-constexpr std::array kSpecs = {
-    ParamSpec{"seed", "integer", "0 … 18446744073709551615", "0", "random seed; the same parameters give byte-identical output"},
-    ParamSpec{"preset", "enum", "boulder|pebble|chunky|lumpy|gem|block|slab|eroded", "none", "named defaults; explicit parameters override them"},
-    ParamSpec{"method", "enum", "inflate|chip", "inflate", "sphere inflation (thesis 3.2) or segmented edges + corner chipping (3.3)"},
-    ParamSpec{"base", "enum", "tetra|octa|icosa|cube", "icosa", "base solid of sphere inflation (3.2.1)"},
-    ParamSpec{"iterations", "integer", "0 … 8", "4", "subdivision steps; inflation gives exactly B·4^iterations triangles"},
-    ParamSpec{"phase1", "integer", "0 … iterations", "iterations", "steps of full growth; later steps grow half as much (3.2.1 Phases)"},
-    ParamSpec{"movement", "enum", "edge|half", "edge", "local edge-length movement M = L·k (eq. 3) or global half-distance movement (eq. 2)"},
-    ParamSpec{"k", "number", "0 … 1", "0.2", "edge-length fraction for movement=edge"},
-    ParamSpec{"smoothing", "boolean", "true|false", "true", "recursive smoothing: movement × 1/step (eq. 5)"},
-    ParamSpec{"growth", "interval", "lo,hi within 0 … 2", "0.5,1", "range of the random factor R on vertex movement (eq. 4)"},
-    ParamSpec{"squash_y", "interval", "lo,hi within 0.05 … 1", "0.333,0.667", "random y scale of the base vertices (3.2.1 Randomization)"},
-    ParamSpec{"squash_z", "interval", "lo,hi within 0.05 … 1", "0.5,1", "random z scale of the base vertices (3.2.1 Randomization)"},
-    ParamSpec{"roughness", "number", "0 … 0.25", "0", "final fractal-noise displacement as a fraction of the size (5.1.2)"},
-    ParamSpec{"size", "number", "0.01 … 1000", "1", "longest extent of the rock, in metres"},
-    ParamSpec{"format", "enum", "glb|gltf|obj", "glb", "body format"},
-    ParamSpec{"normals", "enum", "smooth|flat|mix", "smooth", "exported normals; mix interpolates flat and smooth by mix (3.4.2)"},
-    ParamSpec{"mix", "number", "0 … 1", "0.5", "flat↔phong interpolation for normals=mix"},
-    ParamSpec{"material", "enum", "granite|gem", "granite", "exported PBR material: rough granite grey, or a glossy gem (5.1.2)"},
-    ParamSpec{"box", "triple", "x,y,z each within 0.1 … 1", "1,0.75,0.55", "method=chip: relative box dimensions (3.3)"},
-    ParamSpec{"unit", "number", "0.02 … 0.5", "0.08", "method=chip: S_unit, the edge segment length relative to the box (3.3.1)"},
-    ParamSpec{"jitter", "number", "0 … 0.5", "0.2", "method=chip: random shift of segment points along their edge, a fraction of S_unit"},
-    ParamSpec{"chips", "integer", "0 … 8", "3", "method=chip: corners chipped per round (3.3.6)"},
-    ParamSpec{"rounds", "integer", "0 … 6", "1", "method=chip: rounds of chipping, each on the corners the last made"},
-    ParamSpec{"chip_depth", "number", "0.05 … 0.45", "0.25", "method=chip: fraction of each feature edge cut away at a corner"},
-    ParamSpec{"chip_variation", "number", "0 … 0.9", "0.3", "method=chip: random relative variation of chip_depth per edge"},
-    ParamSpec{"tessellation", "enum", "delaunay|subdivide|earclip|sharpest", "delaunay", "method=chip: face tessellation (refined Delaunay; 3.3.4; 3.3.2; 3.3.3)"},
-};
+// The names of each enum's values, in the enum's order: the rows' values and to_string().
+constexpr std::string_view kMethods[] = {"inflate", "chip"};
+constexpr std::string_view kBases[] = {"tetra", "octa", "icosa", "cube"};
+constexpr std::string_view kMovements[] = {"edge", "half"};
+constexpr std::string_view kFormats[] = {"glb", "gltf", "obj"};
+constexpr std::string_view kNormals[] = {"smooth", "flat", "mix"};
+constexpr std::string_view kMaterials[] = {"granite", "gem"};
+constexpr std::string_view kTessellations[] = {"delaunay", "subdivide", "earclip", "sharpest"};
 
 constexpr std::array kPresets = {
     Preset{"boulder", "base=icosa movement=edge iterations=3", "a rounded boulder: icosahedron, local movement, 3 steps (4.4.1)"},
@@ -58,133 +32,77 @@ constexpr std::array kPresets = {
     Preset{"slab", "method=chip box=1,0.8,0.22 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5", "a flat slab with broken-off corners"},
     Preset{"eroded", "method=chip box=1,0.8,0.7 chips=8 rounds=3 chip_depth=0.32 unit=0.06 roughness=0.01", "a rounder stone from several rounds of chipping"},
 };
+constexpr auto kPresetNames = [] {
+  std::array<std::string_view, kPresets.size()> names{};
+  for (std::size_t i = 0; i < kPresets.size(); ++i) names[i] = kPresets[i].name;
+  return names;
+}();
 
-std::string join(std::string_view a, std::string_view b, std::string_view c = {}) {
-  std::string s(a);
-  s += b;
-  s += c;
-  return s;
-}
+using P = Params;
+constexpr Applies kInflate = Applies::inflate, kChip = Applies::chip;
 
-ParamError range_error(std::string_view name, std::string_view what, std::string_view got) {
-  const ParamSpec* spec = nullptr;
-  for (const auto& s : kSpecs)
-    if (s.name == name) spec = &s;
-  std::string detail = join(name, " must be ", what);
-  if (spec) detail += join(" ", spec->range);
-  detail += join(", got '", got.substr(0, 64), got.size() > 64 ? "…'" : "'");
-  return {std::string(name), std::move(detail)};
-}
-
-std::optional<ParamError> set_number(std::string_view name, std::string_view text, double lo, double hi, double& out) {
-  double v;
-  if (!parse_strict(text, v) || v < lo || v > hi) return range_error(name, "a number in", text);
-  out = v + 0.0;  // + 0.0 folds -0 into +0, so "-0" and "0" have one canonical key
-  return std::nullopt;
-}
-
-std::optional<ParamError> set_interval(std::string_view name, std::string_view text, double lo, double hi, Interval& out) {
-  const auto comma = text.find(',');
-  Interval v;
-  if (comma == std::string_view::npos || !parse_strict(text.substr(0, comma), v.lo) ||
-      !parse_strict(text.substr(comma + 1), v.hi) || v.lo < lo || v.hi > hi || v.lo > v.hi)
-    return range_error(name, "two numbers with lo ≤ hi as", text);
-  out = {v.lo + 0.0, v.hi + 0.0};
-  return std::nullopt;
-}
-
-std::optional<ParamError> set_bool(std::string_view name, std::string_view text, bool& out) {
-  if (text == "true") out = true;
-  else if (text == "false") out = false;
-  else return range_error(name, "one of", text);
-  return std::nullopt;
-}
-
-template <class E, std::size_t N>
-std::optional<ParamError> set_enum(std::string_view name, std::string_view text, const std::array<E, N>& values, E& out) {
-  for (E e : values)
-    if (to_string(e) == text) {
-      out = e;
-      return std::nullopt;
-    }
-  return range_error(name, "one of", text);
-}
-
-// The parameters being resolved: phase1 stays unset until the end, so that its default
-// (= iterations) follows whatever iterations ends up being.
-struct Draft {
-  Params p;
-  std::optional<int> phase1;
-  bool phase1_from_preset = false;
+// The table, in canonical key order: the key text lists its fields in exactly this order.
+constexpr std::array kFields = {
+    input_only<P>("preset", kPresetNames, "named defaults; explicit parameters override them"),
+    enumeration<&P::method>("method", kMethods, "sphere inflation (thesis 3.2) or segmented edges + corner chipping (3.3)"),
+    enumeration<&P::base>("base", kBases, "base solid of sphere inflation (3.2.1)").only_for(kInflate),
+    integer<&P::iterations>("iterations", 0, 8, "subdivision steps; inflation gives exactly B·4^iterations triangles").only_for(kInflate),
+    integer<&P::phase1>("phase1", 0, 8, "steps of full growth; later steps grow half as much (3.2.1 Phases)")
+        .only_for(kInflate).bounded_by("iterations"),
+    enumeration<&P::movement>("movement", kMovements, "local edge-length movement M = L·k (eq. 3) or global half-distance movement (eq. 2)")
+        .only_for(kInflate),
+    number<&P::k>("k", 0, 1, "edge-length fraction for movement=edge").only_for(kInflate).when("movement", "edge"),
+    boolean<&P::smoothing>("smoothing", "recursive smoothing: movement × 1/step (eq. 5)").only_for(kInflate),
+    pair<&P::growth>("growth", 0, 2, "range of the random factor R on vertex movement (eq. 4)").only_for(kInflate),
+    pair<&P::squash_y>("squash_y", 0.05, 1, "random y scale of the base vertices (3.2.1 Randomization)").only_for(kInflate),
+    pair<&P::squash_z>("squash_z", 0.05, 1, "random z scale of the base vertices (3.2.1 Randomization)").only_for(kInflate),
+    triple<&P::box>("box", 0.1, 1, "relative box dimensions, scaled so the longest is 1 (3.3)").only_for(kChip),
+    number<&P::unit>("unit", 0.02, 0.5, "S_unit, the edge segment length relative to the box (3.3.1); smaller means more triangles")
+        .only_for(kChip),
+    number<&P::jitter>("jitter", 0, 0.5, "random shift of segment points along their edge, a fraction of S_unit").only_for(kChip),
+    integer<&P::chips>("chips", 0, 8, "corners chipped per round (3.3.6)").only_for(kChip),
+    integer<&P::rounds>("rounds", 0, 6, "rounds of chipping, each on the corners the last one made").only_for(kChip),
+    number<&P::chip_depth>("chip_depth", 0.05, 0.45, "fraction of each feature edge cut away at a corner").only_for(kChip),
+    number<&P::chip_variation>("chip_variation", 0, 0.9, "random relative variation of chip_depth per edge").only_for(kChip),
+    enumeration<&P::tessellation>("tessellation", kTessellations,
+                                  "face tessellation: refined Delaunay, recursive subdivision (3.3.4), ear clipping (3.3.2), sharpest (3.3.3)")
+        .only_for(kChip),
+    number<&P::roughness>("roughness", 0, 0.25, "final fractal-noise displacement as a fraction of the size (5.1.2)"),
+    number<&P::size>("size", 0.01, 1000, "longest extent of the rock, in metres"),
+    enumeration<&P::format>("format", kFormats, "body format; over HTTP the Accept header decides when it is absent").not_in_key(),
+    enumeration<&P::normals>("normals", kNormals, "exported normals; mix interpolates flat and smooth by mix (3.4.2)"),
+    number<&P::mix>("mix", 0, 1, "flat (0) ↔ phong (1) interpolation, for normals=mix and previews").when("normals", "mix"),
+    enumeration<&P::material>("material", kMaterials, "exported PBR material: rough granite grey, or a glossy gem (5.1.2)"),
+    integer<&P::seed>("seed", 0, UINT64_MAX, "random seed; the same parameters give byte-identical output"),
 };
 
-std::optional<ParamError> set_param(Draft& d, std::string_view name, std::string_view text) {
-  Params& p = d.p;
-  if (name == "seed") {
-    if (!parse_strict(text, p.seed)) return range_error(name, "an integer in", text);
-  } else if (name == "method") {
-    if (auto e = set_enum(name, text, std::array{Method::inflate, Method::chip}, p.method)) return e;
-  } else if (name == "base") {
-    if (auto e = set_enum(name, text, std::array{Base::tetra, Base::octa, Base::icosa, Base::cube}, p.base)) return e;
-  } else if (name == "iterations") {
-    if (!parse_strict(text, p.iterations) || p.iterations < 0 || p.iterations > kMaxIterations)
-      return range_error(name, "an integer in", text);
-  } else if (name == "phase1") {
-    int v;
-    if (!parse_strict(text, v) || v < 0 || v > kMaxIterations) return range_error(name, "an integer in", text);
-    d.phase1 = v;
-  } else if (name == "movement") {
-    if (auto e = set_enum(name, text, std::array{Movement::edge, Movement::half}, p.movement)) return e;
-  } else if (name == "k") {
-    return set_number(name, text, 0, 1, p.k);
-  } else if (name == "smoothing") {
-    return set_bool(name, text, p.smoothing);
-  } else if (name == "growth") {
-    return set_interval(name, text, 0, 2, p.growth);
-  } else if (name == "squash_y") {
-    return set_interval(name, text, 0.05, 1, p.squash_y);
-  } else if (name == "squash_z") {
-    return set_interval(name, text, 0.05, 1, p.squash_z);
-  } else if (name == "roughness") {
-    return set_number(name, text, 0, 0.25, p.roughness);
-  } else if (name == "size") {
-    return set_number(name, text, 0.01, 1000, p.size);
-  } else if (name == "format") {
-    return set_enum(name, text, std::array{Format::glb, Format::gltf, Format::obj}, p.format);
-  } else if (name == "normals") {
-    return set_enum(name, text, std::array{Normals::smooth, Normals::flat, Normals::mix}, p.normals);
-  } else if (name == "mix") {
-    return set_number(name, text, 0, 1, p.mix);
-  } else if (name == "box") {
-    // Three numbers x,y,z, each within 0.1 … 1.
-    double v[3];
-    std::string_view rest = text;
-    for (int i = 0; i < 3; ++i) {
-      const auto comma = rest.find(',');
-      if ((i < 2) == (comma == std::string_view::npos) || !parse_strict(rest.substr(0, comma), v[i]) || v[i] < 0.1 || v[i] > 1)
-        return range_error(name, "three numbers", text);
-      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-    }
-    p.box = {v[0] + 0.0, v[1] + 0.0, v[2] + 0.0};
-  } else if (name == "unit") {
-    return set_number(name, text, 0.02, 0.5, p.unit);
-  } else if (name == "jitter") {
-    return set_number(name, text, 0, 0.5, p.jitter);
-  } else if (name == "chips") {
-    if (!parse_strict(text, p.chips) || p.chips < 0 || p.chips > 8) return range_error(name, "an integer in", text);
-  } else if (name == "rounds") {
-    if (!parse_strict(text, p.rounds) || p.rounds < 0 || p.rounds > 6) return range_error(name, "an integer in", text);
-  } else if (name == "chip_depth") {
-    return set_number(name, text, 0.05, 0.45, p.chip_depth);
-  } else if (name == "chip_variation") {
-    return set_number(name, text, 0, 0.9, p.chip_variation);
-  } else if (name == "tessellation") {
-    return set_enum(name, text, std::array{Tessellation::delaunay, Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest}, p.tessellation);
-  } else if (name == "material") {
-    return set_enum(name, text, std::array{Material::granite, Material::gem}, p.material);
-  } else {
-    return ParamError{std::string(name.substr(0, 64)), join("unknown parameter '", name.substr(0, 64), "'")};
-  }
+// An enum's name; "?" for a value outside the enum (a hand-filled Params that validate() rejects).
+template <class E, std::size_t N>
+std::string_view name_of(const std::string_view (&names)[N], E e) {
+  const auto i = static_cast<std::size_t>(e);
+  return i < N ? names[i] : "?";
+}
+
+const ParamField<P>* field(std::string_view name) { return find_field<P>(kFields, name); }
+
+ParamError unknown(std::string_view name) {
+  return {std::string(name.substr(0, 64)), "unknown parameter '" + std::string(name.substr(0, 64)) + "'"};
+}
+
+// The parameters being resolved, and where each value came from, for the bound rule.
+enum class Source { none, preset, user };
+struct Draft {
+  Params p;
+  std::array<Source, kFields.size()> source{};
+};
+
+std::optional<ParamError> set_param(Draft& d, std::string_view name, std::string_view text, Source source) {
+  const ParamField<P>* f = field(name);
+  if (!f || !f->stored) return unknown(name);
+  const auto v = parse_value(*f, text);
+  if (!v) return ParamError{std::string(f->name), value_error(*f, text)};
+  f->set(d.p, *v);
+  d.source[static_cast<std::size_t>(f - kFields.data())] = source;
   return std::nullopt;
 }
 
@@ -203,15 +121,28 @@ std::optional<ParamError> apply_preset(Draft& d, const Preset& preset) {
     const std::string_view item = rest.substr(0, space);
     rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
     const auto eq = item.find('=');
-    if (auto e = set_param(d, item.substr(0, eq), item.substr(eq + 1))) return e;
-    if (item.substr(0, eq) == "phase1") d.phase1_from_preset = true;
+    if (auto e = set_param(d, item.substr(0, eq), item.substr(eq + 1), Source::preset)) return e;
   }
   return std::nullopt;
 }
 
+// A bounded field (phase1 ≤ iterations) defaults to its bound; a preset's value shrinks with a
+// smaller bound, the user's own value never does (validate() rejects it instead).
+void resolve_bounds(Draft& d) {
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    const auto& f = kFields[i];
+    if (f.bound.empty()) continue;
+    const std::uint64_t bound = field(f.bound)->get(d.p).integer;
+    ParamValue v = f.get(d.p);
+    if (d.source[i] == Source::none) v.integer = bound;
+    else if (d.source[i] == Source::preset) v.integer = std::min(v.integer, bound);
+    f.set(d.p, v);
+  }
+}
+
 }  // namespace
 
-std::span<const ParamSpec> param_specs() { return kSpecs; }
+std::span<const ParamField<Params>> param_fields() { return kFields; }
 std::span<const Preset> presets() { return kPresets; }
 
 Expected<Params> parse_params(std::span<const RawParam> raw) {
@@ -219,49 +150,38 @@ Expected<Params> parse_params(std::span<const RawParam> raw) {
   // parameter the user actually got wrong.
   for (std::size_t i = 0; i < raw.size(); ++i) {
     const std::string& name = raw[i].first;
-    bool known = false;
-    for (const auto& s : kSpecs) known |= s.name == name;
-    if (!known)
-      return ParamError{name.substr(0, 64), join("unknown parameter '", std::string_view(name).substr(0, 64), "'")};
+    if (!field(name)) return unknown(name);
     for (std::size_t j = 0; j < i; ++j)
-      if (raw[j].first == name) return ParamError{name, join(name, " is given more than once")};
+      if (raw[j].first == name) return ParamError{name, name + " is given more than once"};
   }
 
   Draft d;
   for (const auto& [name, value] : raw) {
     if (name != "preset") continue;
     const Preset* preset = find_preset(value);
-    if (!preset) return range_error("preset", "one of", value);
+    if (!preset) return ParamError{"preset", value_error(*field("preset"), value)};
     if (auto e = apply_preset(d, *preset)) return *e;
   }
-  for (const auto& [name, value] : raw) {
-    if (name == "preset") continue;
-    if (name == "phase1") d.phase1_from_preset = false;
-    if (auto e = set_param(d, name, value)) return *e;
-  }
-
-  // A preset's phase1 shrinks with a smaller explicit iterations; the user's own phase1 never does.
-  Params p = d.p;
-  p.phase1 = !d.phase1 ? p.iterations : d.phase1_from_preset ? std::min(*d.phase1, p.iterations) : *d.phase1;
-  if (auto e = validate(p)) return *e;
-  return p;
+  for (const auto& [name, value] : raw)
+    if (name != "preset")
+      if (auto e = set_param(d, name, value, Source::user)) return *e;
+  resolve_bounds(d);
+  if (auto e = validate(d.p)) return *e;
+  return d.p;
 }
 
 std::optional<ParamError> validate(const Params& p) {
-  auto interval_ok = [](Interval v, double lo, double hi) { return v.lo >= lo && v.hi <= hi && v.lo <= v.hi; };
-  if (p.iterations < 0 || p.iterations > kMaxIterations)
-    return ParamError{"iterations", "iterations must be an integer in 0 … 8, got " + std::to_string(p.iterations)};
-  if (p.phase1 < 0 || p.phase1 > p.iterations)
-    return ParamError{"phase1", "phase1 must be an integer in 0 … iterations (" + std::to_string(p.iterations) +
-                                    "), got " + std::to_string(p.phase1)};
-  if (!(p.k >= 0 && p.k <= 1)) return ParamError{"k", "k must be a number in 0 … 1"};
-  if (!interval_ok(p.growth, 0, 2)) return ParamError{"growth", "growth must be lo,hi with lo ≤ hi within 0 … 2"};
-  if (!interval_ok(p.squash_y, 0.05, 1)) return ParamError{"squash_y", "squash_y must be lo,hi with lo ≤ hi within 0.05 … 1"};
-  if (!interval_ok(p.squash_z, 0.05, 1)) return ParamError{"squash_z", "squash_z must be lo,hi with lo ≤ hi within 0.05 … 1"};
-  if (!(p.roughness >= 0 && p.roughness <= 0.25)) return ParamError{"roughness", "roughness must be a number in 0 … 0.25"};
-  if (!(p.size >= 0.01 && p.size <= 1000)) return ParamError{"size", "size must be a number in 0.01 … 1000"};
-  if (!(p.mix >= 0 && p.mix <= 1)) return ParamError{"mix", "mix must be a number in 0 … 1"};
-  if (!(p.unit >= 0.02 && p.unit <= 0.5)) return ParamError{"unit", "unit must be a number in 0.02 … 0.5"};
+  for (const auto& f : kFields) {
+    if (!f.stored) continue;
+    const ParamValue v = f.get(p);
+    if (!in_range(f, v)) return ParamError{std::string(f.name), value_error(f, format_value(f, v))};
+    if (!f.bound.empty()) {
+      const std::uint64_t bound = field(f.bound)->get(p).integer;
+      if (v.integer > bound)
+        return ParamError{std::string(f.name), std::string(f.name) + " must be an integer in 0 … " + std::string(f.bound) + " (" +
+                                                   std::to_string(bound) + "), got '" + std::to_string(v.integer) + "'"};
+    }
+  }
   return std::nullopt;
 }
 
@@ -284,43 +204,13 @@ std::uint64_t triangle_count(const Params& p) {
   return base << (2 * p.iterations);
 }
 
-std::string_view to_string(Method m) { return m == Method::inflate ? "inflate" : "chip"; }
-std::string_view to_string(Base b) {
-  switch (b) {
-    case Base::tetra: return "tetra";
-    case Base::octa: return "octa";
-    case Base::icosa: return "icosa";
-    case Base::cube: return "cube";
-  }
-  return "?";
-}
-std::string_view to_string(Movement m) { return m == Movement::edge ? "edge" : "half"; }
-std::string_view to_string(Format f) {
-  switch (f) {
-    case Format::glb: return "glb";
-    case Format::gltf: return "gltf";
-    case Format::obj: return "obj";
-  }
-  return "?";
-}
-std::string_view to_string(Normals n) {
-  switch (n) {
-    case Normals::smooth: return "smooth";
-    case Normals::flat: return "flat";
-    case Normals::mix: return "mix";
-  }
-  return "?";
-}
-std::string_view to_string(Tessellation t) {
-  switch (t) {
-    case Tessellation::delaunay: return "delaunay";
-    case Tessellation::subdivide: return "subdivide";
-    case Tessellation::earclip: return "earclip";
-    case Tessellation::sharpest: return "sharpest";
-  }
-  return "?";
-}
-std::string_view to_string(Material m) { return m == Material::granite ? "granite" : "gem"; }
+std::string_view to_string(Method m) { return name_of(kMethods, m); }
+std::string_view to_string(Base b) { return name_of(kBases, b); }
+std::string_view to_string(Movement m) { return name_of(kMovements, m); }
+std::string_view to_string(Format f) { return name_of(kFormats, f); }
+std::string_view to_string(Normals n) { return name_of(kNormals, n); }
+std::string_view to_string(Tessellation t) { return name_of(kTessellations, t); }
+std::string_view to_string(Material m) { return name_of(kMaterials, m); }
 std::string_view file_extension(Format f) { return to_string(f); }
 std::string_view mime_type(Format f) {
   switch (f) {

@@ -9,6 +9,10 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
 #include "rock/noise.hpp"
 #include "rock/normals.hpp"
 #include "shaders_embedded.hpp"
@@ -19,38 +23,23 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-// Column-major 4×4 matrices, as GL expects them.
-struct Mat4 {
-  float m[16] = {};
-};
-Mat4 multiply(const Mat4& a, const Mat4& b) {
-  Mat4 r;
-  for (int c = 0; c < 4; ++c)
-    for (int row = 0; row < 4; ++row)
-      for (int k = 0; k < 4; ++k) r.m[c * 4 + row] += a.m[k * 4 + row] * b.m[c * 4 + k];
-  return r;
+// The GL error name, for logs and for the client ("GL_OUT_OF_MEMORY").
+std::string gl_error_name(GLenum e) {
+  switch (e) {
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    default: return "GL error 0x" + std::to_string(e);
+  }
 }
-Mat4 perspective(double fovy, double aspect, double near, double far) {
-  const double f = 1.0 / std::tan(fovy / 2);
-  Mat4 p;
-  p.m[0] = static_cast<float>(f / aspect);
-  p.m[5] = static_cast<float>(f);
-  p.m[10] = static_cast<float>((far + near) / (near - far));
-  p.m[11] = -1;
-  p.m[14] = static_cast<float>(2 * far * near / (near - far));
-  return p;
-}
-Mat4 look_at(Vec3 eye, Vec3 centre, Vec3 up) {
-  const Vec3 f = normalize(centre - eye), s = normalize(cross(f, up)), u = cross(s, f);
-  Mat4 v;
-  const double rows[3][3] = {{s.x, s.y, s.z}, {u.x, u.y, u.z}, {-f.x, -f.y, -f.z}};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) v.m[c * 4 + r] = static_cast<float>(rows[r][c]);
-  v.m[12] = static_cast<float>(-dot(s, eye));
-  v.m[13] = static_cast<float>(-dot(u, eye));
-  v.m[14] = static_cast<float>(dot(f, eye));
-  v.m[15] = 1;
-  return v;
+
+// Every error GL has queued since the last call, by name; empty when there is none.
+std::string take_gl_errors() {
+  std::string names;
+  for (GLenum e = glGetError(), n = 0; e != GL_NO_ERROR && n < 8; e = glGetError(), ++n) names += (names.empty() ? "" : ", ") + gl_error_name(e);
+  return names;
 }
 
 GLuint compile(GLenum type, const std::string& source, std::string* error) {
@@ -93,10 +82,29 @@ GLuint link(std::string_view fragment_body, std::string* error) {
   return program;
 }
 
+// A linked program and its uniform locations, resolved once at link time.
+struct Program {
+  GLuint id = 0;
+  GLint model_view_projection = -1, normal_to_view = -1, flat_to_phong = -1, size = -1, grain = -1, wire = -1,
+        light_direction = -1, noise_volume = -1;
+
+  explicit Program(GLuint program) : id(program) {
+    model_view_projection = glGetUniformLocation(id, "model_view_projection");
+    normal_to_view = glGetUniformLocation(id, "normal_to_view");
+    flat_to_phong = glGetUniformLocation(id, "flat_to_phong");
+    size = glGetUniformLocation(id, "size");
+    grain = glGetUniformLocation(id, "grain");
+    wire = glGetUniformLocation(id, "wire");
+    light_direction = glGetUniformLocation(id, "light_direction");
+    noise_volume = glGetUniformLocation(id, "noise_volume");
+  }
+  Program() = default;
+};
+
 }  // namespace
 
 struct MeshRenderer::Gl {
-  GLuint programs[3] = {};  // by Shader
+  Program programs[3];  // by Shader
   GLuint noise_texture = 0;
   GLuint vao = 0, vbo = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
@@ -126,8 +134,8 @@ struct MeshRenderer::Gl {
   }
 
   ~Gl() {
-    for (GLuint p : programs)
-      if (p) glDeleteProgram(p);
+    for (const Program& p : programs)
+      if (p.id) glDeleteProgram(p.id);
     glDeleteTextures(1, &noise_texture);
     glDeleteBuffers(1, &vbo);
     glDeleteVertexArrays(1, &vao);
@@ -149,8 +157,11 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
   r->gl_ = std::make_unique<Gl>();
   Gl& g = *r->gl_;
   const std::string_view fragments[3] = {embedded::granite_frag, embedded::green_frag, embedded::normals_frag};
-  for (int i = 0; i < 3; ++i)
-    if (!(g.programs[i] = link(fragments[i], error))) return nullptr;
+  for (int i = 0; i < 3; ++i) {
+    const GLuint program = link(fragments[i], error);
+    if (!program) return nullptr;
+    g.programs[i] = Program(program);
+  }
 
   // The granite texture: four octaves of the project's noise, one per channel (3.4.3).
   const auto start = Clock::now();
@@ -173,8 +184,8 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
     glEnableVertexAttribArray(a);
     glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 12 * sizeof(float), reinterpret_cast<void*>(a * 3 * sizeof(float)));
   }
-  if (glGetError() != GL_NO_ERROR) {
-    if (error) *error = "OpenGL error while setting up the renderer";
+  if (const std::string e = take_gl_errors(); !e.empty()) {
+    if (error) *error = "OpenGL error while setting up the renderer: " + e;
     return nullptr;
   }
   return r;
@@ -182,8 +193,9 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
 
 MeshRenderer::~MeshRenderer() = default;
 
-Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTiming* timing) {
+Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTiming* timing, std::string* gl_error) {
   Gl& g = *gl_;
+  take_gl_errors();  // what an earlier frame left is not this frame's failure
   const auto t0 = Clock::now();
   // Each triangle gets its own vertices: position, face normal, vertex normal, barycentric.
   const std::vector<Vec3> smooth = vertex_normals(mesh);
@@ -215,35 +227,36 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   const double fovy = aspect >= 1 ? fov : 2 * std::atan(std::tan(fov / 2) / aspect);
   const double distance = radius / std::sin(fov / 2) * 1.04;
   const double yaw = p.yaw * deg, pitch = p.pitch * deg;
-  const Vec3 eye = centre + Vec3{std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw)} * distance;
-  const Vec3 up = std::abs(p.pitch) > 89.9 ? Vec3{0, 0, p.pitch > 0 ? -1.0 : 1.0} : Vec3{0, 1, 0};
-  const Mat4 view = look_at(eye, centre, up);
-  const Mat4 mvp = multiply(perspective(fovy, aspect, std::max(distance - 1.1 * radius, 1e-3 * distance), distance + 1.1 * radius), view);
-  float normal_to_view[9];
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) normal_to_view[c * 3 + r] = view.m[c * 4 + r];  // a rotation: its own inverse transpose
+  const glm::dvec3 c(centre.x, centre.y, centre.z);
+  const glm::dvec3 eye = c + glm::dvec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw)) * distance;
+  const glm::dvec3 up = std::abs(p.pitch) > 89.9 ? glm::dvec3(0, 0, p.pitch > 0 ? -1.0 : 1.0) : glm::dvec3(0, 1, 0);
+  const glm::dmat4 view = glm::lookAt(eye, c, up);
+  const glm::dmat4 projection =
+      glm::perspective(fovy, aspect, std::max(distance - 1.1 * radius, 1e-3 * distance), distance + 1.1 * radius);
+  const glm::mat4 mvp(projection * view);
+  const glm::mat3 normal_to_view(view);  // a rotation: its own inverse transpose
 
   g.resize(p.width, p.height);
   glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
   glViewport(0, 0, p.width, p.height);
-  glClearColor(p.background[0], p.background[1], p.background[2], p.background[3]);
+  glClearColor(p.background.r, p.background.g, p.background.b, p.background.a);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_CULL_FACE);  // closed and outward: back faces are never seen
   glCullFace(GL_BACK);
-  const GLuint program = g.programs[static_cast<int>(p.shader)];
-  glUseProgram(program);
-  glUniformMatrix4fv(glGetUniformLocation(program, "model_view_projection"), 1, GL_FALSE, mvp.m);
-  glUniformMatrix3fv(glGetUniformLocation(program, "normal_to_view"), 1, GL_FALSE, normal_to_view);
-  glUniform1f(glGetUniformLocation(program, "flat_to_phong"), static_cast<float>(p.mix));
-  glUniform1f(glGetUniformLocation(program, "size"), static_cast<float>(std::max({s.max.x - s.min.x, s.max.y - s.min.y, s.max.z - s.min.z, 1e-6})));
-  glUniform1f(glGetUniformLocation(program, "grain"), static_cast<float>(p.grain));
-  glUniform1i(glGetUniformLocation(program, "wire"), p.wire ? 1 : 0);
+  const Program& program = g.programs[static_cast<int>(p.shader)];
+  glUseProgram(program.id);
+  glUniformMatrix4fv(program.model_view_projection, 1, GL_FALSE, glm::value_ptr(mvp));
+  glUniformMatrix3fv(program.normal_to_view, 1, GL_FALSE, glm::value_ptr(normal_to_view));
+  glUniform1f(program.flat_to_phong, static_cast<float>(p.mix));
+  glUniform1f(program.size, static_cast<float>(std::max({s.max.x - s.min.x, s.max.y - s.min.y, s.max.z - s.min.z, 1e-6})));
+  glUniform1f(program.grain, static_cast<float>(p.grain));
+  glUniform1i(program.wire, p.wire ? 1 : 0);
   const Vec3 light = normalize({-0.45, 0.7, 0.55});
-  glUniform3f(glGetUniformLocation(program, "light_direction"), float(light.x), float(light.y), float(light.z));
+  glUniform3f(program.light_direction, float(light.x), float(light.y), float(light.z));
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_3D, g.noise_texture);
-  glUniform1i(glGetUniformLocation(program, "noise_volume"), 0);
+  glUniform1i(program.noise_volume, 0);
   glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(mesh.triangles.size() * 3));
 
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaa_fbo);
@@ -263,6 +276,8 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   const std::size_t row = static_cast<std::size_t>(p.width) * 4;
   for (int y = 0; y < p.height; ++y)
     std::copy_n(bottom_up.data() + (p.height - 1 - y) * row, row, image.rgba.data() + y * row);
+  const std::string errors = take_gl_errors();
+  if (gl_error) *gl_error = errors;
   if (timing) *timing = {std::chrono::duration<double, std::milli>(t1 - t0).count(),
                          std::chrono::duration<double, std::milli>(t2 - t1).count(), ms_since(t2)};
   return image;

@@ -7,6 +7,17 @@
 
 namespace rock::render {
 
+std::string_view to_string(RenderOutcome outcome) {
+  switch (outcome) {
+    case RenderOutcome::ok: return "ok";
+    case RenderOutcome::unavailable: return "unavailable";
+    case RenderOutcome::queue_full: return "queue_full";
+    case RenderOutcome::timed_out: return "timed_out";
+    case RenderOutcome::failed: return "failed";
+  }
+  return "?";
+}
+
 struct RenderPool::Job {
   std::shared_ptr<const Mesh> mesh;
   PreviewParams params;
@@ -64,13 +75,18 @@ void RenderPool::run(std::size_t) {
     if (job->abandoned) continue;
     Result result;
     try {
-      const Image image = renderer->render(*job->mesh, job->params, &result.timing);
-      const auto start = std::chrono::steady_clock::now();
-      result.png = encode_png(image);
-      result.encode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      if (result.png.empty()) result = {{}, 500, "PNG encoding failed", {}, 0};
+      std::string gl_error;
+      const Image image = renderer->render(*job->mesh, job->params, &result.timing, &gl_error);
+      if (!gl_error.empty()) {
+        result = {{}, RenderOutcome::failed, "the preview could not be rendered: " + gl_error, {}, 0};
+      } else {
+        const auto start = std::chrono::steady_clock::now();
+        result.png = encode_png(image);
+        result.encode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        if (result.png.empty()) result = {{}, RenderOutcome::failed, "PNG encoding failed", {}, 0};
+      }
     } catch (const std::exception& e) {
-      result = {{}, 500, std::string("render failed: ") + e.what(), {}, 0};
+      result = {{}, RenderOutcome::failed, std::string("render failed: ") + e.what(), {}, 0};
     }
     job->promise.set_value(std::move(result));
   }
@@ -79,20 +95,20 @@ void RenderPool::run(std::size_t) {
 
 RenderPool::Result RenderPool::render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params,
                                       std::chrono::milliseconds deadline) {
-  if (!ready()) return {{}, 503, "the preview renderer is unavailable: " + failure_, {}, 0};
+  if (!ready()) return {{}, RenderOutcome::unavailable, "the preview renderer is unavailable: " + failure_, {}, 0};
   auto job = std::make_shared<Job>();
   job->mesh = std::move(mesh);
   job->params = params;
   auto future = job->promise.get_future();
   {
     std::lock_guard lock(mutex_);
-    if (queue_.size() >= options_.queue) return {{}, 503, "the render queue is full; retry shortly", {}, 0};
+    if (queue_.size() >= options_.queue) return {{}, RenderOutcome::queue_full, "the render queue is full; retry shortly", {}, 0};
     queue_.push_back(job);
   }
   wake_.notify_one();
   if (future.wait_for(deadline) != std::future_status::ready) {
     job->abandoned = true;
-    return {{}, 503, "the preview was not rendered in time; retry shortly", {}, 0};
+    return {{}, RenderOutcome::timed_out, "the preview was not rendered in time; retry shortly", {}, 0};
   }
   return future.get();
 }

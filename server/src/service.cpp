@@ -14,6 +14,7 @@
 #include "rockd/negotiation.hpp"
 #include "rockd/problem.hpp"
 #include "rockd/query.hpp"
+#include "rockd/schema_json.hpp"
 #include "rock/render/preview_params.hpp"
 
 namespace rockd {
@@ -37,7 +38,7 @@ constexpr Route kRoutes[] = {
     {"/rock", &RockService::handle_rock},       {"/rock.json", &RockService::handle_rock_json},
     {"/rock/preview.png", &RockService::handle_preview}, {"/", &RockService::handle_gallery},
     {"/healthz", &RockService::handle_healthz}, {"/metrics", &RockService::handle_metrics},
-    {"/openapi.yaml", &RockService::handle_openapi},
+    {"/openapi.yaml", &RockService::handle_openapi}, {"/params.json", &RockService::handle_params},
 };
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -70,34 +71,6 @@ std::string canonical_query(const rock::Params& p) {
   return q;
 }
 
-nlohmann::json params_json(const rock::Params& p) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, value] : rock::canonical_fields(p)) j[name] = value;
-  // Typed where the type is plain, so clients need not re-parse.
-  j["seed"] = p.seed;
-  if (p.method == rock::Method::inflate) {
-    j["iterations"] = p.iterations;
-    j["phase1"] = p.phase1;
-    if (p.movement == rock::Movement::edge) j["k"] = p.k;
-    j["smoothing"] = p.smoothing;
-    j["growth"] = {p.growth.lo, p.growth.hi};
-    j["squash_y"] = {p.squash_y.lo, p.squash_y.hi};
-    j["squash_z"] = {p.squash_z.lo, p.squash_z.hi};
-  } else {
-    j["box"] = {p.box.x, p.box.y, p.box.z};
-    j["unit"] = p.unit;
-    j["jitter"] = p.jitter;
-    j["chips"] = p.chips;
-    j["rounds"] = p.rounds;
-    j["chip_depth"] = p.chip_depth;
-    j["chip_variation"] = p.chip_variation;
-  }
-  j["roughness"] = p.roughness;
-  j["size"] = p.size;
-  if (p.normals == rock::Normals::mix) j["mix"] = p.mix;
-  return j;
-}
-
 // Sends an immutable cached body: headers, then the bytes in chunks from the shared buffer.
 void send_body(const httplib::Request& req, httplib::Response& res, const BodyPtr& body, bool hit) {
   res.set_header("ETag", body->etag);
@@ -117,6 +90,19 @@ void send_body(const httplib::Request& req, httplib::Response& res, const BodyPt
                              sink.write(body->bytes.data() + offset, std::min(length, kChunk));
                              return true;
                            });
+}
+
+// What a render outcome means over HTTP: the renderer's own trouble is a 500, the rest are
+// "busy, retry" (503).
+int status_of(rock::render::RenderOutcome outcome) {
+  switch (outcome) {
+    case rock::render::RenderOutcome::ok: return 200;
+    case rock::render::RenderOutcome::failed: return 500;
+    case rock::render::RenderOutcome::unavailable:
+    case rock::render::RenderOutcome::queue_full:
+    case rock::render::RenderOutcome::timed_out: return 503;
+  }
+  return 500;
 }
 
 void send_overloaded(httplib::Response& res) {
@@ -273,7 +259,7 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
     nlohmann::json j = {
         {"key", key.hex()},
         {"canonical", key.text},
-        {"params", params_json(params)},
+        {"params", rock_params_json(params)},
         {"vertices", mesh.positions.size()},
         {"triangles", mesh.triangles.size()},
         {"bbox", {{"min", {s.min.x, s.min.y, s.min.z}}, {"max", {s.max.x, s.max.y, s.max.z}}}},
@@ -335,15 +321,23 @@ void RockService::handle_openapi(const httplib::Request&, httplib::Response& res
   res.set_content(std::string(embedded::openapi_yaml), "application/yaml");
 }
 
+void RockService::handle_params(const httplib::Request&, httplib::Response& res) {
+  // The schema changes only with the binary: cacheable for a while, revalidated by version.
+  static const std::string body = params_schema_json().dump(2) + "\n";
+  res.set_header("Cache-Control", "public, max-age=3600");
+  res.set_header("ETag", "\"params-" + std::string(rock::kRockdVersion) + "-" + std::to_string(rock::kGeneratorVersion) + "\"");
+  res.set_content(body, "application/json");
+}
+
 void RockService::handle_preview(const httplib::Request& req, httplib::Response& res) {
   auto raw = parse_query(req.target);
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
   const auto [mesh_raw, preview_raw] = rock::render::split_preview_params(raw.value());
   const auto accepted = accept_rock(mesh_raw, res);
   if (!accepted) return;
-  const auto preview = rock::render::parse_preview_params(preview_raw);
-  if (!preview) return send_problem(res, 400, preview.error().detail, preview.error().param);
   const rock::Params& params = *accepted;
+  const auto preview = rock::render::parse_preview_params(preview_raw, params.mix);
+  if (!preview) return send_problem(res, 400, preview.error().detail, preview.error().param);
 
   // The preview's key extends the rock's: same rock, same view, same bytes.
   const rock::CanonicalKey key = rock::canonical_key(params);
@@ -363,14 +357,14 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
     return send_problem(res, 503, renderer_ ? "the preview renderer is unavailable: " + renderer_->failure()
                                             : "the preview renderer is disabled (--no-renderer); meshes are still served");
   }
-  std::string failure = "the preview queue is full; retry shortly";
   Produced got = obtain(previews_, cache_key, [&]() -> Produced {
     const auto mesh = mesh_for(params, key.hex());
     if (!mesh) return {nullptr, 503};
     auto result = renderer_->render(mesh, preview.value(), config_.render_wait);
-    if (result.status != 200) {
-      failure = result.detail;
-      return {nullptr, result.status};
+    if (result.outcome != rock::render::RenderOutcome::ok) {
+      // Failures are logged once, by the request that rendered; every waiter answers the same.
+      if (result.outcome == rock::render::RenderOutcome::failed) spdlog::error("preview {}: {}", cache_key, result.detail);
+      return {nullptr, status_of(result.outcome), false, result.detail};
     }
     auto body = std::make_shared<Body>();
     body->bytes = std::move(result.png);
@@ -381,8 +375,8 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
     return {std::move(body), 200};
   });
   if (!got.body) {
-    res.set_header("Retry-After", "1");
-    return send_problem(res, got.status == 500 ? 500 : 503, failure);
+    if (got.status == 503) res.set_header("Retry-After", "1");
+    return send_problem(res, got.status, got.detail.empty() ? "the preview queue is full; retry shortly" : got.detail);
   }
   send_body(req, res, got.body, got.hit);
 }

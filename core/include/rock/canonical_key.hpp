@@ -22,7 +22,11 @@ namespace rock {
 inline constexpr int kGeneratorVersion = 1;
 inline constexpr const char* kRockdVersion = "0.1.0";
 
-// The canonical (name, value) pairs, in canonical order; a valid query string when joined.
+// Whether a parameter can change the bytes of these Params: in the key, of the method in use,
+// and with its condition met (k only under movement=edge, mix only under normals=mix).
+bool affects_bytes(const ParamField<Params>& field, const Params& params);
+
+// The canonical (name, value) pairs, in table order; a valid query string when joined.
 std::vector<std::pair<std::string, std::string>> canonical_fields(const Params& params);
 
 struct CanonicalKey {

@@ -1,10 +1,12 @@
-// rock/params.hpp — the parameters of a rock, their names, ranges, presets and validation.
+// rock/params.hpp — the parameters of a rock: the struct, its schema table, presets, parsing.
 //
 // One set of names serves the HTTP query (?seed=7&iterations=5), the CLI (--seed 7) and this
-// struct (shared/CONTRACT.md). Text comes in as (name, value) pairs and is parsed strictly by
-// parse_params(): unknown names, duplicates, malformed numbers, NaN/inf and out-of-range values
-// are a ParamError naming the parameter and its allowed range. Ranges are hard limits, never
-// clamped. Nothing here allocates more than the input's size or does any generation work.
+// struct. param_fields() is the one table that describes them (rock/schema.hpp); GET
+// /params.json publishes it and api/openapi.yaml and the README are generated from it. Text
+// comes in as (name, value) pairs and is parsed strictly by parse_params(): unknown names,
+// duplicates, malformed numbers, NaN/inf and out-of-range values are a ParamError naming the
+// parameter and its allowed range. Ranges are hard limits, never clamped. Nothing here
+// allocates more than the input's size or does any generation work.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +18,8 @@
 #include <variant>
 #include <vector>
 
+#include "rock/schema.hpp"
+
 namespace rock {
 
 enum class Method { inflate, chip };
@@ -26,46 +30,35 @@ enum class Normals { smooth, flat, mix };
 enum class Material { granite, gem };
 enum class Tessellation { delaunay, subdivide, earclip, sharpest };  // method=chip face tessellation
 
-// A closed interval [lo, hi] of a random draw (growth, squash_y, squash_z).
-struct Interval {
-  double lo = 0;
-  double hi = 0;
-  bool operator==(const Interval&) const = default;
-};
-
-struct Vec3d {
-  double x = 0, y = 0, z = 0;
-  bool operator==(const Vec3d&) const = default;
-};
-
-// Every parameter of a rock after the preset and the defaults are applied.
+// Every parameter of a rock after the preset and the defaults are applied. The initialisers
+// are the defaults; names, ranges, help and key rules are the rows of param_fields().
 struct Params {
   std::uint64_t seed = 0;
   Method method = Method::inflate;
   Base base = Base::icosa;
-  int iterations = 4;     // 0 … 8
-  int phase1 = 4;         // 0 … iterations: steps of full growth, the rest grow half as much
+  int iterations = 4;
+  int phase1 = 4;  // default: follows iterations
   Movement movement = Movement::edge;
-  double k = 0.2;         // 0 … 1, edge-length fraction for movement=edge
-  bool smoothing = true;  // movement × 1/step
-  Interval growth{0.5, 1.0};        // random factor R, within 0 … 2
-  Interval squash_y{0.333, 0.667};  // random y scale of base vertices, within 0.05 … 1
-  Interval squash_z{0.5, 1.0};      // random z scale of base vertices, within 0.05 … 1
-  double roughness = 0;   // 0 … 0.25, fBm displacement as a fraction of the size
-  double size = 1;        // 0.01 … 1000 metres, the longest extent
+  double k = 0.2;
+  bool smoothing = true;
+  Interval growth{0.5, 1.0};
+  Interval squash_y{0.333, 0.667};
+  Interval squash_z{0.5, 1.0};
+  double roughness = 0;
+  double size = 1;
   Format format = Format::glb;
   Normals normals = Normals::smooth;
-  double mix = 0.5;       // 0 … 1, flat↔phong for normals=mix
-  Material material = Material::granite;  // exported PBR material: rough grey granite or glossy gem
+  double mix = 0.5;
+  Material material = Material::granite;
 
   // method=chip (thesis 3.3): a box of relative dimensions, segmented edges, corner chipping.
-  Vec3d box{1.0, 0.75, 0.55};     // each 0.1 … 1, scaled so the longest is 1
-  double unit = 0.08;             // 0.02 … 0.5: S_unit, the segment length, relative to the box
-  double jitter = 0.2;            // 0 … 0.5: random shift of segment points, a fraction of S_unit
-  int chips = 3;                  // 0 … 8 corners chipped per round
-  int rounds = 1;                 // 0 … 6 rounds, each on the corners the last one made
-  double chip_depth = 0.25;       // 0.05 … 0.45: fraction of each feature edge cut away
-  double chip_variation = 0.3;    // 0 … 0.9: random relative variation of the depth per edge
+  Vec3d box{1.0, 0.75, 0.55};
+  double unit = 0.08;
+  double jitter = 0.2;
+  int chips = 3;
+  int rounds = 1;
+  double chip_depth = 0.25;
+  double chip_variation = 0.3;
   Tessellation tessellation = Tessellation::delaunay;
 
   bool operator==(const Params&) const = default;
@@ -92,17 +85,8 @@ class Expected {
   std::variant<T, ParamError> v_;
 };
 
-// A parameter as users see it: for --help, the OpenAPI check and error messages.
-struct ParamSpec {
-  std::string_view name;
-  std::string_view type;          // "integer", "number", "boolean", "enum", "interval"
-  std::string_view range;         // human-readable allowed values, e.g. "0 … 8"
-  std::string_view default_text;  // e.g. "4", "0.5,1", "iterations"
-  std::string_view help;
-};
-
-// Every parameter parse_params() accepts, in canonical order.
-std::span<const ParamSpec> param_specs();
+// Every parameter parse_params() accepts, in canonical key order (rock/schema.hpp).
+std::span<const ParamField<Params>> param_fields();
 
 // Presets: names and the parameters they set (as name=value text, parsed like user input).
 struct Preset {
@@ -119,7 +103,9 @@ using RawParam = std::pair<std::string, std::string>;
 // parameter, in input order.
 Expected<Params> parse_params(std::span<const RawParam> raw);
 
-// Checks cross-field constraints and ranges of an already-built Params (parse_params calls it).
+// Checks every field of an already-built Params against its row: ranges, enum values, bounds
+// (phase1 ≤ iterations). parse_params() calls it; a library user who fills Params by hand
+// should too, since generate() requires it.
 std::optional<ParamError> validate(const Params& params);
 
 // Triangles the parameters produce, computed without generating: exact for method=inflate, an

@@ -1,4 +1,4 @@
-// rockd/service.hpp — the HTTP routes of rockd over one generation core (shared/CONTRACT.md).
+// rockd/service.hpp — the HTTP routes of rockd over one generation core (api/openapi.yaml).
 //
 // RockService owns the caches, the admission control and the metrics, and installs its routes
 // on an httplib::Server. Handlers are plain functions of (Request, Response), so tests can call
@@ -63,6 +63,7 @@ class RockService {
   void handle_healthz(const httplib::Request& req, httplib::Response& res);
   void handle_metrics(const httplib::Request& req, httplib::Response& res);
   void handle_openapi(const httplib::Request& req, httplib::Response& res);
+  void handle_params(const httplib::Request& req, httplib::Response& res);
   void handle_preview(const httplib::Request& req, httplib::Response& res);
   void handle_gallery(const httplib::Request& req, httplib::Response& res);
 
@@ -84,6 +85,7 @@ class RockService {
     BodyPtr body;
     int status = 200;        // 503 when no generation slot was free in time
     bool hit = false;        // served from the cache without waiting for a generation
+    std::string detail;      // why there is no body; the same for every waiter of a flight
   };
   // The body under `cache_key`: from the cache, from a generation already running, or made now
   // by `produce` (which must not throw on bad input: that is checked before).

@@ -1,8 +1,9 @@
 // rock/render/render_pool.hpp — dedicated render threads, each owning one GL context.
 //
 // HTTP workers never touch GL: they submit a job to a bounded queue and wait for it with a
-// deadline. A full queue or a missed deadline is an answer (503), never a hang. If no thread
-// can make a context, the pool says so (state "unavailable" and why) and renders nothing.
+// deadline. A full queue or a missed deadline is an outcome, never a hang. If no thread can
+// make a context, the pool says so (state "unavailable" and why) and renders nothing. The pool
+// knows nothing of HTTP: it names outcomes, and the server maps them to status codes.
 #pragma once
 
 #include <chrono>
@@ -20,6 +21,15 @@
 
 namespace rock::render {
 
+enum class RenderOutcome {
+  ok,
+  unavailable,  // no render thread could make a context
+  queue_full,   // too many jobs waiting
+  timed_out,    // not rendered before the deadline
+  failed,       // GL reported an error, or PNG encoding failed
+};
+std::string_view to_string(RenderOutcome outcome);
+
 class RenderPool {
  public:
   struct Options {
@@ -28,9 +38,9 @@ class RenderPool {
     int noise_size = 128;  // granite texture: 128³ RGBA
   };
   struct Result {
-    std::string png;       // empty unless status == 200
-    int status = 200;      // 503: queue full, deadline passed or renderer unavailable
-    std::string detail;
+    std::string png;  // empty unless outcome == ok
+    RenderOutcome outcome = RenderOutcome::ok;
+    std::string detail;  // a sentence for the client when outcome != ok
     RenderTiming timing;
     double encode_ms = 0;
   };

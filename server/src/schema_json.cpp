@@ -1,0 +1,96 @@
+// The parameter tables as JSON (rockd/schema_json.hpp).
+#include "rockd/schema_json.hpp"
+
+#include "rock/canonical_key.hpp"
+#include "rock/render/preview_params.hpp"
+
+namespace rockd {
+namespace {
+
+template <class S>
+nlohmann::json field_json(const rock::ParamField<S>& f) {
+  nlohmann::json j = {{"name", f.name}, {"type", rock::to_string(f.type)}, {"help", f.help}};
+  switch (f.type) {
+    case rock::ParamType::integer:
+      j["minimum"] = f.min;
+      j["maximum"] = f.max;
+      break;
+    case rock::ParamType::number:
+    case rock::ParamType::pair:
+    case rock::ParamType::triple:
+      j["minimum"] = f.lo;  // of every element
+      j["maximum"] = f.hi;
+      break;
+    case rock::ParamType::enumeration: j["values"] = std::vector<std::string>(f.values.begin(), f.values.end()); break;
+    case rock::ParamType::boolean:
+    case rock::ParamType::color: break;
+  }
+  j["range"] = rock::range_text(f);
+  // A bounded parameter's default and upper limit is another parameter; an input-only one has none.
+  if (!f.bound.empty()) j["bound"] = f.bound;
+  if (f.stored && f.bound.empty()) j["default"] = value_json(f, f.get(S{}));
+  j["default_text"] = rock::default_text(f);
+  j["methods"] = f.applies == rock::Applies::all ? nlohmann::json{"inflate", "chip"} : nlohmann::json{rock::to_string(f.applies)};
+  if (!f.only_when.param.empty()) j["only_when"] = {{"param", f.only_when.param}, {"value", f.only_when.value}};
+  j["in_key"] = f.in_key;
+  return j;
+}
+
+template <class S>
+nlohmann::json table_json(std::span<const rock::ParamField<S>> fields) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& f : fields) a.push_back(field_json(f));
+  return a;
+}
+
+// A preset's settings as typed values, read through the same rows as user input.
+nlohmann::json preset_json(const rock::Preset& preset) {
+  nlohmann::json settings = nlohmann::json::object();
+  std::string_view rest = preset.settings;
+  while (!rest.empty()) {
+    const auto space = rest.find(' ');
+    const std::string_view item = rest.substr(0, space);
+    rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
+    const auto eq = item.find('=');
+    const auto* f = rock::find_field(rock::param_fields(), item.substr(0, eq));
+    const auto v = f ? rock::parse_value(*f, item.substr(eq + 1)) : std::nullopt;
+    settings[std::string(item.substr(0, eq))] = v ? value_json(*f, *v) : nlohmann::json(item.substr(eq + 1));
+  }
+  return {{"name", preset.name}, {"help", preset.help}, {"settings", settings}};
+}
+
+}  // namespace
+
+nlohmann::json value_json(const rock::ParamInfo& info, const rock::ParamValue& v) {
+  switch (info.type) {
+    case rock::ParamType::integer: return v.integer;
+    case rock::ParamType::number: return v.numbers[0];
+    case rock::ParamType::pair: return {v.numbers[0], v.numbers[1]};
+    case rock::ParamType::triple: return {v.numbers[0], v.numbers[1], v.numbers[2]};
+    case rock::ParamType::boolean: return v.index != 0;
+    case rock::ParamType::enumeration:
+    case rock::ParamType::color: return rock::format_value(info, v);
+  }
+  return nullptr;
+}
+
+nlohmann::json rock_params_json(const rock::Params& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& f : rock::param_fields())
+    if (rock::affects_bytes(f, p)) j[std::string(f.name)] = value_json(f, f.get(p));
+  return j;
+}
+
+nlohmann::json params_schema_json() {
+  nlohmann::json presets = nlohmann::json::array();
+  for (const auto& p : rock::presets()) presets.push_back(preset_json(p));
+  return {
+      {"generator", rock::kGeneratorVersion},
+      {"version", rock::kRockdVersion},
+      {"mesh", table_json(rock::param_fields())},
+      {"preview", table_json(rock::render::preview_fields())},
+      {"presets", presets},
+  };
+}
+
+}  // namespace rockd

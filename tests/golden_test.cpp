@@ -1,0 +1,62 @@
+// Golden bytes follow the generator version: the same parameters give the same file in every
+// build type, with and without sanitizers, on every machine, until kGeneratorVersion says the
+// generator changed. A change of bytes under the same version fails here, saying what to do.
+#include <gtest/gtest.h>
+#include <xxhash.h>
+
+#include <sstream>
+
+#include "rock/canonical_key.hpp"
+#include "rock/export.hpp"
+#include "rock/generate.hpp"
+
+namespace rock {
+namespace {
+
+// The generator version the hashes below were recorded with.
+constexpr int kGoldenGeneratorVersion = 1;
+
+struct Golden {
+  std::vector<RawParam> raw;
+  std::uint64_t hash;  // XXH3-64 of the whole body
+};
+const Golden kGolden[] = {
+    {{{"seed", "42"}}, 0x7748ca98c36422b1ull},
+    {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}}, 0xcf76feff4581c437ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x09d2bdaf74c3e1d5ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xe3e3a04d2ca80a06ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xf5cb848c800b1bb6ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x60273c0f604f2bf0ull},
+};
+
+std::string hex(std::uint64_t h) {
+  std::ostringstream s;
+  s << "0x" << std::hex << h << "ull";
+  return s.str();
+}
+
+TEST(Golden, OutputBytesChangeOnlyWithTheGeneratorVersion) {
+  const bool version_moved = kGeneratorVersion != kGoldenGeneratorVersion;
+  for (const auto& g : kGolden) {
+    const auto parsed = parse_params(g.raw);
+    ASSERT_TRUE(parsed) << parsed.error().detail;
+    const Params& p = parsed.value();
+    const std::string bytes = encode_rock(generate(p), p);
+    const std::uint64_t h = XXH3_64bits(bytes.data(), bytes.size());
+    if (h == g.hash) continue;
+    if (version_moved)
+      ADD_FAILURE() << "kGeneratorVersion is " << kGeneratorVersion << " but these hashes were made with "
+                    << kGoldenGeneratorVersion << ": record " << hex(h) << " for " << canonical_key(p).text
+                    << " and set kGoldenGeneratorVersion = " << kGeneratorVersion;
+    else
+      ADD_FAILURE() << "the bytes of " << canonical_key(p).text << " changed (" << hex(g.hash) << " → " << hex(h)
+                    << ") while kGeneratorVersion stayed " << kGeneratorVersion
+                    << ". If the change is deliberate, bump kGeneratorVersion in core/include/rock/canonical_key.hpp "
+                       "(every key and cached body changes with it), then record the new hashes here.";
+  }
+  EXPECT_FALSE(version_moved && !HasFailure())
+      << "kGeneratorVersion moved but no output changed: set kGoldenGeneratorVersion = " << kGeneratorVersion;
+}
+
+}  // namespace
+}  // namespace rock
