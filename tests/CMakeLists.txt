@@ -10,9 +10,10 @@ add_executable(rockd_tests server_test.cpp preview_server_test.cpp handler_fuzz_
 target_link_libraries(rockd_tests PRIVATE rockd_service GTest::gtest_main nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(rockd_tests PRIVATE ROCKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(render_tests render_test.cpp schema_test.cpp)
+add_executable(render_tests render_test.cpp schema_test.cpp cli_schema_test.cpp)
 target_link_libraries(render_tests PRIVATE rock_render GTest::gtest_main PkgConfig::SPNG)
-target_compile_definitions(render_tests PRIVATE ROCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+target_compile_definitions(render_tests PRIVATE ROCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden" ROCKGEN_PATH="$<TARGET_FILE:rockgen>")
+add_dependencies(render_tests rockgen)
 
 include(GoogleTest)
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
@@ -30,3 +31,6 @@ add_test(NAME rockd_e2e COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rockd_e2e_test.sh $<
 
 # The gallery in Debian's chromium through playwright-core, against the rockd binary.
 add_test(NAME gallery_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:rockd> ${CMAKE_BINARY_DIR}/gallery.png)
+
+# README.md and api/openapi.yaml carry the parameter tables generated from the schema itself.
+add_test(NAME schema_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/schema-docs --check $<TARGET_FILE:rockd>)

@@ -57,6 +57,28 @@ TEST(Preview, RendersCachesAndRevalidates) {
   EXPECT_FALSE(health["renderer"]["renderer"].get<std::string>().empty());
 }
 
+// A render that fails fails for everyone waiting on it, with the same reason: the leader's
+// outcome is the flight's result, not a guess by each waiter.
+TEST(Preview, ConcurrentWaitersOfAFailedRenderAllGetItsReason) {
+  ServiceConfig config;
+  config.render_wait = std::chrono::milliseconds(50);  // far less than a 2048² frame on llvmpipe
+  RunningServer s(config, pool());
+  constexpr int kClients = 8;
+  std::vector<std::thread> clients;
+  std::vector<std::pair<int, std::string>> answers(kClients);
+  for (int i = 0; i < kClients; ++i)
+    clients.emplace_back([&, i] {
+      auto c = s.client();
+      auto r = c.Get("/rock/preview.png?seed=77&iterations=6&width=2048&height=2048&shader=granite");
+      if (r) answers[i] = {r->status, nlohmann::json::parse(r->body).value("detail", "")};
+    });
+  for (auto& t : clients) t.join();
+  for (const auto& [status, detail] : answers) {
+    EXPECT_EQ(status, 503);
+    EXPECT_EQ(detail, "the preview was not rendered in time; retry shortly");
+  }
+}
+
 TEST(Preview, BadPreviewParametersAreNamed) {
   RunningServer s({}, pool());
   auto c = s.client();

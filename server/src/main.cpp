@@ -15,6 +15,7 @@
 #include "rock/canonical_key.hpp"
 #include "rockd/logging.hpp"
 #include "rock/render/render_pool.hpp"
+#include "rockd/schema_json.hpp"
 #include "rockd/service.hpp"
 
 namespace {
@@ -83,10 +84,16 @@ int main(int argc, char** argv) {
   app.add_option("--mesh-cache-mb", config.mesh_cache_mb, "generated-mesh cache size in MiB")->envname(env("MESH_CACHE_MB"))->check(CLI::Range(0, 1 << 20))->capture_default_str();
   config.three_dir = ROCKD_DEFAULT_THREE_DIR;
   app.add_option("--three-dir", config.three_dir, "the three npm package, served at /vendor/three for the gallery's 3D view")->envname(env("THREE_DIR"))->capture_default_str();
+  bool print_params = false;
+  app.add_flag("--print-params", print_params, "print GET /params.json (the parameter schema) and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (print_params) {
+    std::fputs((rockd::params_schema_json().dump(2) + "\n").c_str(), stdout);
+    return 0;
   }
   if (!rockd::setup_logging(log_level, log_format == "json" ? rockd::LogFormat::json : rockd::LogFormat::text)) {
     std::fprintf(stderr, "rockd: --log-level must be one of trace, debug, info, warn, error, critical, off\n");

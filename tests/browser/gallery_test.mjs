@@ -26,7 +26,10 @@ try {
 
   const decodedImages = () => page.$$eval('main img', (imgs) => imgs.map((i) => [i.complete && i.naturalWidth > 0, i.src]));
   const waitForImages = async () => {
-    await page.waitForFunction(() => [...document.querySelectorAll('main img')].every((i) => i.complete), null, { timeout: 90000 });
+    await page.waitForFunction(() => {
+      const imgs = [...document.querySelectorAll('main img')];
+      return imgs.length === 24 && imgs.every((i) => i.complete);
+    }, null, { timeout: 90000 });
     const images = await decodedImages();
     if (images.length !== 24) fail(`expected 24 tiles, got ${images.length}`);
     const broken = images.filter(([ok]) => !ok);
@@ -36,6 +39,11 @@ try {
 
   await page.goto(base + '/', { waitUntil: 'load' });
   const before = await waitForImages();
+  // The controls come from /params.json: every value of the schema's base row is offered.
+  const schema = await (await page.request.get(base + '/params.json')).json();
+  const offered = await page.$$eval('select[name=base] option', (os) => os.map((o) => o.value));
+  const bases = schema.mesh.find((r) => r.name === 'base').values;
+  if (offered.join() !== bases.join()) fail(`base offers ${offered} but the schema has ${bases}`);
 
   await page.selectOption('select[name=base]', 'cube');
   const after = await waitForImages();
