@@ -18,10 +18,12 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/params.hpp"
+#ifdef ROCKGEN_WITH_RENDER
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/png.hpp"
 #include "rock/render/preview_params.hpp"
+#endif
 
 namespace {
 
@@ -58,9 +60,11 @@ int main(int argc, char** argv) {
     }
   };
   add_options(rock::param_fields(), given, "Rock parameters");
-  add_options(rock::render::preview_fields(), preview_given, "Preview parameters (with --preview)");
   std::string preview_output;
+#ifdef ROCKGEN_WITH_RENDER
+  add_options(rock::render::preview_fields(), preview_given, "Preview parameters (with --preview)");
   app.add_option("--preview", preview_output, "also render a PNG preview with the thesis shaders (headless EGL)");
+#endif
   std::string output;
   bool print_key = false;
   app.add_option("-o,--output", output, "output file; the format follows the extension or --format; '-' is stdout");
@@ -91,10 +95,12 @@ int main(int argc, char** argv) {
   std::vector<rock::RawParam> raw(given.begin(), given.end());
   const auto parsed = rock::parse_params(raw);
   if (!parsed) return fail(parsed.error().detail);
+#ifdef ROCKGEN_WITH_RENDER
   std::vector<rock::RawParam> preview_raw(preview_given.begin(), preview_given.end());
   const auto preview = rock::render::parse_preview_params(preview_raw, parsed.value().mix);
   if (!preview) return fail(preview.error().detail);
   if (!preview_given.empty() && preview_output.empty()) return fail("preview parameters need --preview FILE");
+#endif
   const rock::Params& params = parsed.value();
   const rock::CanonicalKey key = rock::canonical_key(params);
   if (print_key) {
@@ -104,6 +110,7 @@ int main(int argc, char** argv) {
 
   const auto start = std::chrono::steady_clock::now();
   const rock::Mesh mesh = rock::generate(params);
+#ifdef ROCKGEN_WITH_RENDER
   if (!preview_output.empty()) {
     std::string error;
     auto context = rock::render::GlContext::create(&error);
@@ -112,7 +119,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "rockgen: cannot render a preview: %s\n", error.c_str());
       return 1;
     }
-    const std::string png = rock::render::encode_png(renderer->render(mesh, preview.value()));
+    std::string gl_error;
+    const rock::render::Image image = renderer->render(mesh, preview.value(), nullptr, &gl_error);
+    if (!gl_error.empty()) {
+      std::fprintf(stderr, "rockgen: the preview could not be rendered: %s\n", gl_error.c_str());
+      return 1;
+    }
+    const std::string png = rock::render::encode_png(image);
     std::ofstream file(preview_output, std::ios::binary);
     file.write(png.data(), static_cast<std::streamsize>(png.size()));
     file.close();
@@ -123,6 +136,7 @@ int main(int argc, char** argv) {
                    context->renderer().c_str());
     if (output.empty()) return 0;
   }
+#endif
   const std::string body = rock::encode_rock(mesh, params);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 

@@ -1,4 +1,5 @@
-# rock_core: pure generation and export. No I/O, no logging, no GL, no HTTP.
+# rock_core: pure generation and export. No I/O, no logging, no GL, no HTTP. Installed with its
+# headers and a CMake package: find_package(rock) gives rock::core (examples/embed).
 add_library(rock_core STATIC
   src/schema.cpp
   src/params.cpp
@@ -14,5 +15,20 @@ add_library(rock_core STATIC
   src/export_gltf.cpp
   src/export_obj.cpp
 )
-target_include_directories(rock_core PUBLIC include)
-target_link_libraries(rock_core PRIVATE PkgConfig::XXHASH nlohmann_json::nlohmann_json)
+add_library(rock::core ALIAS rock_core)
+set_target_properties(rock_core PROPERTIES EXPORT_NAME core OUTPUT_NAME rock_core)
+target_include_directories(rock_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# Both are private to the .cpp files; a static library still hands xxhash to the final link.
+target_link_libraries(rock_core PRIVATE $<BUILD_INTERFACE:PkgConfig::XXHASH> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                                INTERFACE $<INSTALL_INTERFACE:xxhash>)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS rock_core EXPORT rockTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/rock DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT rockTargets NAMESPACE rock:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rock)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/rockConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/rockConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rock)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rockConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rockConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/rockConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rock)

@@ -18,4 +18,4 @@ add_library(rock_render STATIC
   ${embedded_sources}
 )
 target_include_directories(rock_render PUBLIC include PRIVATE src)
-target_link_libraries(rock_render PUBLIC rock_core Threads::Threads PRIVATE OpenGL::OpenGL OpenGL::EGL PkgConfig::SPNG)
+target_link_libraries(rock_render PUBLIC rock_core Threads::Threads PRIVATE OpenGL::OpenGL OpenGL::EGL PkgConfig::SPNG glm::glm)

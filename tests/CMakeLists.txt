@@ -34,3 +34,6 @@ add_test(NAME gallery_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.s
 
 # README.md and api/openapi.yaml carry the parameter tables generated from the schema itself.
 add_test(NAME schema_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/schema-docs --check $<TARGET_FILE:rockd>)
+
+# The installed core, found by a standalone project (examples/embed), makes rockgen's bytes.
+add_test(NAME embed_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rockgen>)

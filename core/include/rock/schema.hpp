@@ -159,41 +159,63 @@ constexpr ParamField<StructOf<Member>> row(ParamInfo info) {
 }  // namespace schema_detail
 
 // The rows, one builder per type.
+constexpr ParamInfo info(std::string_view name, ParamType type, std::string_view help) {
+  ParamInfo i;
+  i.name = name;
+  i.type = type;
+  i.help = help;
+  return i;
+}
 template <auto Member>
 constexpr auto integer(std::string_view name, std::uint64_t min, std::uint64_t max, std::string_view help) {
-  ParamInfo i{.name = name, .type = ParamType::integer, .help = help, .min = min, .max = max};
+  ParamInfo i = info(name, ParamType::integer, help);
+  i.min = min;
+  i.max = max;
   return schema_detail::row<Member>(i);
 }
 template <auto Member>
 constexpr auto number(std::string_view name, double lo, double hi, std::string_view help) {
-  return schema_detail::row<Member>({.name = name, .type = ParamType::number, .help = help, .lo = lo, .hi = hi});
+  ParamInfo i = info(name, ParamType::number, help);
+  i.lo = lo;
+  i.hi = hi;
+  return schema_detail::row<Member>(i);
 }
 template <auto Member>
 constexpr auto pair(std::string_view name, double lo, double hi, std::string_view help) {
-  return schema_detail::row<Member>({.name = name, .type = ParamType::pair, .help = help, .lo = lo, .hi = hi});
+  ParamInfo i = info(name, ParamType::pair, help);
+  i.lo = lo;
+  i.hi = hi;
+  return schema_detail::row<Member>(i);
 }
 template <auto Member>
 constexpr auto triple(std::string_view name, double lo, double hi, std::string_view help) {
-  return schema_detail::row<Member>({.name = name, .type = ParamType::triple, .help = help, .lo = lo, .hi = hi});
+  ParamInfo i = info(name, ParamType::triple, help);
+  i.lo = lo;
+  i.hi = hi;
+  return schema_detail::row<Member>(i);
 }
 template <auto Member>
 constexpr auto enumeration(std::string_view name, std::span<const std::string_view> values, std::string_view help) {
-  return schema_detail::row<Member>({.name = name, .type = ParamType::enumeration, .help = help, .values = values});
+  ParamInfo i = info(name, ParamType::enumeration, help);
+  i.values = values;
+  return schema_detail::row<Member>(i);
 }
 template <auto Member>
 constexpr auto boolean(std::string_view name, std::string_view help) {
-  return schema_detail::row<Member>({.name = name, .type = ParamType::boolean, .help = help});
+  return schema_detail::row<Member>(info(name, ParamType::boolean, help));
 }
 template <auto Member>
 constexpr auto color(std::string_view name, std::string_view help) {
-  return schema_detail::row<Member>({.name = name, .type = ParamType::color, .help = help});
+  return schema_detail::row<Member>(info(name, ParamType::color, help));
 }
 // A parameter that is input only: it has values but no field (preset).
 template <class S>
 constexpr ParamField<S> input_only(std::string_view name, std::span<const std::string_view> values, std::string_view help) {
   ParamField<S> f;
-  static_cast<ParamInfo&>(f) = {.name = name, .type = ParamType::enumeration, .help = help, .values = values,
-                                .in_key = false, .stored = false};
+  static_cast<ParamInfo&>(f) = info(name, ParamType::enumeration, help);
+  f.values = values;
+  f.in_key = false;
+  f.stored = false;
   return f;
 }
 
