@@ -9,10 +9,10 @@
 #include <cstring>
 #include <vector>
 
+#include "allocator_tuning.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/normals.hpp"
-#include "allocator_tuning.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/png.hpp"
@@ -44,12 +44,14 @@ using Clock = std::chrono::steady_clock;
 
 // `start` is when the timed loop began; its wall time per iteration is compared with memcpy.
 void report(benchmark::State& state, Clock::time_point start, std::size_t triangles, std::size_t output_bytes) {
-  const double per_iteration = std::chrono::duration<double>(Clock::now() - start).count() / static_cast<double>(state.iterations());
+  const double per_iteration =
+      std::chrono::duration<double>(Clock::now() - start).count() / static_cast<double>(state.iterations());
   const double floor = memcpy_seconds(output_bytes);
   state.counters["x_memcpy"] = per_iteration / floor;
   state.counters["triangles"] = static_cast<double>(triangles);
-  state.counters["ns_per_tri"] = benchmark::Counter(static_cast<double>(triangles) * 1e-9,
-                                                    benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_tri"] =
+      benchmark::Counter(static_cast<double>(triangles) * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["out_bytes"] = static_cast<double>(output_bytes);
   state.counters["memcpy_us"] = floor * 1e6;
 }

@@ -7,7 +7,6 @@
 // Every parameter of rock/params.hpp is an option of the same name; the values go through the
 // same parser as the HTTP query, so the errors read the same. Bad input exits 2 with one line.
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -42,9 +41,10 @@ std::string extension_of(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rockgen: procedural rocks by sphere inflation or corner chipping (Söderlund 2015), as GLB, glTF or OBJ.\n"
-               "Parameters match the rockd HTTP query; ranges are hard limits.",
-               "rockgen"};
+  CLI::App app{
+      "rockgen: procedural rocks by sphere inflation or corner chipping (Söderlund 2015), as GLB, glTF or OBJ.\n"
+      "Parameters match the rockd HTTP query; ranges are hard limits.",
+      "rockgen"};
   app.get_formatter()->column_width(34);
 
   // One option per row of the parameter tables; the values go to the same parser as HTTP's.
@@ -52,9 +52,11 @@ int main(int argc, char** argv) {
   auto add_options = [&app](const auto& fields, std::map<std::string, std::string>& into, const char* group) {
     for (const auto& f : fields) {
       const std::string name(f.name), range = rock::range_text(f), fallback = rock::default_text(f);
-      const std::string methods = f.applies == rock::Applies::all ? "" : "method=" + std::string(rock::to_string(f.applies)) + ": ";
-      app.add_option_function<std::string>("--" + name, [&into, name](const std::string& v) { into[name] = v; },
-                                           methods + std::string(f.help) + " [" + range + "; default " + fallback + "]")
+      const std::string methods =
+          f.applies == rock::Applies::all ? "" : "method=" + std::string(rock::to_string(f.applies)) + ": ";
+      app.add_option_function<std::string>(
+             "--" + name, [&into, name](const std::string& v) { into[name] = v; },
+             methods + std::string(f.help) + " [" + range + "; default " + fallback + "]")
           ->type_name(f.type == rock::ParamType::enumeration ? "NAME" : "VALUE")
           ->group(group);
     }
@@ -88,8 +90,10 @@ int main(int argc, char** argv) {
     return fail("-o FILE or --preview FILE is required (use '-o -' for stdout)");
   if (!given.count("format") && !output.empty() && output != "-") {
     const std::string ext = extension_of(output);
-    if (ext == "glb" || ext == "gltf" || ext == "obj") given["format"] = ext;
-    else return fail("cannot tell the format from '" + output + "'; name it .glb, .gltf or .obj or pass --format");
+    if (ext == "glb" || ext == "gltf" || ext == "obj")
+      given["format"] = ext;
+    else
+      return fail("cannot tell the format from '" + output + "'; name it .glb, .gltf or .obj or pass --format");
   }
 
   std::vector<rock::RawParam> raw(given.begin(), given.end());

@@ -6,8 +6,9 @@
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY . .
-# The build needs no npm test tools; bootstrap installs everything else from Debian.
-RUN ROCK_BOOTSTRAP_BUILD_ONLY=1 scripts/bootstrap && scripts/build && strip build/bin/rockd build/bin/rockgen
+# The image needs no tests, benchmarks or npm test tools: bootstrap installs only what the build needs.
+RUN ROCK_BOOTSTRAP_BUILD_ONLY=1 scripts/bootstrap && \
+    scripts/build -DROCK_BUILD_TESTS=OFF -DROCK_BUILD_BENCH=OFF && strip build/bin/rockd build/bin/rockgen
 
 FROM debian:bookworm-slim
 RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends \

@@ -37,3 +37,6 @@ add_test(NAME schema_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/schema-docs --ch
 
 # The installed core, found by a standalone project (examples/embed), makes rockgen's bytes.
 add_test(NAME embed_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rockgen>)
+
+# Every C++ source follows .clang-format.
+add_test(NAME clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})

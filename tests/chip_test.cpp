@@ -1,4 +1,6 @@
 // method=chip (thesis 3.3, finished): feature edges, corner chipping and tessellation.
+#include "rock/chip.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 
 #include "mesh_check.hpp"
 #include "rock/canonical_key.hpp"
-#include "rock/chip.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/polygon_mesh.hpp"
@@ -32,7 +33,8 @@ std::vector<double> min_angles(const Mesh& m) {
     double worst = 180;
     for (int i = 0; i < 3; ++i) {
       const Vec3 a = m.positions[t[i]], b = m.positions[t[(i + 1) % 3]], c = m.positions[t[(i + 2) % 3]];
-      worst = std::min(worst, std::acos(std::clamp(dot(normalize(b - a), normalize(c - a)), -1.0, 1.0)) * 180 / std::numbers::pi);
+      worst = std::min(
+          worst, std::acos(std::clamp(dot(normalize(b - a), normalize(c - a)), -1.0, 1.0)) * 180 / std::numbers::pi);
     }
     out.push_back(worst);
   }
@@ -53,7 +55,8 @@ std::string check_mesh_features(const ChipRock& r) {
   }
   const std::set<std::uint32_t> corners(r.corners.begin(), r.corners.end());
   for (auto [v, d] : degree)
-    if (d != (corners.count(v) ? 3 : 2)) return "vertex " + std::to_string(v) + " has " + std::to_string(d) + " feature edges";
+    if (d != (corners.count(v) ? 3 : 2))
+      return "vertex " + std::to_string(v) + " has " + std::to_string(d) + " feature edges";
   for (std::uint32_t c : corners)
     if (!degree.count(c)) return "a corner without feature edges";
   return {};
@@ -70,9 +73,9 @@ TEST(Chip, AHandBuiltCubeChippedOnceHasTheKnownCountsAndAFlatCap) {
     used.insert(f.begin(), f.end());
     directed += f.size();
   }
-  EXPECT_EQ(used.size(), 10u);     // 8 − 1 + 3 corners
+  EXPECT_EQ(used.size(), 10u);       // 8 − 1 + 3 corners
   EXPECT_EQ(cube.faces.size(), 7u);  // 6 faces + the cap
-  EXPECT_EQ(directed / 2, 15u);    // 12 + 3 feature edges
+  EXPECT_EQ(directed / 2, 15u);      // 12 + 3 feature edges
   EXPECT_EQ(cube.faces.back().size(), 3u);
 
   // Tessellated with S_unit = 1 every feature edge is one segment, and ear clipping gives
@@ -138,7 +141,8 @@ TEST(Chip, FeatureInvariantsHoldAfterEveryChip) {
 // Seeds × box shapes × chips/rounds × tessellations.
 TEST(Chip, EveryRockIsAClosedStarShapedGenusZeroManifoldWithItsFeatureEdges) {
   int cases = 0;
-  for (Tessellation tess : {Tessellation::delaunay, Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest})
+  for (Tessellation tess :
+       {Tessellation::delaunay, Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest})
     for (Vec3d box : {Vec3d{1, 0.75, 0.55}, Vec3d{1, 1, 1}, Vec3d{1, 0.8, 0.15}, Vec3d{0.3, 1, 0.2}})
       for (auto [chips, rounds] : {std::pair{0, 0}, std::pair{1, 1}, std::pair{3, 1}, std::pair{8, 2}, std::pair{8, 6}})
         for (std::uint64_t seed = 0; seed < 4; ++seed) {
@@ -150,8 +154,8 @@ TEST(Chip, EveryRockIsAClosedStarShapedGenusZeroManifoldWithItsFeatureEdges) {
           p.unit = seed % 2 ? 0.05 : 0.12;
           p.jitter = seed == 3 ? 0.5 : 0.2;
           p.roughness = seed == 2 ? 0.05 : 0;
-          SCOPED_TRACE(testing::Message() << to_string(tess) << " box " << box.x << "," << box.y << "," << box.z << " chips "
-                                          << chips << " rounds " << rounds << " seed " << p.seed);
+          SCOPED_TRACE(testing::Message() << to_string(tess) << " box " << box.x << "," << box.y << "," << box.z
+                                          << " chips " << chips << " rounds " << rounds << " seed " << p.seed);
           const ChipRock r = chip_rock(p);
           ASSERT_EQ(test::check_closed_manifold_genus0(r.mesh), "");
           ASSERT_EQ(test::check_star_shaped(r.mesh), "");
@@ -167,7 +171,8 @@ TEST(Chip, EveryRockIsAClosedStarShapedGenusZeroManifoldWithItsFeatureEdges) {
 // figures for all three methods are printed for the README.
 TEST(Chip, DefaultTessellationHasNoTriangleUnderFifteenDegrees) {
   std::map<Tessellation, std::vector<double>> angles;
-  for (Tessellation tess : {Tessellation::delaunay, Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest})
+  for (Tessellation tess :
+       {Tessellation::delaunay, Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest})
     for (std::uint64_t seed = 0; seed < 120; ++seed) {
       Params p = chip_params(seed);
       p.tessellation = tess;
@@ -181,13 +186,15 @@ TEST(Chip, DefaultTessellationHasNoTriangleUnderFifteenDegrees) {
     std::sort(a.begin(), a.end());
     std::printf("tessellation=%-9s triangles %7zu  min angle %5.1f°  median min angle %5.1f°  under 15°: %.2f%%\n",
                 std::string(to_string(tess)).c_str(), a.size(), a.front(), a[a.size() / 2],
-                100.0 * static_cast<double>(std::lower_bound(a.begin(), a.end(), 15.0) - a.begin()) / static_cast<double>(a.size()));
+                100.0 * static_cast<double>(std::lower_bound(a.begin(), a.end(), 15.0) - a.begin()) /
+                    static_cast<double>(a.size()));
   }
   EXPECT_GE(angles[Tessellation::delaunay].front(), 15.0);
   EXPECT_GT(angles[Tessellation::delaunay][angles[Tessellation::delaunay].size() / 2], 40.0);
   // And the default is the default because it is better than the thesis's own methods.
   for (Tessellation other : {Tessellation::subdivide, Tessellation::earclip, Tessellation::sharpest})
-    EXPECT_GT(angles[Tessellation::delaunay][angles[Tessellation::delaunay].size() / 2], angles[other][angles[other].size() / 2]);
+    EXPECT_GT(angles[Tessellation::delaunay][angles[Tessellation::delaunay].size() / 2],
+              angles[other][angles[other].size() / 2]);
 }
 
 TEST(Chip, PresetsMakeBlocksSlabsAndErodedStones) {
@@ -207,9 +214,11 @@ TEST(Chip, PresetsMakeBlocksSlabsAndErodedStones) {
 
 TEST(Chip, ParametersAreValidatedAndOnlyTheMethodsOwnAreInTheKey) {
   const std::pair<const char*, const char*> bad[] = {
-      {"box", "1,2,0.5"}, {"box", "1,0.5"}, {"box", "1,0.5,0.5,0.5"}, {"box", "0.05,1,1"}, {"unit", "0.01"},
-      {"unit", "1"},      {"jitter", "0.6"}, {"chips", "9"},          {"rounds", "7"},       {"chip_depth", "0.5"},
-      {"chip_depth", "0.01"}, {"chip_variation", "1"}, {"tessellation", "voronoi"},
+      {"box", "1,2,0.5"},          {"box", "1,0.5"},       {"box", "1,0.5,0.5,0.5"},
+      {"box", "0.05,1,1"},         {"unit", "0.01"},       {"unit", "1"},
+      {"jitter", "0.6"},           {"chips", "9"},         {"rounds", "7"},
+      {"chip_depth", "0.5"},       {"chip_depth", "0.01"}, {"chip_variation", "1"},
+      {"tessellation", "voronoi"},
   };
   for (auto [name, value] : bad) {
     const auto p = parse_params(std::vector<RawParam>{{"method", "chip"}, {name, value}});

@@ -27,8 +27,9 @@ tinygltf::Model load(const std::string& bytes, bool binary) {
   tinygltf::Model model;
   std::string err, warn;
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned>(bytes.size()))
-                         : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), "");
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned>(bytes.size()))
+             : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), "");
   EXPECT_TRUE(ok) << err;
   EXPECT_EQ(warn, "");
   return model;
@@ -174,7 +175,8 @@ namespace {
 // The core is reentrant: rocks generated on many threads at once equal the ones made serially.
 TEST(Determinism, ConcurrentGenerationGivesTheSameBytes) {
   std::vector<Params> ps;
-  for (int s = 0; s < 8; ++s) ps.push_back(params({{"seed", std::to_string(s)}, {"iterations", "5"}, {"roughness", "0.1"}}));
+  for (int s = 0; s < 8; ++s)
+    ps.push_back(params({{"seed", std::to_string(s)}, {"iterations", "5"}, {"roughness", "0.1"}}));
   std::vector<std::string> serial;
   for (const auto& p : ps) serial.push_back(encode_rock(generate(p), p));
   std::vector<std::string> parallel(ps.size());

@@ -22,7 +22,8 @@ struct Golden {
 };
 const Golden kGolden[] = {
     {{{"seed", "42"}}, 0x7748ca98c36422b1ull},
-    {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}}, 0xcf76feff4581c437ull},
+    {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
+     0xcf76feff4581c437ull},
     {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x09d2bdaf74c3e1d5ull},
     {{{"preset", "block"}, {"seed", "3"}}, 0xe3e3a04d2ca80a06ull},
     {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xf5cb848c800b1bb6ull},

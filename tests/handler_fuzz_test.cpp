@@ -2,6 +2,7 @@
 // thousands of mutated queries, each answered with a known status and, for errors, problem+json
 // naming a parameter — never an exception, a crash or a hang.
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include "rock/random.hpp"
@@ -11,9 +12,13 @@ namespace rockd {
 namespace {
 
 const char* const kSeeds[] = {
-    "/rock?seed=42&iterations=3", "/rock?preset=chunky&format=obj", "/rock?method=chip&chips=8&rounds=2&unit=0.2",
-    "/rock?base=cube&growth=0,2&squash_y=0.05,1&roughness=0.25&iterations=2", "/rock?normals=mix&mix=0.3&size=1000",
-    "/rock.json?preset=slab&box=1,0.5,0.2&unit=0.3", "/rock/preview.png?width=64&height=64&shader=green",
+    "/rock?seed=42&iterations=3",
+    "/rock?preset=chunky&format=obj",
+    "/rock?method=chip&chips=8&rounds=2&unit=0.2",
+    "/rock?base=cube&growth=0,2&squash_y=0.05,1&roughness=0.25&iterations=2",
+    "/rock?normals=mix&mix=0.3&size=1000",
+    "/rock.json?preset=slab&box=1,0.5,0.2&unit=0.3",
+    "/rock/preview.png?width=64&height=64&shader=green",
 };
 const char kAlphabet[] = "=&,.%-+0123456789abcdefxyzEeinfNaN _/?#\x01\xff";
 
@@ -23,10 +28,18 @@ std::string mutate(std::string s, rock::Rng& rng) {
     const std::size_t at = rng.below(static_cast<std::uint32_t>(s.size()));
     const char c = kAlphabet[rng.below(sizeof kAlphabet - 1)];
     switch (rng.below(4)) {
-      case 0: s[at] = c; break;
-      case 1: s.insert(s.begin() + static_cast<std::ptrdiff_t>(at), c); break;
-      case 2: s.erase(at, 1); break;
-      default: s += "&" + s.substr(at, 12); break;  // repeats and fragments
+      case 0:
+        s[at] = c;
+        break;
+      case 1:
+        s.insert(s.begin() + static_cast<std::ptrdiff_t>(at), c);
+        break;
+      case 2:
+        s.erase(at, 1);
+        break;
+      default:
+        s += "&" + s.substr(at, 12);
+        break;  // repeats and fragments
     }
   }
   return s;
@@ -47,11 +60,15 @@ TEST(HandlerFuzz, MutatedQueriesGetAKnownStatusAndProblemJson) {
     if (rng.below(4) == 0) req.headers.emplace("Accept", rng.below(2) ? "model/obj" : "text/html");
     if (rng.below(4) == 0) req.headers.emplace("Accept-Encoding", "gzip");
     httplib::Response res;
-    if (req.path == "/rock.json") service.handle_rock_json(req, res);
-    else if (req.path == "/rock/preview.png") service.handle_preview(req, res);
-    else service.handle_rock(req, res);
+    if (req.path == "/rock.json")
+      service.handle_rock_json(req, res);
+    else if (req.path == "/rock/preview.png")
+      service.handle_preview(req, res);
+    else
+      service.handle_rock(req, res);
     ++statuses[res.status];
-    ASSERT_TRUE(res.status == 200 || res.status == 400 || res.status == 406 || res.status == 503) << req.target << " → " << res.status;
+    ASSERT_TRUE(res.status == 200 || res.status == 400 || res.status == 406 || res.status == 503)
+        << req.target << " → " << res.status;
     if (res.status >= 400) {
       ASSERT_EQ(res.get_header_value("Content-Type"), "application/problem+json") << req.target;
       const auto j = nlohmann::json::parse(res.body);

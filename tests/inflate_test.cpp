@@ -1,9 +1,10 @@
 // Sphere inflation (thesis 3.2): the invariants of rock/inflate.hpp over the whole parameter space.
+#include "rock/inflate.hpp"
+
 #include <gtest/gtest.h>
 
 #include "mesh_check.hpp"
 #include "rock/generate.hpp"
-#include "rock/inflate.hpp"
 #include "rock/params.hpp"
 
 namespace rock {
@@ -28,7 +29,8 @@ void expect_valid_rock(const Mesh& m, const Params& p) {
 }
 
 TEST(BaseSolid, EveryBaseIsAClosedOutwardSolidOnTheUnitSphere) {
-  const std::pair<Base, std::size_t> expected[] = {{Base::tetra, 4}, {Base::octa, 8}, {Base::icosa, 20}, {Base::cube, 12}};
+  const std::pair<Base, std::size_t> expected[] = {
+      {Base::tetra, 4}, {Base::octa, 8}, {Base::icosa, 20}, {Base::cube, 12}};
   for (auto [base, faces] : expected) {
     const Mesh m = base_solid(base);
     EXPECT_EQ(m.triangles.size(), faces);
@@ -40,7 +42,8 @@ TEST(BaseSolid, EveryBaseIsAClosedOutwardSolidOnTheUnitSphere) {
 
 TEST(Inflate, TriangleCountIsBaseTimesFourToTheIterations) {
   for (Base base : {Base::tetra, Base::octa, Base::icosa, Base::cube})
-    for (int it = 0; it <= 6; ++it) EXPECT_EQ(inflate(params_for(base, it, 1)).triangles.size(), triangle_count(params_for(base, it, 1)));
+    for (int it = 0; it <= 6; ++it)
+      EXPECT_EQ(inflate(params_for(base, it, 1)).triangles.size(), triangle_count(params_for(base, it, 1)));
   EXPECT_EQ(triangle_count(params_for(Base::icosa, 5, 0)), 20480u);
   EXPECT_EQ(triangle_count(params_for(Base::icosa, 8, 0)), 1310720u);
 }
@@ -77,8 +80,9 @@ TEST(Inflate, InvariantsHoldWithRandomRangesAtTheirLimits) {
               p.squash_z = squash;
               p.roughness = roughness;
               p.phase1 = 2;
-              SCOPED_TRACE(testing::Message() << to_string(base) << " " << to_string(movement) << " growth=" << growth.lo << ","
-                                              << growth.hi << " squash=" << squash.lo << " roughness=" << roughness << " seed=" << seed);
+              SCOPED_TRACE(testing::Message()
+                           << to_string(base) << " " << to_string(movement) << " growth=" << growth.lo << ","
+                           << growth.hi << " squash=" << squash.lo << " roughness=" << roughness << " seed=" << seed);
               const Mesh m = generate(p);
               ASSERT_EQ(test::check_closed_manifold_genus0(m), "");
               ASSERT_EQ(test::check_star_shaped(m), "");
@@ -143,7 +147,7 @@ TEST(Inflate, PhaseTwoGrowsHalfAsMuch) {
   const Mesh base = inflate(params_for(Base::tetra, 0, 2));
   const Triangle& t = base.triangles[0];
   const double r0 = length((base.positions[t[0]] + base.positions[t[1]]) * 0.5);  // midpoint of edge 0
-  const std::size_t v = base.positions.size();  // the vertex made on that edge
+  const std::size_t v = base.positions.size();                                    // the vertex made on that edge
   const double grown_full = length(inflate(full).positions[v]) - r0;
   const double grown_half = length(inflate(half).positions[v]) - r0;
   EXPECT_GT(grown_full, 0);

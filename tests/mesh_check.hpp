@@ -50,7 +50,9 @@ inline std::string check_closed_manifold_genus0(const Mesh& m) {
   for (const HalfEdge& h : he) {
     const std::uint64_t rev = (h.key << 32) | (h.key >> 32);
     const HalfEdge* r = find(rev);
-    if (!r) return "open edge (boundary) at vertices " + std::to_string(h.key >> 32) + "-" + std::to_string(h.key & 0xffffffff);
+    if (!r)
+      return "open edge (boundary) at vertices " + std::to_string(h.key >> 32) + "-" +
+             std::to_string(h.key & 0xffffffff);
     parent[root(h.face)] = root(r->face);
   }
   for (std::uint32_t f = 0; f < F; ++f)
@@ -108,7 +110,8 @@ inline std::string check_star_shaped(const Mesh& m, Vec3 c = {}) {
     const double la = length(a), lb = length(b), ld = length(d);
     total += 2 * std::atan2(det, la * lb * ld + dot(a, b) * ld + dot(a, d) * lb + dot(b, d) * la);
   }
-  if (std::abs(total - 4 * std::numbers::pi) > 1e-6) return "the surface winds around the centre " + std::to_string(total / (4 * std::numbers::pi)) + " times";
+  if (std::abs(total - 4 * std::numbers::pi) > 1e-6)
+    return "the surface winds around the centre " + std::to_string(total / (4 * std::numbers::pi)) + " times";
   return {};
 }
 

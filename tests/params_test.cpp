@@ -1,8 +1,9 @@
 // Parameters (shared/CONTRACT.md): strict parsing, presets, validation and the canonical key.
+#include "rock/params.hpp"
+
 #include <gtest/gtest.h>
 
 #include "rock/canonical_key.hpp"
-#include "rock/params.hpp"
 
 namespace rock {
 namespace {
@@ -32,9 +33,18 @@ TEST(Params, DefaultsAreTheContractsDefaults) {
 }
 
 TEST(Params, ParsesEveryKindOfValue) {
-  const auto p = parse({{"seed", "18446744073709551615"}, {"iterations", "6"}, {"phase1", "2"}, {"movement", "half"},
-                        {"smoothing", "false"}, {"growth", "0,2"}, {"squash_y", "0.05,1"}, {"size", "1e3"},
-                        {"format", "obj"}, {"normals", "mix"}, {"mix", "0.25"}, {"base", "cube"}});
+  const auto p = parse({{"seed", "18446744073709551615"},
+                        {"iterations", "6"},
+                        {"phase1", "2"},
+                        {"movement", "half"},
+                        {"smoothing", "false"},
+                        {"growth", "0,2"},
+                        {"squash_y", "0.05,1"},
+                        {"size", "1e3"},
+                        {"format", "obj"},
+                        {"normals", "mix"},
+                        {"mix", "0.25"},
+                        {"base", "cube"}});
   ASSERT_TRUE(p) << p.error().detail;
   EXPECT_EQ(p.value().seed, 18446744073709551615ull);
   EXPECT_EQ(p.value().phase1, 2);

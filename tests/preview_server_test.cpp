@@ -1,8 +1,8 @@
 // /rock/preview.png and the gallery through a real server with a real render pool (EGL).
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "rock/render/render_pool.hpp"
@@ -45,7 +45,9 @@ TEST(Preview, RendersCachesAndRevalidates) {
   EXPECT_EQ(again->get_header_value("X-Cache"), "HIT");
   EXPECT_EQ(again->body, first->body);
   EXPECT_EQ(c.Get("/rock/preview.png?preset=boulder&seed=3&width=200&height=120&shader=green&wire=true",
-                  {{"If-None-Match", etag}})->status, 304);
+                  {{"If-None-Match", etag}})
+                ->status,
+            304);
   // Another view of the same rock is another image, from the cached mesh.
   const auto generations = s.service().generations();
   auto turned = c.Get("/rock/preview.png?preset=boulder&seed=3&width=200&height=120&shader=green&wire=true&yaw=200");
@@ -83,10 +85,20 @@ TEST(Preview, BadPreviewParametersAreNamed) {
   RunningServer s({}, pool());
   auto c = s.client();
   const std::pair<const char*, const char*> cases[] = {
-      {"width=15", "width"},        {"width=2049", "width"},     {"height=abc", "height"},  {"yaw=nan", "yaw"},
-      {"pitch=91", "pitch"},        {"shader=phong", "shader"},  {"grain=0", "grain"},      {"wire=yes", "wire"},
-      {"background=red", "background"}, {"background=%2312345", "background"}, {"mix=2", "mix"}, {"width=1&width=2", "width"},
-      {"iterations=9", "iterations"}, {"zoom=2", "zoom"},
+      {"width=15", "width"},
+      {"width=2049", "width"},
+      {"height=abc", "height"},
+      {"yaw=nan", "yaw"},
+      {"pitch=91", "pitch"},
+      {"shader=phong", "shader"},
+      {"grain=0", "grain"},
+      {"wire=yes", "wire"},
+      {"background=red", "background"},
+      {"background=%2312345", "background"},
+      {"mix=2", "mix"},
+      {"width=1&width=2", "width"},
+      {"iterations=9", "iterations"},
+      {"zoom=2", "zoom"},
   };
   for (auto [query, param] : cases) {
     auto r = c.Get(std::string("/rock/preview.png?") + query);
@@ -108,10 +120,14 @@ TEST(Preview, ManyParallelRequestsAllSucceedOr503AndNoneHangs) {
     clients.emplace_back([&, i] {
       auto c = s.client();
       const int size = 64 << (i % 4);  // 64 … 512
-      auto r = c.Get("/rock/preview.png?seed=" + std::to_string(i) + "&width=" + std::to_string(size) + "&height=" + std::to_string(size));
-      if (r && r->status == 200 && is_png(r->body)) ok++;
-      else if (r && r->status == 503 && r->has_header("Retry-After")) busy++;
-      else other++;
+      auto r = c.Get("/rock/preview.png?seed=" + std::to_string(i) + "&width=" + std::to_string(size) +
+                     "&height=" + std::to_string(size));
+      if (r && r->status == 200 && is_png(r->body))
+        ok++;
+      else if (r && r->status == 503 && r->has_header("Retry-After"))
+        busy++;
+      else
+        other++;
     });
   for (auto& t : clients) t.join();
   EXPECT_EQ(ok + busy, 16);

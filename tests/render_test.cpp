@@ -77,7 +77,9 @@ MeshRenderer* Render::renderer_ = nullptr;
 double coverage(const Image& im) {
   std::size_t n = 0;
   for (std::size_t i = 0; i < im.rgba.size(); i += 4)
-    n += std::abs(im.rgba[i] - im.rgba[0]) + std::abs(im.rgba[i + 1] - im.rgba[1]) + std::abs(im.rgba[i + 2] - im.rgba[2]) > 12;
+    n += std::abs(im.rgba[i] - im.rgba[0]) + std::abs(im.rgba[i + 1] - im.rgba[1]) +
+             std::abs(im.rgba[i + 2] - im.rgba[2]) >
+         12;
   return double(n) / (im.rgba.size() / 4);
 }
 
@@ -103,11 +105,19 @@ struct Golden {
 TEST_F(Render, MatchesTheGoldenImagesWithinTolerance) {
   const Golden cases[] = {
       {"boulder-granite", {{"preset", "boulder"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
-      {"icosa-green-wire", {{"seed", "2"}, {"iterations", "3"}}, {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}}},
-      {"cube-normals", {{"seed", "3"}, {"base", "cube"}}, {{"width", "192"}, {"height", "256"}, {"shader", "normals"}, {"yaw", "-60"}}},
+      {"icosa-green-wire",
+       {{"seed", "2"}, {"iterations", "3"}},
+       {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}}},
+      {"cube-normals",
+       {{"seed", "3"}, {"base", "cube"}},
+       {{"width", "192"}, {"height", "256"}, {"shader", "normals"}, {"yaw", "-60"}}},
       {"block-granite", {{"preset", "block"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
-      {"eroded-green-wire", {{"preset", "eroded"}, {"seed", "2"}}, {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}, {"yaw", "120"}}},
-      {"chunky-granite-flat", {{"preset", "chunky"}, {"seed", "4"}}, {{"width", "256"}, {"height", "192"}, {"mix", "0"}, {"pitch", "45"}, {"background", "transparent"}}},
+      {"eroded-green-wire",
+       {{"preset", "eroded"}, {"seed", "2"}},
+       {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}, {"yaw", "120"}}},
+      {"chunky-granite-flat",
+       {{"preset", "chunky"}, {"seed", "4"}},
+       {{"width", "256"}, {"height", "192"}, {"mix", "0"}, {"pitch", "45"}, {"background", "transparent"}}},
   };
   const bool update = std::getenv("ROCK_UPDATE_GOLDEN") != nullptr;
   for (const auto& g : cases) {
@@ -180,7 +190,8 @@ TEST_F(Render, GraniteHasGrainGreenDoesNotAndWireAddsEdges) {
 }
 
 TEST_F(Render, PngRoundTripsAndTransparencyIsKept) {
-  const Image im = draw({{"seed", "8"}, {"iterations", "2"}}, {{"width", "64"}, {"height", "48"}, {"background", "transparent"}});
+  const Image im =
+      draw({{"seed", "8"}, {"iterations", "2"}}, {{"width", "64"}, {"height", "48"}, {"background", "transparent"}});
   const Image back = decode_png(encode_png(im));
   EXPECT_EQ(back.width, 64);
   EXPECT_EQ(back.height, 48);
@@ -190,7 +201,8 @@ TEST_F(Render, PngRoundTripsAndTransparencyIsKept) {
 
 TEST_F(Render, ContextReportsItsPlatform) {
   EXPECT_FALSE(context_->renderer().empty());
-  EXPECT_TRUE(context_->platform() == "device" || context_->platform() == "surfaceless" || context_->platform() == "default");
+  EXPECT_TRUE(context_->platform() == "device" || context_->platform() == "surfaceless" ||
+              context_->platform() == "default");
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ inline std::vector<LimitCase> limit_cases(const ParamInfo& f, std::uint64_t boun
       c.push_back({repeat(outside(f.lo, -1), n), false});
       c.push_back({repeat(outside(f.hi, +1), n), false});
       c.push_back({repeat("nan", n), false});
-      if (n > 1) c.push_back({repeat(format_number(f.lo), n - 1), false});  // one number short
+      if (n > 1) c.push_back({repeat(format_number(f.lo), n - 1), false});                // one number short
       if (n == 2) c.push_back({format_number(f.hi) + "," + format_number(f.lo), false});  // lo > hi
       break;
     }

@@ -44,13 +44,23 @@ TEST(Schema, EveryPreviewRowAcceptsItsLimitsAndRejectsJustOutsideNamingItself) {
 ParamValue out_of_range(const ParamInfo& f, const ParamValue& valid) {
   ParamValue v = valid;
   switch (f.type) {
-    case ParamType::integer: v.integer = f.max == UINT64_MAX ? f.max : f.max + 1; break;
+    case ParamType::integer:
+      v.integer = f.max == UINT64_MAX ? f.max : f.max + 1;
+      break;
     case ParamType::number:
     case ParamType::pair:
-    case ParamType::triple: v.numbers[f.type == ParamType::number ? 0 : 1] = f.hi * 2 + 1; break;
-    case ParamType::enumeration: v.index = static_cast<int>(f.values.size()); break;
-    case ParamType::boolean: v.index = 2; break;
-    case ParamType::color: v.numbers[0] = 2; break;
+    case ParamType::triple:
+      v.numbers[f.type == ParamType::number ? 0 : 1] = f.hi * 2 + 1;
+      break;
+    case ParamType::enumeration:
+      v.index = static_cast<int>(f.values.size());
+      break;
+    case ParamType::boolean:
+      v.index = 2;
+      break;
+    case ParamType::color:
+      v.numbers[0] = 2;
+      break;
   }
   return v;
 }
@@ -58,7 +68,7 @@ ParamValue out_of_range(const ParamInfo& f, const ParamValue& valid) {
 TEST(Schema, ValidateRejectsEveryOutOfRangeFieldOfAHandFilledParams) {
   EXPECT_FALSE(validate(Params{}));  // the defaults are valid
   for (const auto& f : param_fields()) {
-    if (!f.stored || f.type == ParamType::boolean) continue;  // a bool cannot hold a third value
+    if (!f.stored || f.type == ParamType::boolean) continue;            // a bool cannot hold a third value
     if (f.type == ParamType::integer && f.max == UINT64_MAX) continue;  // every seed is valid
     Params p;
     f.set(p, out_of_range(f, f.get(p)));

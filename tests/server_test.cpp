@@ -1,18 +1,18 @@
 // rockd over real HTTP on loopback: routes, caching, negotiation, limits and hostile input.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <zlib.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/render/preview_params.hpp"
 #include "rockd/negotiation.hpp"
 #include "rockd/query.hpp"
-#include "rock/render/preview_params.hpp"
 #include "schema_cases.hpp"
 #include "server_fixture.hpp"
 
@@ -51,7 +51,9 @@ TEST(Server, EveryFormatIsTheCoresBytesWithTheContractsHeaders) {
   } cases[] = {
       {"/rock?seed=42", "model/gltf-binary", {{"seed", "42"}}},
       {"/rock?seed=42&format=gltf", "model/gltf+json", {{"seed", "42"}, {"format", "gltf"}}},
-      {"/rock?seed=42&format=obj&base=cube&iterations=3", "model/obj", {{"seed", "42"}, {"format", "obj"}, {"base", "cube"}, {"iterations", "3"}}},
+      {"/rock?seed=42&format=obj&base=cube&iterations=3",
+       "model/obj",
+       {{"seed", "42"}, {"format", "obj"}, {"base", "cube"}, {"iterations", "3"}}},
   };
   for (const auto& cs : cases) {
     SCOPED_TRACE(cs.query);
@@ -79,7 +81,8 @@ TEST(Server, ChippedRocksAreServedLikeInflatedOnes) {
   config.max_triangles = 30'000;
   RunningServer s(config);
   auto c = s.client();
-  for (const char* q : {"preset=block&seed=1", "preset=eroded&seed=2&format=obj", "method=chip&tessellation=sharpest&chips=8"}) {
+  for (const char* q :
+       {"preset=block&seed=1", "preset=eroded&seed=2&format=obj", "method=chip&tessellation=sharpest&chips=8"}) {
     auto r = c.Get(std::string("/rock?") + q);
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 200) << q << r->body;
@@ -114,7 +117,11 @@ TEST(Server, MissThenHitThen304AndHeadHasHeadersOnly) {
   EXPECT_EQ(revalidate->get_header_value("ETag"), etag);
   // A revalidation of a rock never generated costs nothing: the ETag follows from the parameters.
   const auto before = s.service().generations();
-  auto cold = c.Get("/rock?seed=777", {{"If-None-Match", "\"" + rock::canonical_key(rock::parse_params(std::vector<rock::RawParam>{{"seed", "777"}}).value()).hex() + ".glb\""}});
+  auto cold = c.Get(
+      "/rock?seed=777",
+      {{"If-None-Match",
+        "\"" + rock::canonical_key(rock::parse_params(std::vector<rock::RawParam>{{"seed", "777"}}).value()).hex() +
+            ".glb\""}});
   EXPECT_EQ(cold->status, 304);
   EXPECT_EQ(s.service().generations(), before);
   auto head = c.Head("/rock?seed=5&iterations=3");
@@ -173,7 +180,8 @@ TEST(Server, RockJsonHasMetadataAndLinks) {
   EXPECT_EQ(r->status, 200);
   EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
   const auto j = nlohmann::json::parse(r->body);
-  const auto p = rock::parse_params(std::vector<rock::RawParam>{{"seed", "3"}, {"base", "octa"}, {"iterations", "2"}}).value();
+  const auto p =
+      rock::parse_params(std::vector<rock::RawParam>{{"seed", "3"}, {"base", "octa"}, {"iterations", "2"}}).value();
   const rock::Mesh mesh = rock::generate(p);
   EXPECT_EQ(j["key"], rock::canonical_key(p).hex());
   EXPECT_EQ(j["triangles"], 128);
@@ -191,7 +199,8 @@ TEST(Server, RockJsonHasMetadataAndLinks) {
   EXPECT_EQ(via_link->get_header_value("X-Rock-Key"), j["key"]);
   EXPECT_EQ(via_link->body, rock::encode_rock(mesh, p));
   auto hostile_host = c.Get("/rock.json?seed=3", {{"Host", "evil\"<script>"}});
-  EXPECT_EQ(nlohmann::json::parse(hostile_host->body)["links"]["glb"].get<std::string>().find("evil"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(hostile_host->body)["links"]["glb"].get<std::string>().find("evil"),
+            std::string::npos);
 }
 
 TEST(Server, HealthzMetricsAndOpenApi) {
@@ -208,9 +217,10 @@ TEST(Server, HealthzMetricsAndOpenApi) {
   auto m = c.Get("/metrics");
   ASSERT_TRUE(m);
   EXPECT_EQ(m->get_header_value("Content-Type").rfind("text/plain", 0), 0u);
-  for (const char* name : {"rockd_requests_total{route=\"/rock\",status=\"200\"} 1", "rockd_cache_misses_total",
-                           "rockd_generation_duration_seconds_bucket", "rockd_request_duration_seconds_count{route=\"/healthz\"}",
-                           "rockd_inflight_generations", "rockd_queued_generations", "rockd_cache_evictions_total"})
+  for (const char* name :
+       {"rockd_requests_total{route=\"/rock\",status=\"200\"} 1", "rockd_cache_misses_total",
+        "rockd_generation_duration_seconds_bucket", "rockd_request_duration_seconds_count{route=\"/healthz\"}",
+        "rockd_inflight_generations", "rockd_queued_generations", "rockd_cache_evictions_total"})
     EXPECT_NE(m->body.find(name), std::string::npos) << name;
   auto o = c.Get("/openapi.yaml");
   ASSERT_TRUE(o);
@@ -226,7 +236,8 @@ TEST(Server, EveryParameterRowHoldsItsLimitsOverHttp) {
   auto c = s.client();
   auto check = [&](const std::string& route, const rock::ParamInfo& f, std::uint64_t bound) {
     for (const auto& limit : rock::testing::limit_cases(f, bound)) {
-      const std::string target = route + "?" + std::string(f.name) + "=" + httplib::detail::encode_query_param(limit.value);
+      const std::string target =
+          route + "?" + std::string(f.name) + "=" + httplib::detail::encode_query_param(limit.value);
       auto r = c.Get(target, {{"If-None-Match", "*"}});
       ASSERT_TRUE(r) << target;
       if (limit.accepted) {
@@ -238,7 +249,8 @@ TEST(Server, EveryParameterRowHoldsItsLimitsOverHttp) {
     }
   };
   for (const auto& f : rock::param_fields())
-    check("/rock", f, f.bound.empty() ? 0 : rock::find_field(rock::param_fields(), f.bound)->get(rock::Params{}).integer);
+    check("/rock", f,
+          f.bound.empty() ? 0 : rock::find_field(rock::param_fields(), f.bound)->get(rock::Params{}).integer);
   for (const auto& f : rock::render::preview_fields()) check("/rock/preview.png", f, 0);
 }
 
@@ -443,12 +455,16 @@ TEST(Server, OverloadAnswers503WithRetryAfterWhileHitsStillSucceed) {
     clients.emplace_back([&, i] {
       auto c = s.client();
       auto r = c.Get("/rock?iterations=8&seed=" + std::to_string(1000 + i));
-      if (!r) other++;
-      else if (r->status == 200) ok++;
+      if (!r)
+        other++;
+      else if (r->status == 200)
+        ok++;
       else if (r->status == 503) {
         overloaded++;
-        if (r->has_header("Retry-After") && r->get_header_value("Content-Type") == "application/problem+json") retry_after_seen = true;
-      } else other++;
+        if (r->has_header("Retry-After") && r->get_header_value("Content-Type") == "application/problem+json")
+          retry_after_seen = true;
+      } else
+        other++;
     });
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
   auto hit = s.client().Get("/rock?seed=1&iterations=2");

@@ -1,8 +1,8 @@
 // The four base solids of sphere inflation (thesis 2.1.2 and fig. 4): tetrahedron, octahedron,
 // icosahedron and a cube with each side split into two triangles.
-#include "rock/inflate.hpp"
-
 #include <cmath>
+
+#include "rock/inflate.hpp"
 
 namespace rock {
 namespace {

@@ -66,7 +66,8 @@ std::string check_features(const Polyhedron& p) {
   for (const auto& [edge, count] : directed)
     if (!directed.count({edge.second, edge.first})) return "edge borders only one face";
   for (const auto& [v, ns] : neighbours)
-    if (ns.size() != 3) return "vertex " + std::to_string(v) + " has " + std::to_string(ns.size()) + " feature edges, not 3";
+    if (ns.size() != 3)
+      return "vertex " + std::to_string(v) + " has " + std::to_string(ns.size()) + " feature edges, not 3";
   return {};
 }
 
@@ -215,7 +216,8 @@ ChipRock chip_rock(const Params& params) {
       std::vector<std::uint32_t> chain = {corner_index[a]};
       for (int k = 1; k < n; ++k) {
         // Jitter along the edge keeps the point on both faces; |shift| ≤ ¼·S ≤ ¼ segment.
-        const double shift = params.jitter * jitter_scale * (unit_at(params.seed, kSegmentJitter, id * 64 + static_cast<std::uint64_t>(k)) - 0.5);
+        const double shift = params.jitter * jitter_scale *
+                             (unit_at(params.seed, kSegmentJitter, id * 64 + static_cast<std::uint64_t>(k)) - 0.5);
         const double s = static_cast<double>(k) / n + shift / L;
         chain.push_back(static_cast<std::uint32_t>(out.mesh.positions.size()));
         out.mesh.positions.push_back(pa + (pb - pa) * s);
@@ -237,7 +239,8 @@ ChipRock chip_rock(const Params& params) {
     const Vec3 u = normalize(poly.vertices[f[1]] - o);
     frames.push_back({o, u, cross(n, u)});
   }
-  auto boundary_of = [&](const std::vector<std::uint32_t>& f, std::vector<std::pair<std::uint64_t, std::size_t>>* where) {
+  auto boundary_of = [&](const std::vector<std::uint32_t>& f,
+                         std::vector<std::pair<std::uint64_t, std::size_t>>* where) {
     std::vector<std::uint32_t> boundary;
     for (std::size_t i = 0; i < f.size(); ++i) {
       const std::uint32_t a = f[i], b = f[(i + 1) % f.size()];
@@ -286,9 +289,12 @@ ChipRock chip_rock(const Params& params) {
         while (d > 0.75 * L) d *= 0.5;
         while (d < 0.25 * L) d *= 2;
         Vec3 m = (a + b) * 0.5;
-        if (*it == 0) m = a + (b - a) * (d / L);
-        else if (*it + 2 == chain.size()) m = b + (a - b) * (d / L);
-        chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(*it) + 1, static_cast<std::uint32_t>(out.mesh.positions.size()));
+        if (*it == 0)
+          m = a + (b - a) * (d / L);
+        else if (*it + 2 == chain.size())
+          m = b + (a - b) * (d / L);
+        chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(*it) + 1,
+                     static_cast<std::uint32_t>(out.mesh.positions.size()));
         out.mesh.positions.push_back(m);
       }
     }

@@ -5,9 +5,8 @@
 // (tinygltf's writer copies the buffer four times on the way to a string, which made encoding
 // cost several memcpys of the output; tinygltf stays as the independent loader in the tests.)
 // Every output must pass the Khronos glTF Validator with no errors and no warnings.
-#include <nlohmann/json.hpp>
-
 #include <cstring>
+#include <nlohmann/json.hpp>
 
 #include "rock/export.hpp"
 
@@ -23,7 +22,7 @@ std::size_t pad4(std::size_t n) { return (n + 3) & ~std::size_t{3}; }
 
 // Where each block lives inside the binary buffer.
 struct Layout {
-  std::size_t attr_bytes;   // positions, then normals, each this long
+  std::size_t attr_bytes;  // positions, then normals, each this long
   std::size_t index_bytes;
   bool short_indices;
   std::size_t total() const { return pad4(2 * attr_bytes + index_bytes); }
@@ -73,18 +72,27 @@ json document(const VertexBuffer& vb, const Layout& l, const ExportInfo& info, j
                                     {"metallicFactor", 0.0},
                                     {"roughnessFactor", gem ? 0.08 : 0.92}}}}})},
       {"accessors", json::array({
-                        {{"bufferView", 0}, {"componentType", kFloat}, {"count", vb.vertex_count()}, {"type", "VEC3"},
-                         {"min", {vb.min[0], vb.min[1], vb.min[2]}}, {"max", {vb.max[0], vb.max[1], vb.max[2]}}},
+                        {{"bufferView", 0},
+                         {"componentType", kFloat},
+                         {"count", vb.vertex_count()},
+                         {"type", "VEC3"},
+                         {"min", {vb.min[0], vb.min[1], vb.min[2]}},
+                         {"max", {vb.max[0], vb.max[1], vb.max[2]}}},
                         {{"bufferView", 1}, {"componentType", kFloat}, {"count", vb.vertex_count()}, {"type", "VEC3"}},
-                        {{"bufferView", 2}, {"componentType", l.short_indices ? kUnsignedShort : kUnsignedInt},
-                         {"count", vb.indices.size()}, {"type", "SCALAR"}},
+                        {{"bufferView", 2},
+                         {"componentType", l.short_indices ? kUnsignedShort : kUnsignedInt},
+                         {"count", vb.indices.size()},
+                         {"type", "SCALAR"}},
                     })},
-      {"bufferViews", json::array({
-                          {{"buffer", 0}, {"byteOffset", 0}, {"byteLength", l.attr_bytes}, {"target", kArrayBuffer}},
-                          {{"buffer", 0}, {"byteOffset", l.attr_bytes}, {"byteLength", l.attr_bytes}, {"target", kArrayBuffer}},
-                          {{"buffer", 0}, {"byteOffset", 2 * l.attr_bytes}, {"byteLength", l.index_bytes},
-                           {"target", kElementArrayBuffer}},
-                      })},
+      {"bufferViews",
+       json::array({
+           {{"buffer", 0}, {"byteOffset", 0}, {"byteLength", l.attr_bytes}, {"target", kArrayBuffer}},
+           {{"buffer", 0}, {"byteOffset", l.attr_bytes}, {"byteLength", l.attr_bytes}, {"target", kArrayBuffer}},
+           {{"buffer", 0},
+            {"byteOffset", 2 * l.attr_bytes},
+            {"byteLength", l.index_bytes},
+            {"target", kElementArrayBuffer}},
+       })},
       {"buffers", json::array({std::move(buffer)})},
   };
 }
@@ -156,9 +164,12 @@ std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info) {
 
 std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info) {
   switch (format) {
-    case Format::glb: return encode_glb(vb, info);
-    case Format::gltf: return encode_gltf(vb, info);
-    case Format::obj: return encode_obj(vb, info);
+    case Format::glb:
+      return encode_glb(vb, info);
+    case Format::gltf:
+      return encode_gltf(vb, info);
+    case Format::obj:
+      return encode_obj(vb, info);
   }
   return {};
 }

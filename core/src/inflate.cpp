@@ -83,7 +83,8 @@ Mesh inflate(const Params& p) {
   std::vector<Triangle> next_tris;
   std::vector<std::uint32_t> next_twin;
 
-  const std::size_t final_vertices = mesh.positions.size() + (mesh.triangles.size() * 3 / 2) * ((std::size_t{1} << (2 * p.iterations)) - 1) / 3;
+  const std::size_t final_vertices =
+      mesh.positions.size() + (mesh.triangles.size() * 3 / 2) * ((std::size_t{1} << (2 * p.iterations)) - 1) / 3;
   mesh.positions.reserve(final_vertices);
 
   for (int s = 1; s <= p.iterations; ++s) {

@@ -1,6 +1,6 @@
-#include "rock/mesh.hpp"
-
 #include <algorithm>
+
+#include "rock/mesh.hpp"
 
 namespace rock {
 

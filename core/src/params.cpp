@@ -21,16 +21,26 @@ constexpr std::string_view kMaterials[] = {"granite", "gem"};
 constexpr std::string_view kTessellations[] = {"delaunay", "subdivide", "earclip", "sharpest"};
 
 constexpr std::array kPresets = {
-    Preset{"boulder", "base=icosa movement=edge iterations=3", "a rounded boulder: icosahedron, local movement, 3 steps (4.4.1)"},
-    Preset{"pebble", "base=icosa movement=edge iterations=2 k=0.25 growth=0.6,0.9 squash_y=0.45,0.6 squash_z=0.6,0.8 normals=smooth",
-           "a smooth oval pebble, 2 steps (fig. 15)"},
-    Preset{"chunky", "base=icosa movement=edge iterations=3 phase1=2 k=0.3 growth=0.2,1.6", "two full and one half step with wide growth (fig. 31)"},
-    Preset{"lumpy", "base=icosa movement=edge iterations=4 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02", "two full and two half steps, strong features (fig. 32)"},
-    Preset{"gem", "base=icosa movement=edge iterations=2 growth=0.8,1 squash_y=0.5,0.7 squash_z=0.7,1 normals=flat material=gem",
-           "a smooth faceted gemstone with a glossy material (5.1.2)"},
-    Preset{"block", "method=chip box=1,0.8,0.65 chips=3 rounds=1 chip_depth=0.22", "an angular block chipped at a few corners, crisp faces"},
-    Preset{"slab", "method=chip box=1,0.8,0.22 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5", "a flat slab with broken-off corners"},
-    Preset{"eroded", "method=chip box=1,0.8,0.7 chips=8 rounds=3 chip_depth=0.32 unit=0.06 roughness=0.01", "a rounder stone from several rounds of chipping"},
+    Preset{"boulder", "base=icosa movement=edge iterations=3",
+           "a rounded boulder: icosahedron, local movement, 3 steps (4.4.1)"},
+    Preset{
+        "pebble",
+        "base=icosa movement=edge iterations=2 k=0.25 growth=0.6,0.9 squash_y=0.45,0.6 squash_z=0.6,0.8 normals=smooth",
+        "a smooth oval pebble, 2 steps (fig. 15)"},
+    Preset{"chunky", "base=icosa movement=edge iterations=3 phase1=2 k=0.3 growth=0.2,1.6",
+           "two full and one half step with wide growth (fig. 31)"},
+    Preset{"lumpy", "base=icosa movement=edge iterations=4 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02",
+           "two full and two half steps, strong features (fig. 32)"},
+    Preset{
+        "gem",
+        "base=icosa movement=edge iterations=2 growth=0.8,1 squash_y=0.5,0.7 squash_z=0.7,1 normals=flat material=gem",
+        "a smooth faceted gemstone with a glossy material (5.1.2)"},
+    Preset{"block", "method=chip box=1,0.8,0.65 chips=3 rounds=1 chip_depth=0.22",
+           "an angular block chipped at a few corners, crisp faces"},
+    Preset{"slab", "method=chip box=1,0.8,0.22 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5",
+           "a flat slab with broken-off corners"},
+    Preset{"eroded", "method=chip box=1,0.8,0.7 chips=8 rounds=3 chip_depth=0.32 unit=0.06 roughness=0.01",
+           "a rounder stone from several rounds of chipping"},
 };
 constexpr auto kPresetNames = [] {
   std::array<std::string_view, kPresets.size()> names{};
@@ -44,35 +54,49 @@ constexpr Applies kInflate = Applies::inflate, kChip = Applies::chip;
 // The table, in canonical key order: the key text lists its fields in exactly this order.
 constexpr std::array kFields = {
     input_only<P>("preset", kPresetNames, "named defaults; explicit parameters override them"),
-    enumeration<&P::method>("method", kMethods, "sphere inflation (thesis 3.2) or segmented edges + corner chipping (3.3)"),
+    enumeration<&P::method>("method", kMethods,
+                            "sphere inflation (thesis 3.2) or segmented edges + corner chipping (3.3)"),
     enumeration<&P::base>("base", kBases, "base solid of sphere inflation (3.2.1)").only_for(kInflate),
-    integer<&P::iterations>("iterations", 0, 8, "subdivision steps; inflation gives exactly B·4^iterations triangles").only_for(kInflate),
+    integer<&P::iterations>("iterations", 0, 8, "subdivision steps; inflation gives exactly B·4^iterations triangles")
+        .only_for(kInflate),
     integer<&P::phase1>("phase1", 0, 8, "steps of full growth; later steps grow half as much (3.2.1 Phases)")
-        .only_for(kInflate).bounded_by("iterations"),
-    enumeration<&P::movement>("movement", kMovements, "local edge-length movement M = L·k (eq. 3) or global half-distance movement (eq. 2)")
+        .only_for(kInflate)
+        .bounded_by("iterations"),
+    enumeration<&P::movement>("movement", kMovements,
+                              "local edge-length movement M = L·k (eq. 3) or global half-distance movement (eq. 2)")
         .only_for(kInflate),
     number<&P::k>("k", 0, 1, "edge-length fraction for movement=edge").only_for(kInflate).when("movement", "edge"),
     boolean<&P::smoothing>("smoothing", "recursive smoothing: movement × 1/step (eq. 5)").only_for(kInflate),
     pair<&P::growth>("growth", 0, 2, "range of the random factor R on vertex movement (eq. 4)").only_for(kInflate),
-    pair<&P::squash_y>("squash_y", 0.05, 1, "random y scale of the base vertices (3.2.1 Randomization)").only_for(kInflate),
-    pair<&P::squash_z>("squash_z", 0.05, 1, "random z scale of the base vertices (3.2.1 Randomization)").only_for(kInflate),
+    pair<&P::squash_y>("squash_y", 0.05, 1, "random y scale of the base vertices (3.2.1 Randomization)")
+        .only_for(kInflate),
+    pair<&P::squash_z>("squash_z", 0.05, 1, "random z scale of the base vertices (3.2.1 Randomization)")
+        .only_for(kInflate),
     triple<&P::box>("box", 0.1, 1, "relative box dimensions, scaled so the longest is 1 (3.3)").only_for(kChip),
-    number<&P::unit>("unit", 0.02, 0.5, "S_unit, the edge segment length relative to the box (3.3.1); smaller means more triangles")
+    number<&P::unit>("unit", 0.02, 0.5,
+                     "S_unit, the edge segment length relative to the box (3.3.1); smaller means more triangles")
         .only_for(kChip),
-    number<&P::jitter>("jitter", 0, 0.5, "random shift of segment points along their edge, a fraction of S_unit").only_for(kChip),
+    number<&P::jitter>("jitter", 0, 0.5, "random shift of segment points along their edge, a fraction of S_unit")
+        .only_for(kChip),
     integer<&P::chips>("chips", 0, 8, "corners chipped per round (3.3.6)").only_for(kChip),
     integer<&P::rounds>("rounds", 0, 6, "rounds of chipping, each on the corners the last one made").only_for(kChip),
-    number<&P::chip_depth>("chip_depth", 0.05, 0.45, "fraction of each feature edge cut away at a corner").only_for(kChip),
-    number<&P::chip_variation>("chip_variation", 0, 0.9, "random relative variation of chip_depth per edge").only_for(kChip),
-    enumeration<&P::tessellation>("tessellation", kTessellations,
-                                  "face tessellation: refined Delaunay, recursive subdivision (3.3.4), ear clipping (3.3.2), sharpest (3.3.3)")
+    number<&P::chip_depth>("chip_depth", 0.05, 0.45, "fraction of each feature edge cut away at a corner")
+        .only_for(kChip),
+    number<&P::chip_variation>("chip_variation", 0, 0.9, "random relative variation of chip_depth per edge")
+        .only_for(kChip),
+    enumeration<&P::tessellation>(
+        "tessellation", kTessellations,
+        "face tessellation: refined Delaunay, recursive subdivision (3.3.4), ear clipping (3.3.2), sharpest (3.3.3)")
         .only_for(kChip),
     number<&P::roughness>("roughness", 0, 0.25, "final fractal-noise displacement as a fraction of the size (5.1.2)"),
     number<&P::size>("size", 0.01, 1000, "longest extent of the rock, in metres"),
-    enumeration<&P::format>("format", kFormats, "body format; over HTTP the Accept header decides when it is absent").not_in_key(),
+    enumeration<&P::format>("format", kFormats, "body format; over HTTP the Accept header decides when it is absent")
+        .not_in_key(),
     enumeration<&P::normals>("normals", kNormals, "exported normals; mix interpolates flat and smooth by mix (3.4.2)"),
-    number<&P::mix>("mix", 0, 1, "flat (0) ↔ phong (1) interpolation, for normals=mix and previews").when("normals", "mix"),
-    enumeration<&P::material>("material", kMaterials, "exported PBR material: rough granite grey, or a glossy gem (5.1.2)"),
+    number<&P::mix>("mix", 0, 1, "flat (0) ↔ phong (1) interpolation, for normals=mix and previews")
+        .when("normals", "mix"),
+    enumeration<&P::material>("material", kMaterials,
+                              "exported PBR material: rough granite grey, or a glossy gem (5.1.2)"),
     integer<&P::seed>("seed", 0, UINT64_MAX, "random seed; the same parameters give byte-identical output"),
 };
 
@@ -134,8 +158,10 @@ void resolve_bounds(Draft& d) {
     if (f.bound.empty()) continue;
     const std::uint64_t bound = field(f.bound)->get(d.p).integer;
     ParamValue v = f.get(d.p);
-    if (d.source[i] == Source::none) v.integer = bound;
-    else if (d.source[i] == Source::preset) v.integer = std::min(v.integer, bound);
+    if (d.source[i] == Source::none)
+      v.integer = bound;
+    else if (d.source[i] == Source::preset)
+      v.integer = std::min(v.integer, bound);
     f.set(d.p, v);
   }
 }
@@ -178,8 +204,9 @@ std::optional<ParamError> validate(const Params& p) {
     if (!f.bound.empty()) {
       const std::uint64_t bound = field(f.bound)->get(p).integer;
       if (v.integer > bound)
-        return ParamError{std::string(f.name), std::string(f.name) + " must be an integer in 0 … " + std::string(f.bound) + " (" +
-                                                   std::to_string(bound) + "), got '" + std::to_string(v.integer) + "'"};
+        return ParamError{std::string(f.name), std::string(f.name) + " must be an integer in 0 … " +
+                                                   std::string(f.bound) + " (" + std::to_string(bound) + "), got '" +
+                                                   std::to_string(v.integer) + "'"};
     }
   }
   return std::nullopt;
@@ -196,10 +223,18 @@ std::uint64_t triangle_count(const Params& p) {
   }
   std::uint64_t base = 0;
   switch (p.base) {
-    case Base::tetra: base = 4; break;
-    case Base::octa: base = 8; break;
-    case Base::icosa: base = 20; break;
-    case Base::cube: base = 12; break;
+    case Base::tetra:
+      base = 4;
+      break;
+    case Base::octa:
+      base = 8;
+      break;
+    case Base::icosa:
+      base = 20;
+      break;
+    case Base::cube:
+      base = 12;
+      break;
   }
   return base << (2 * p.iterations);
 }
@@ -214,9 +249,12 @@ std::string_view to_string(Material m) { return name_of(kMaterials, m); }
 std::string_view file_extension(Format f) { return to_string(f); }
 std::string_view mime_type(Format f) {
   switch (f) {
-    case Format::glb: return "model/gltf-binary";
-    case Format::gltf: return "model/gltf+json";
-    case Format::obj: return "model/obj";
+    case Format::glb:
+      return "model/gltf-binary";
+    case Format::gltf:
+      return "model/gltf+json";
+    case Format::obj:
+      return "model/obj";
   }
   return "application/octet-stream";
 }

@@ -42,7 +42,7 @@ class Triangulation {
   std::vector<Point2> pts;
   std::vector<Tri> tris;
   std::vector<std::array<std::int32_t, 3>> nbr;  // across edge i = (tri[i], tri[i+1])
-  double scale2 = 1;                              // squared size of the polygon, for tolerances
+  double scale2 = 1;                             // squared size of the polygon, for tolerances
 
   Point2 p(std::uint32_t i) const { return pts[i]; }
 
@@ -115,7 +115,8 @@ class Triangulation {
       const Point2 a = p(tris[t][0]), b = p(tris[t][1]), c = p(tris[t][2]);
       const double area = orient(a, b, c);
       const double margin = 1e-6 * area;
-      if (orient(a, b, q) > margin && orient(b, c, q) > margin && orient(c, a, q) > margin) return static_cast<std::int32_t>(t);
+      if (orient(a, b, q) > margin && orient(b, c, q) > margin && orient(c, a, q) > margin)
+        return static_cast<std::int32_t>(t);
     }
     return kNone;
   }
@@ -198,7 +199,8 @@ PolygonMesh clip_ears(const std::vector<Point2>& boundary, double unit, bool sha
   for (std::uint32_t i = 0; i < loop.size(); ++i) loop[i] = i;
   auto P = [&](std::uint32_t i) { return out.points[i]; };
   double area = 0;
-  for (std::size_t i = 0; i < boundary.size(); ++i) area += orient({0, 0}, boundary[i], boundary[(i + 1) % boundary.size()]);
+  for (std::size_t i = 0; i < boundary.size(); ++i)
+    area += orient({0, 0}, boundary[i], boundary[(i + 1) % boundary.size()]);
   const double eps = 1e-9 * std::abs(area);
   std::size_t start = 0;
   while (loop.size() > 3) {
@@ -238,7 +240,8 @@ PolygonMesh clip_ears(const std::vector<Point2>& boundary, double unit, bool sha
     }
     area -= ear;
   }
-  if (loop.size() == 3 && orient(P(loop[0]), P(loop[1]), P(loop[2])) > eps) out.triangles.push_back({loop[0], loop[1], loop[2]});
+  if (loop.size() == 3 && orient(P(loop[0]), P(loop[1]), P(loop[2])) > eps)
+    out.triangles.push_back({loop[0], loop[1], loop[2]});
   return out;
 }
 
@@ -378,9 +381,12 @@ class Subdivider {
 PolygonMesh tessellate_polygon(const std::vector<Point2>& boundary, double unit, Tessellation method,
                                std::vector<std::size_t>* encroached) {
   switch (method) {
-    case Tessellation::delaunay: return delaunay(boundary, unit, encroached);
-    case Tessellation::earclip: return clip_ears(boundary, unit, false);
-    case Tessellation::sharpest: return clip_ears(boundary, unit, true);
+    case Tessellation::delaunay:
+      return delaunay(boundary, unit, encroached);
+    case Tessellation::earclip:
+      return clip_ears(boundary, unit, false);
+    case Tessellation::sharpest:
+      return clip_ears(boundary, unit, true);
     case Tessellation::subdivide: {
       // The polygon's corners: boundary points where it turns (the rest lie on straight sides).
       std::vector<std::uint32_t> corners;

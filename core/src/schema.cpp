@@ -53,22 +53,32 @@ int channel(double c) { return static_cast<int>(c * 255.0 + 0.5); }
 
 std::string_view to_string(ParamType type) {
   switch (type) {
-    case ParamType::integer: return "integer";
-    case ParamType::number: return "number";
-    case ParamType::pair: return "pair";
-    case ParamType::triple: return "triple";
-    case ParamType::enumeration: return "enum";
-    case ParamType::boolean: return "boolean";
-    case ParamType::color: return "color";
+    case ParamType::integer:
+      return "integer";
+    case ParamType::number:
+      return "number";
+    case ParamType::pair:
+      return "pair";
+    case ParamType::triple:
+      return "triple";
+    case ParamType::enumeration:
+      return "enum";
+    case ParamType::boolean:
+      return "boolean";
+    case ParamType::color:
+      return "color";
   }
   return "?";
 }
 
 std::string_view to_string(Applies applies) {
   switch (applies) {
-    case Applies::all: return "all";
-    case Applies::inflate: return "inflate";
-    case Applies::chip: return "chip";
+    case Applies::all:
+      return "all";
+    case Applies::inflate:
+      return "inflate";
+    case Applies::chip:
+      return "chip";
   }
   return "?";
 }
@@ -118,12 +128,18 @@ std::optional<ParamValue> parse_value(const ParamInfo& info, std::string_view te
 bool in_range(const ParamInfo& info, const ParamValue& v) {
   auto within = [&](double x) { return x >= info.lo && x <= info.hi; };  // false for NaN
   switch (info.type) {
-    case ParamType::integer: return v.integer >= info.min && v.integer <= info.max;
-    case ParamType::number: return within(v.numbers[0]);
-    case ParamType::pair: return within(v.numbers[0]) && within(v.numbers[1]) && v.numbers[0] <= v.numbers[1];
-    case ParamType::triple: return within(v.numbers[0]) && within(v.numbers[1]) && within(v.numbers[2]);
-    case ParamType::enumeration: return v.index >= 0 && static_cast<std::size_t>(v.index) < info.values.size();
-    case ParamType::boolean: return v.index == 0 || v.index == 1;
+    case ParamType::integer:
+      return v.integer >= info.min && v.integer <= info.max;
+    case ParamType::number:
+      return within(v.numbers[0]);
+    case ParamType::pair:
+      return within(v.numbers[0]) && within(v.numbers[1]) && v.numbers[0] <= v.numbers[1];
+    case ParamType::triple:
+      return within(v.numbers[0]) && within(v.numbers[1]) && within(v.numbers[2]);
+    case ParamType::enumeration:
+      return v.index >= 0 && static_cast<std::size_t>(v.index) < info.values.size();
+    case ParamType::boolean:
+      return v.index == 0 || v.index == 1;
     case ParamType::color:
       for (double c : v.numbers)
         if (!(c >= 0 && c <= 1)) return false;
@@ -134,13 +150,18 @@ bool in_range(const ParamInfo& info, const ParamValue& v) {
 
 std::string format_value(const ParamInfo& info, const ParamValue& v) {
   switch (info.type) {
-    case ParamType::integer: return std::to_string(v.integer);
-    case ParamType::number: return shortest(v.numbers[0]);
-    case ParamType::pair: return shortest(v.numbers[0]) + "," + shortest(v.numbers[1]);
-    case ParamType::triple: return shortest(v.numbers[0]) + "," + shortest(v.numbers[1]) + "," + shortest(v.numbers[2]);
+    case ParamType::integer:
+      return std::to_string(v.integer);
+    case ParamType::number:
+      return shortest(v.numbers[0]);
+    case ParamType::pair:
+      return shortest(v.numbers[0]) + "," + shortest(v.numbers[1]);
+    case ParamType::triple:
+      return shortest(v.numbers[0]) + "," + shortest(v.numbers[1]) + "," + shortest(v.numbers[2]);
     case ParamType::enumeration:
       return in_range(info, v) ? std::string(info.values[static_cast<std::size_t>(v.index)]) : std::string("?");
-    case ParamType::boolean: return v.index ? "true" : "false";
+    case ParamType::boolean:
+      return v.index ? "true" : "false";
     case ParamType::color: {
       const int channels = channel(v.numbers[3]) == 255 ? 3 : 4;
       bool zero = true;
@@ -161,17 +182,23 @@ std::string range_text(const ParamInfo& info) {
   const std::string span = shortest(info.lo) + " … " + shortest(info.hi);
   switch (info.type) {
     case ParamType::integer:
-      return std::to_string(info.min) + " … " + (info.bound.empty() ? std::to_string(info.max) : std::string(info.bound));
-    case ParamType::number: return span;
-    case ParamType::pair: return "lo,hi within " + span;
-    case ParamType::triple: return "x,y,z each within " + span;
+      return std::to_string(info.min) + " … " +
+             (info.bound.empty() ? std::to_string(info.max) : std::string(info.bound));
+    case ParamType::number:
+      return span;
+    case ParamType::pair:
+      return "lo,hi within " + span;
+    case ParamType::triple:
+      return "x,y,z each within " + span;
     case ParamType::enumeration: {
       std::string s;
       for (auto v : info.values) s += (s.empty() ? "" : "|") + std::string(v);
       return s;
     }
-    case ParamType::boolean: return "true|false";
-    case ParamType::color: return "rrggbb|rrggbbaa|transparent";
+    case ParamType::boolean:
+      return "true|false";
+    case ParamType::color:
+      return "rrggbb|rrggbbaa|transparent";
   }
   return "?";
 }
@@ -179,13 +206,23 @@ std::string range_text(const ParamInfo& info) {
 std::string value_error(const ParamInfo& info, std::string_view got) {
   const char* what = "";
   switch (info.type) {
-    case ParamType::integer: what = "an integer in "; break;
-    case ParamType::number: what = "a number in "; break;
-    case ParamType::pair: what = "two numbers with lo ≤ hi as "; break;
-    case ParamType::triple: what = "three numbers as "; break;
+    case ParamType::integer:
+      what = "an integer in ";
+      break;
+    case ParamType::number:
+      what = "a number in ";
+      break;
+    case ParamType::pair:
+      what = "two numbers with lo ≤ hi as ";
+      break;
+    case ParamType::triple:
+      what = "three numbers as ";
+      break;
     case ParamType::enumeration:
     case ParamType::boolean:
-    case ParamType::color: what = "one of "; break;
+    case ParamType::color:
+      what = "one of ";
+      break;
   }
   std::string detail = std::string(info.name) + " must be " + what + range_text(info) + ", got '";
   detail += got.substr(0, 64);

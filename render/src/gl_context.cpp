@@ -30,9 +30,11 @@ bool make_context(EGLDisplay display, EGLContext* out) {
   EGLConfig config = nullptr;
   EGLint count = 0;
   eglChooseConfig(display, config_attributes, &config, 1, &count);
-  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                       EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-  EGLContext context = eglCreateContext(display, count > 0 ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, context_attributes);
+  const EGLint context_attributes[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  EGLContext context =
+      eglCreateContext(display, count > 0 ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, context_attributes);
   if (context == EGL_NO_CONTEXT || !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
     if (context != EGL_NO_CONTEXT) eglDestroyContext(display, context);
     return false;
@@ -45,14 +47,16 @@ bool make_context(EGLDisplay display, EGLContext* out) {
 
 std::unique_ptr<GlContext> GlContext::create(std::string* error) {
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto get_platform_display =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   std::unique_ptr<GlContext> ctx(new GlContext);
   EGLContext context = EGL_NO_CONTEXT;
   EGLDisplay display = EGL_NO_DISPLAY;
 
   if (get_platform_display && has_extension(client, "EGL_EXT_platform_device")) {
     auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-    auto query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
+    auto query_device_string =
+        reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
     EGLint n = 0;
     if (query_devices && query_devices(0, nullptr, &n) && n > 0) {
       std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(n));
@@ -78,7 +82,8 @@ std::unique_ptr<GlContext> GlContext::create(std::string* error) {
     if (make_context(display, &context)) ctx->platform_ = "default";
   }
   if (context == EGL_NO_CONTEXT) {
-    if (error) *error = "no EGL platform gave an OpenGL 3.3 core context (EGL error 0x" + std::to_string(eglGetError()) + ")";
+    if (error)
+      *error = "no EGL platform gave an OpenGL 3.3 core context (EGL error 0x" + std::to_string(eglGetError()) + ")";
     return nullptr;
   }
   ctx->display_ = display;

@@ -7,11 +7,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
-
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <numbers>
 
 #include "rock/noise.hpp"
 #include "rock/normals.hpp"
@@ -26,19 +25,26 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 // The GL error name, for logs and for the client ("GL_OUT_OF_MEMORY").
 std::string gl_error_name(GLenum e) {
   switch (e) {
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    default: return "GL error 0x" + std::to_string(e);
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    default:
+      return "GL error 0x" + std::to_string(e);
   }
 }
 
 // Every error GL has queued since the last call, by name; empty when there is none.
 std::string take_gl_errors() {
   std::string names;
-  for (GLenum e = glGetError(), n = 0; e != GL_NO_ERROR && n < 8; e = glGetError(), ++n) names += (names.empty() ? "" : ", ") + gl_error_name(e);
+  for (GLenum e = glGetError(), n = 0; e != GL_NO_ERROR && n < 8; e = glGetError(), ++n)
+    names += (names.empty() ? "" : ", ") + gl_error_name(e);
   return names;
 }
 
@@ -62,7 +68,8 @@ GLuint compile(GLenum type, const std::string& source, std::string* error) {
 GLuint link(std::string_view fragment_body, std::string* error) {
   const std::string header = "#version 330 core\n";
   const GLuint vs = compile(GL_VERTEX_SHADER, std::string(embedded::rock_vert), error);
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, header + std::string(embedded::lighting_glsl) + std::string(fragment_body), error);
+  const GLuint fs =
+      compile(GL_FRAGMENT_SHADER, header + std::string(embedded::lighting_glsl) + std::string(fragment_body), error);
   if (!vs || !fs) return 0;
   const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
@@ -170,11 +177,13 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
   r->noise_size_ = noise_size;
   glGenTextures(1, &g.noise_texture);
   glBindTexture(GL_TEXTURE_3D, g.noise_texture);
-  glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, noise_size, noise_size, noise_size, 0, GL_RGBA, GL_UNSIGNED_BYTE, volume.data());
+  glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, noise_size, noise_size, noise_size, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               volume.data());
   glGenerateMipmap(GL_TEXTURE_3D);  // mipmaps against the aliasing of fig. 23c
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) glTexParameteri(GL_TEXTURE_3D, wrap, GL_REPEAT);
+  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    glTexParameteri(GL_TEXTURE_3D, wrap, GL_REPEAT);
 
   glGenVertexArrays(1, &g.vao);
   glGenBuffers(1, &g.vbo);
@@ -206,8 +215,9 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
     const Vec3 face = normalize(cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a));
     for (int c = 0; c < 3; ++c) {
       const Vec3 v = mesh.positions[t[c]], n = smooth[t[c]];
-      const float values[12] = {float(v.x), float(v.y), float(v.z), float(face.x), float(face.y), float(face.z),
-                                float(n.x), float(n.y), float(n.z), c == 0 ? 1.f : 0.f, c == 1 ? 1.f : 0.f, c == 2 ? 1.f : 0.f};
+      const float values[12] = {float(v.x),    float(v.y),         float(v.z),         float(face.x),
+                                float(face.y), float(face.z),      float(n.x),         float(n.y),
+                                float(n.z),    c == 0 ? 1.f : 0.f, c == 1 ? 1.f : 0.f, c == 2 ? 1.f : 0.f};
       std::copy(values, values + 12, out);
       out += 12;
     }
@@ -228,7 +238,8 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   const double distance = radius / std::sin(fov / 2) * 1.04;
   const double yaw = p.yaw * deg, pitch = p.pitch * deg;
   const glm::dvec3 c(centre.x, centre.y, centre.z);
-  const glm::dvec3 eye = c + glm::dvec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw)) * distance;
+  const glm::dvec3 eye =
+      c + glm::dvec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw)) * distance;
   const glm::dvec3 up = std::abs(p.pitch) > 89.9 ? glm::dvec3(0, 0, p.pitch > 0 ? -1.0 : 1.0) : glm::dvec3(0, 1, 0);
   const glm::dmat4 view = glm::lookAt(eye, c, up);
   const glm::dmat4 projection =
@@ -249,7 +260,8 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   glUniformMatrix4fv(program.model_view_projection, 1, GL_FALSE, glm::value_ptr(mvp));
   glUniformMatrix3fv(program.normal_to_view, 1, GL_FALSE, glm::value_ptr(normal_to_view));
   glUniform1f(program.flat_to_phong, static_cast<float>(p.mix));
-  glUniform1f(program.size, static_cast<float>(std::max({s.max.x - s.min.x, s.max.y - s.min.y, s.max.z - s.min.z, 1e-6})));
+  glUniform1f(program.size,
+              static_cast<float>(std::max({s.max.x - s.min.x, s.max.y - s.min.y, s.max.z - s.min.z, 1e-6})));
   glUniform1f(program.grain, static_cast<float>(p.grain));
   glUniform1i(program.wire, p.wire ? 1 : 0);
   const Vec3 light = normalize({-0.45, 0.7, 0.55});
@@ -278,8 +290,9 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
     std::copy_n(bottom_up.data() + (p.height - 1 - y) * row, row, image.rgba.data() + y * row);
   const std::string errors = take_gl_errors();
   if (gl_error) *gl_error = errors;
-  if (timing) *timing = {std::chrono::duration<double, std::milli>(t1 - t0).count(),
-                         std::chrono::duration<double, std::milli>(t2 - t1).count(), ms_since(t2)};
+  if (timing)
+    *timing = {std::chrono::duration<double, std::milli>(t1 - t0).count(),
+               std::chrono::duration<double, std::milli>(t2 - t1).count(), ms_since(t2)};
   return image;
 }
 

@@ -9,11 +9,16 @@ namespace rock::render {
 
 std::string_view to_string(RenderOutcome outcome) {
   switch (outcome) {
-    case RenderOutcome::ok: return "ok";
-    case RenderOutcome::unavailable: return "unavailable";
-    case RenderOutcome::queue_full: return "queue_full";
-    case RenderOutcome::timed_out: return "timed_out";
-    case RenderOutcome::failed: return "failed";
+    case RenderOutcome::ok:
+      return "ok";
+    case RenderOutcome::unavailable:
+      return "unavailable";
+    case RenderOutcome::queue_full:
+      return "queue_full";
+    case RenderOutcome::timed_out:
+      return "timed_out";
+    case RenderOutcome::failed:
+      return "failed";
   }
   return "?";
 }
@@ -26,7 +31,8 @@ struct RenderPool::Job {
 };
 
 RenderPool::RenderPool(Options options) : options_(options) {
-  for (std::size_t i = 0; i < std::max<std::size_t>(1, options_.threads); ++i) threads_.emplace_back([this, i] { run(i); });
+  for (std::size_t i = 0; i < std::max<std::size_t>(1, options_.threads); ++i)
+    threads_.emplace_back([this, i] { run(i); });
   std::unique_lock lock(mutex_);
   started_.wait(lock, [&] { return started_threads_ == threads_.size(); });
 }
@@ -102,7 +108,8 @@ RenderPool::Result RenderPool::render(std::shared_ptr<const Mesh> mesh, const Pr
   auto future = job->promise.get_future();
   {
     std::lock_guard lock(mutex_);
-    if (queue_.size() >= options_.queue) return {{}, RenderOutcome::queue_full, "the render queue is full; retry shortly", {}, 0};
+    if (queue_.size() >= options_.queue)
+      return {{}, RenderOutcome::queue_full, "the render queue is full; retry shortly", {}, 0};
     queue_.push_back(job);
   }
   wake_.notify_one();

@@ -22,15 +22,19 @@ bool setup_logging(const std::string& level, LogFormat format) {
   spdlog::set_default_logger(logger);
   spdlog::set_level(lvl);
   g_format = format;
-  if (format == LogFormat::json) spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%eZ","level":"%l",%v})", spdlog::pattern_time_type::utc);
-  else spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %l %v", spdlog::pattern_time_type::utc);
+  if (format == LogFormat::json)
+    spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%eZ","level":"%l",%v})", spdlog::pattern_time_type::utc);
+  else
+    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %l %v", spdlog::pattern_time_type::utc);
   spdlog::flush_every(std::chrono::seconds(1));
   return true;
 }
 
 void log_event(const std::string& message) {
-  if (g_format == LogFormat::json) spdlog::info("\"msg\":{}", nlohmann::json(message).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  else spdlog::info("{}", message);
+  if (g_format == LogFormat::json)
+    spdlog::info("\"msg\":{}", nlohmann::json(message).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  else
+    spdlog::info("{}", message);
 }
 
 void log_access(const httplib::Request& req, const httplib::Response& res, double seconds) {
@@ -39,9 +43,9 @@ void log_access(const httplib::Request& req, const httplib::Response& res, doubl
   const std::string cache = res.get_header_value("X-Cache");
   const std::string key = res.get_header_value("X-Rock-Key");
   if (g_format == LogFormat::json) {
-    const nlohmann::json j = {{"method", req.method}, {"target", target},  {"status", res.status},
-                              {"bytes", std::stoull(body_bytes(res))}, {"ms", seconds * 1000}, {"cache", cache}, {"key", key},
-                              {"remote", req.remote_addr}};
+    const nlohmann::json j = {
+        {"method", req.method}, {"target", target}, {"status", res.status}, {"bytes", std::stoull(body_bytes(res))},
+        {"ms", seconds * 1000}, {"cache", cache},   {"key", key},           {"remote", req.remote_addr}};
     const std::string s = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     spdlog::info("\"msg\":\"request\",{}", s.substr(1, s.size() - 2));
   } else {

@@ -1,20 +1,20 @@
 // rockd — the procedural rock service. `rockd --help` lists every flag; each flag can also be
 // set from the environment as ROCKD_<FLAG> (ROCKD_PORT=9000, ROCKD_CACHE_MB=512).
-#include <CLI/CLI.hpp>
+#include <arpa/inet.h>
 #include <httplib.h>
 #include <malloc.h>
-#include <arpa/inet.h>
 #include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <thread>
 
 #include "rock/canonical_key.hpp"
-#include "rockd/logging.hpp"
 #include "rock/render/render_pool.hpp"
+#include "rockd/logging.hpp"
 #include "rockd/schema_json.hpp"
 #include "rockd/service.hpp"
 
@@ -33,8 +33,9 @@ void widen_listen_backlog(int port) {
     sockaddr_storage addr{};
     socklen_t alen = sizeof addr;
     if (getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &alen) != 0) continue;
-    const int p = addr.ss_family == AF_INET ? ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port)
-                : addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port) : -1;
+    const int p = addr.ss_family == AF_INET    ? ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port)
+                  : addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
+                                               : -1;
     if (p == port) listen(fd, 1024);
   }
 }
@@ -62,28 +63,79 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(36);
   auto env = [](const char* name) { return std::string("ROCKD_") + name; };
   app.add_option("--host", host, "address to listen on")->envname(env("HOST"))->capture_default_str();
-  app.add_option("--port", port, "TCP port (0 picks a free one)")->envname(env("PORT"))->check(CLI::Range(0, 65535))->capture_default_str();
-  app.add_option("--threads", config.threads, "HTTP worker threads")->envname(env("THREADS"))->check(CLI::Range(1, 1024))->capture_default_str();
-  app.add_option("--cache-mb", config.cache_mb, "mesh cache size in MiB")->envname(env("CACHE_MB"))->check(CLI::Range(0, 1 << 20))->capture_default_str();
-  app.add_option("--max-triangles", config.max_triangles, "largest rock served, in triangles (larger is 400 naming iterations)")
-      ->envname(env("MAX_TRIANGLES"))->check(CLI::Range(1, 1 << 30))->capture_default_str();
+  app.add_option("--port", port, "TCP port (0 picks a free one)")
+      ->envname(env("PORT"))
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--threads", config.threads, "HTTP worker threads")
+      ->envname(env("THREADS"))
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  app.add_option("--cache-mb", config.cache_mb, "mesh cache size in MiB")
+      ->envname(env("CACHE_MB"))
+      ->check(CLI::Range(0, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--max-triangles", config.max_triangles,
+                 "largest rock served, in triangles (larger is 400 naming iterations)")
+      ->envname(env("MAX_TRIANGLES"))
+      ->check(CLI::Range(1, 1 << 30))
+      ->capture_default_str();
   config.max_inflight = std::max(1u, std::thread::hardware_concurrency());
-  app.add_option("--max-inflight", config.max_inflight, "generations running at once")->envname(env("MAX_INFLIGHT"))->check(CLI::Range(1, 1024))->capture_default_str();
-  app.add_option("--queue", config.queue, "requests waiting for a generation before 503")->envname(env("QUEUE"))->check(CLI::Range(0, 100000))->capture_default_str();
-  app.add_option("--read-timeout", config.read_timeout_s, "seconds a client may take to send a request")->envname(env("READ_TIMEOUT"))->check(CLI::Range(1, 3600))->capture_default_str();
-  app.add_option("--write-timeout", config.write_timeout_s, "seconds a client may stall reading a response")->envname(env("WRITE_TIMEOUT"))->check(CLI::Range(1, 3600))->capture_default_str();
-  app.add_option("--keep-alive-max", config.keep_alive_max, "requests per keep-alive connection")->envname(env("KEEP_ALIVE_MAX"))->check(CLI::Range(1, 100000))->capture_default_str();
-  app.add_option("--keep-alive-timeout", config.keep_alive_timeout_s, "seconds an idle keep-alive connection stays open")->envname(env("KEEP_ALIVE_TIMEOUT"))->check(CLI::Range(1, 3600))->capture_default_str();
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->envname(env("LOG_LEVEL"))->capture_default_str();
-  app.add_option("--log-format", log_format, "text or json")->envname(env("LOG_FORMAT"))->check(CLI::IsMember({"text", "json"}))->capture_default_str();
+  app.add_option("--max-inflight", config.max_inflight, "generations running at once")
+      ->envname(env("MAX_INFLIGHT"))
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  app.add_option("--queue", config.queue, "requests waiting for a generation before 503")
+      ->envname(env("QUEUE"))
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  app.add_option("--read-timeout", config.read_timeout_s, "seconds a client may take to send a request")
+      ->envname(env("READ_TIMEOUT"))
+      ->check(CLI::Range(1, 3600))
+      ->capture_default_str();
+  app.add_option("--write-timeout", config.write_timeout_s, "seconds a client may stall reading a response")
+      ->envname(env("WRITE_TIMEOUT"))
+      ->check(CLI::Range(1, 3600))
+      ->capture_default_str();
+  app.add_option("--keep-alive-max", config.keep_alive_max, "requests per keep-alive connection")
+      ->envname(env("KEEP_ALIVE_MAX"))
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--keep-alive-timeout", config.keep_alive_timeout_s,
+                 "seconds an idle keep-alive connection stays open")
+      ->envname(env("KEEP_ALIVE_TIMEOUT"))
+      ->check(CLI::Range(1, 3600))
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
+      ->envname(env("LOG_LEVEL"))
+      ->capture_default_str();
+  app.add_option("--log-format", log_format, "text or json")
+      ->envname(env("LOG_FORMAT"))
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
   app.add_flag("--no-renderer", no_renderer, "start without the preview renderer")->envname(env("NO_RENDERER"));
   rock::render::RenderPool::Options render;
-  app.add_option("--render-threads", render.threads, "preview render threads, one GL context each")->envname(env("RENDER_THREADS"))->check(CLI::Range(1, 64))->capture_default_str();
-  app.add_option("--render-queue", render.queue, "previews waiting for a render thread before 503")->envname(env("RENDER_QUEUE"))->check(CLI::Range(0, 10000))->capture_default_str();
-  app.add_option("--preview-cache-mb", config.preview_cache_mb, "preview cache size in MiB")->envname(env("PREVIEW_CACHE_MB"))->check(CLI::Range(0, 1 << 20))->capture_default_str();
-  app.add_option("--mesh-cache-mb", config.mesh_cache_mb, "generated-mesh cache size in MiB")->envname(env("MESH_CACHE_MB"))->check(CLI::Range(0, 1 << 20))->capture_default_str();
+  app.add_option("--render-threads", render.threads, "preview render threads, one GL context each")
+      ->envname(env("RENDER_THREADS"))
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_option("--render-queue", render.queue, "previews waiting for a render thread before 503")
+      ->envname(env("RENDER_QUEUE"))
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  app.add_option("--preview-cache-mb", config.preview_cache_mb, "preview cache size in MiB")
+      ->envname(env("PREVIEW_CACHE_MB"))
+      ->check(CLI::Range(0, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--mesh-cache-mb", config.mesh_cache_mb, "generated-mesh cache size in MiB")
+      ->envname(env("MESH_CACHE_MB"))
+      ->check(CLI::Range(0, 1 << 20))
+      ->capture_default_str();
   config.three_dir = ROCKD_DEFAULT_THREE_DIR;
-  app.add_option("--three-dir", config.three_dir, "the three npm package, served at /vendor/three for the gallery's 3D view")->envname(env("THREE_DIR"))->capture_default_str();
+  app.add_option("--three-dir", config.three_dir,
+                 "the three npm package, served at /vendor/three for the gallery's 3D view")
+      ->envname(env("THREE_DIR"))
+      ->capture_default_str();
   bool print_params = false;
   app.add_flag("--print-params", print_params, "print GET /params.json (the parameter schema) and exit");
   try {
@@ -105,16 +157,16 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 
-
   std::shared_ptr<rock::render::RenderPool> pool;
   if (no_renderer) {
     rockd::log_event("preview renderer disabled (--no-renderer); previews answer 503");
   } else {
     pool = std::make_shared<rock::render::RenderPool>(render);
     if (pool->ready())
-      rockd::log_event("preview renderer ready: " + pool->renderer() + " (" + pool->vendor() + ", EGL " + pool->platform() +
-                       " platform, " + std::to_string(pool->threads()) + " thread(s); granite noise texture in " +
-                       std::to_string(static_cast<int>(pool->noise_ms())) + " ms)");
+      rockd::log_event("preview renderer ready: " + pool->renderer() + " (" + pool->vendor() + ", EGL " +
+                       pool->platform() + " platform, " + std::to_string(pool->threads()) +
+                       " thread(s); granite noise texture in " + std::to_string(static_cast<int>(pool->noise_ms())) +
+                       " ms)");
     else
       rockd::log_event("preview renderer unavailable, serving meshes only: " + pool->failure());
   }
@@ -138,16 +190,18 @@ int main(int argc, char** argv) {
     int sig = 0;
     sigwait(&signals, &sig);
     if (!server.is_running()) return;  // woken by main after listen returned on its own
-    rockd::log_event(std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ", draining requests in flight");
+    rockd::log_event(std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
+                     ", draining requests in flight");
     service.begin_drain();
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(config.write_timeout_s + 5);
     while (service.active_requests() > 0 && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     server.stop();
   });
-  rockd::log_event("rockd " + std::string(rock::kRockdVersion) + " listening on http://" + host + ":" + std::to_string(bound) +
-                   " (threads " + std::to_string(config.threads) + ", cache " + std::to_string(config.cache_mb) +
-                   " MiB, max-inflight " + std::to_string(config.max_inflight) + ", queue " + std::to_string(config.queue) + ")");
+  rockd::log_event("rockd " + std::string(rock::kRockdVersion) + " listening on http://" + host + ":" +
+                   std::to_string(bound) + " (threads " + std::to_string(config.threads) + ", cache " +
+                   std::to_string(config.cache_mb) + " MiB, max-inflight " + std::to_string(config.max_inflight) +
+                   ", queue " + std::to_string(config.queue) + ")");
   const bool ok = server.listen_after_bind();
   // listen returned on its own (not through a signal): wake the stopper so it can be joined.
   if (stopper.joinable()) {

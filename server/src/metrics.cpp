@@ -44,31 +44,42 @@ void Metrics::count_request(const std::string& route, int status, double seconds
 std::string Metrics::prometheus_text(const Snapshot& s) const {
   std::string out;
   auto metric = [&](const char* name, const char* type, const char* help, const std::string& value) {
-    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" + name + " " + value + "\n";
+    out +=
+        std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" + name + " " + value + "\n";
   };
-  out += "# HELP rockd_requests_total HTTP requests answered, by route and status.\n# TYPE rockd_requests_total counter\n";
+  out +=
+      "# HELP rockd_requests_total HTTP requests answered, by route and status.\n# TYPE rockd_requests_total counter\n";
   {
     std::lock_guard lock(mutex_);
     for (const auto& [k, v] : requests_)
-      out += "rockd_requests_total{route=\"" + k.first + "\",status=\"" + std::to_string(k.second) + "\"} " + std::to_string(v) + "\n";
-    out += "# HELP rockd_request_duration_seconds Time from routing to the last byte handed to the socket.\n"
-           "# TYPE rockd_request_duration_seconds histogram\n";
+      out += "rockd_requests_total{route=\"" + k.first + "\",status=\"" + std::to_string(k.second) + "\"} " +
+             std::to_string(v) + "\n";
+    out +=
+        "# HELP rockd_request_duration_seconds Time from routing to the last byte handed to the socket.\n"
+        "# TYPE rockd_request_duration_seconds histogram\n";
     for (const auto& [route, h] : latency_) h.write(out, "rockd_request_duration_seconds", "route=\"" + route + "\"");
   }
-  out += "# HELP rockd_generation_duration_seconds Time to generate and encode one body on a cache miss.\n"
-         "# TYPE rockd_generation_duration_seconds histogram\n";
+  out +=
+      "# HELP rockd_generation_duration_seconds Time to generate and encode one body on a cache miss.\n"
+      "# TYPE rockd_generation_duration_seconds histogram\n";
   generation_seconds_.write(out, "rockd_generation_duration_seconds", "");
-  metric("rockd_generations_total", "counter", "Bodies generated (cache misses that did the work).", std::to_string(generations_.load()));
-  metric("rockd_rejected_total", "counter", "Requests answered 503 because the generation queue was full.", std::to_string(rejected_.load()));
+  metric("rockd_generations_total", "counter", "Bodies generated (cache misses that did the work).",
+         std::to_string(generations_.load()));
+  metric("rockd_rejected_total", "counter", "Requests answered 503 because the generation queue was full.",
+         std::to_string(rejected_.load()));
   // The body cache keeps its plain names; the preview and mesh caches carry a prefix.
   auto cache = [&](const std::string& prefix, const char* what, const CacheStats& c) {
     const std::string w = what;
     metric(("rockd_" + prefix + "hits_total").c_str(), "counter", (w + " cache hits.").c_str(), std::to_string(c.hits));
-    metric(("rockd_" + prefix + "misses_total").c_str(), "counter", (w + " cache misses.").c_str(), std::to_string(c.misses));
-    metric(("rockd_" + prefix + "evictions_total").c_str(), "counter", (w + " cache evictions.").c_str(), std::to_string(c.evictions));
-    metric(("rockd_" + prefix + "entries").c_str(), "gauge", (w + " cache entries.").c_str(), std::to_string(c.entries));
+    metric(("rockd_" + prefix + "misses_total").c_str(), "counter", (w + " cache misses.").c_str(),
+           std::to_string(c.misses));
+    metric(("rockd_" + prefix + "evictions_total").c_str(), "counter", (w + " cache evictions.").c_str(),
+           std::to_string(c.evictions));
+    metric(("rockd_" + prefix + "entries").c_str(), "gauge", (w + " cache entries.").c_str(),
+           std::to_string(c.entries));
     metric(("rockd_" + prefix + "bytes").c_str(), "gauge", (w + " cache bytes held.").c_str(), std::to_string(c.bytes));
-    metric(("rockd_" + prefix + "capacity_bytes").c_str(), "gauge", (w + " cache capacity.").c_str(), std::to_string(c.capacity));
+    metric(("rockd_" + prefix + "capacity_bytes").c_str(), "gauge", (w + " cache capacity.").c_str(),
+           std::to_string(c.capacity));
   };
   cache("cache_", "Body (GLB, glTF, OBJ, JSON)", s.bodies);
   cache("preview_cache_", "Preview (PNG)", s.previews);

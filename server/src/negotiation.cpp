@@ -51,9 +51,12 @@ std::optional<rock::Format> format_from_accept(std::string_view accept) {
   double best_q = 0;
   for_each_element(accept, [&](const std::string& type, double q) {
     std::optional<rock::Format> f;
-    if (type == "model/gltf-binary" || type == "model/*" || type == "*/*") f = rock::Format::glb;
-    else if (type == "model/gltf+json") f = rock::Format::gltf;
-    else if (type == "model/obj") f = rock::Format::obj;
+    if (type == "model/gltf-binary" || type == "model/*" || type == "*/*")
+      f = rock::Format::glb;
+    else if (type == "model/gltf+json")
+      f = rock::Format::gltf;
+    else if (type == "model/obj")
+      f = rock::Format::obj;
     // Exact types outrank wildcards at equal q (RFC 9110 §12.5.1 specificity).
     const double rank = q + (type.find('*') == std::string::npos ? 1e-6 : 0);
     if (f && q > 0 && rank > best_q) {
@@ -67,8 +70,10 @@ std::optional<rock::Format> format_from_accept(std::string_view accept) {
 bool accepts_gzip(std::string_view accept_encoding) {
   double gzip_q = -1, star_q = -1;
   for_each_element(accept_encoding, [&](const std::string& coding, double q) {
-    if (coding == "gzip" || coding == "x-gzip") gzip_q = q;
-    else if (coding == "*") star_q = q;
+    if (coding == "gzip" || coding == "x-gzip")
+      gzip_q = q;
+    else if (coding == "*")
+      star_q = q;
   });
   return gzip_q > 0 || (gzip_q < 0 && star_q > 0);
 }

@@ -46,8 +46,12 @@ rock::Expected<std::vector<rock::RawParam>> parse_query(std::string_view target)
     if (item.empty()) continue;
     const auto eq = item.find('=');
     std::string name, value;
-    if (!decode(item.substr(0, eq), name)) return rock::ParamError{"query", "malformed percent-encoding in a parameter name"};
-    if (name.empty()) return rock::ParamError{"query", "a query parameter has no name ('=" + std::string(item.substr(eq == std::string_view::npos ? 0 : eq + 1)).substr(0, 64) + "')"};
+    if (!decode(item.substr(0, eq), name))
+      return rock::ParamError{"query", "malformed percent-encoding in a parameter name"};
+    if (name.empty())
+      return rock::ParamError{
+          "query", "a query parameter has no name ('=" +
+                       std::string(item.substr(eq == std::string_view::npos ? 0 : eq + 1)).substr(0, 64) + "')"};
     if (name.size() > 64) name.resize(64);
     if (eq == std::string_view::npos) return rock::ParamError{name, name + " needs a value (name=value)"};
     if (!decode(item.substr(eq + 1), value))

@@ -21,16 +21,20 @@ nlohmann::json field_json(const rock::ParamField<S>& f) {
       j["minimum"] = f.lo;  // of every element
       j["maximum"] = f.hi;
       break;
-    case rock::ParamType::enumeration: j["values"] = std::vector<std::string>(f.values.begin(), f.values.end()); break;
+    case rock::ParamType::enumeration:
+      j["values"] = std::vector<std::string>(f.values.begin(), f.values.end());
+      break;
     case rock::ParamType::boolean:
-    case rock::ParamType::color: break;
+    case rock::ParamType::color:
+      break;
   }
   j["range"] = rock::range_text(f);
   // A bounded parameter's default and upper limit is another parameter; an input-only one has none.
   if (!f.bound.empty()) j["bound"] = f.bound;
   if (f.stored && f.bound.empty()) j["default"] = value_json(f, f.get(S{}));
   j["default_text"] = rock::default_text(f);
-  j["methods"] = f.applies == rock::Applies::all ? nlohmann::json{"inflate", "chip"} : nlohmann::json{rock::to_string(f.applies)};
+  j["methods"] =
+      f.applies == rock::Applies::all ? nlohmann::json{"inflate", "chip"} : nlohmann::json{rock::to_string(f.applies)};
   if (!f.only_when.param.empty()) j["only_when"] = {{"param", f.only_when.param}, {"value", f.only_when.value}};
   j["in_key"] = f.in_key;
   return j;
@@ -63,13 +67,19 @@ nlohmann::json preset_json(const rock::Preset& preset) {
 
 nlohmann::json value_json(const rock::ParamInfo& info, const rock::ParamValue& v) {
   switch (info.type) {
-    case rock::ParamType::integer: return v.integer;
-    case rock::ParamType::number: return v.numbers[0];
-    case rock::ParamType::pair: return {v.numbers[0], v.numbers[1]};
-    case rock::ParamType::triple: return {v.numbers[0], v.numbers[1], v.numbers[2]};
-    case rock::ParamType::boolean: return v.index != 0;
+    case rock::ParamType::integer:
+      return v.integer;
+    case rock::ParamType::number:
+      return v.numbers[0];
+    case rock::ParamType::pair:
+      return {v.numbers[0], v.numbers[1]};
+    case rock::ParamType::triple:
+      return {v.numbers[0], v.numbers[1], v.numbers[2]};
+    case rock::ParamType::boolean:
+      return v.index != 0;
     case rock::ParamType::enumeration:
-    case rock::ParamType::color: return rock::format_value(info, v);
+    case rock::ParamType::color:
+      return rock::format_value(info, v);
   }
   return nullptr;
 }

@@ -8,6 +8,7 @@
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/render/preview_params.hpp"
 #include "rockd/embedded.hpp"
 #include "rockd/gzip.hpp"
 #include "rockd/logging.hpp"
@@ -15,7 +16,6 @@
 #include "rockd/problem.hpp"
 #include "rockd/query.hpp"
 #include "rockd/schema_json.hpp"
-#include "rock/render/preview_params.hpp"
 
 namespace rockd {
 namespace {
@@ -35,10 +35,14 @@ struct Route {
   Handler handler;
 };
 constexpr Route kRoutes[] = {
-    {"/rock", &RockService::handle_rock},       {"/rock.json", &RockService::handle_rock_json},
-    {"/rock/preview.png", &RockService::handle_preview}, {"/", &RockService::handle_gallery},
-    {"/healthz", &RockService::handle_healthz}, {"/metrics", &RockService::handle_metrics},
-    {"/openapi.yaml", &RockService::handle_openapi}, {"/params.json", &RockService::handle_params},
+    {"/rock", &RockService::handle_rock},
+    {"/rock.json", &RockService::handle_rock_json},
+    {"/rock/preview.png", &RockService::handle_preview},
+    {"/", &RockService::handle_gallery},
+    {"/healthz", &RockService::handle_healthz},
+    {"/metrics", &RockService::handle_metrics},
+    {"/openapi.yaml", &RockService::handle_openapi},
+    {"/params.json", &RockService::handle_params},
 };
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -58,7 +62,8 @@ std::string link_host(const httplib::Request& req, const std::string& fallback) 
   const std::string host = req.get_header_value("Host");
   if (host.empty() || host.size() > 255) return fallback;
   for (char c : host)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']')) return fallback;
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']'))
+      return fallback;
   return host;
 }
 
@@ -96,11 +101,14 @@ void send_body(const httplib::Request& req, httplib::Response& res, const BodyPt
 // "busy, retry" (503).
 int status_of(rock::render::RenderOutcome outcome) {
   switch (outcome) {
-    case rock::render::RenderOutcome::ok: return 200;
-    case rock::render::RenderOutcome::failed: return 500;
+    case rock::render::RenderOutcome::ok:
+      return 200;
+    case rock::render::RenderOutcome::failed:
+      return 500;
     case rock::render::RenderOutcome::unavailable:
     case rock::render::RenderOutcome::queue_full:
-    case rock::render::RenderOutcome::timed_out: return 503;
+    case rock::render::RenderOutcome::timed_out:
+      return 503;
   }
   return 500;
 }
@@ -129,33 +137,40 @@ RockService::RockService(ServiceConfig config, std::shared_ptr<rock::render::Ren
 RockService::Produced RockService::obtain(LruCache<Body>& cache, const std::string& cache_key,
                                           const std::function<Produced()>& produce) {
   if (BodyPtr hit = cache.get(cache_key)) return {hit, 200, true};
-  auto outcome = flights_.run(cache_key, [&] {
-    Produced p = produce();
-    if (p.body) cache.put(cache_key, p.body);
-    return p;
-  }, config_.flight_wait);
+  auto outcome = flights_.run(
+      cache_key,
+      [&] {
+        Produced p = produce();
+        if (p.body) cache.put(cache_key, p.body);
+        return p;
+      },
+      config_.flight_wait);
   if (!outcome.value) return {nullptr, 503};
   return *outcome.value;
 }
 
 std::shared_ptr<const rock::Mesh> RockService::mesh_for(const rock::Params& params, const std::string& key) {
   if (auto hit = meshes_.get(key)) return hit;
-  auto outcome = mesh_flights_.run(key, [&]() -> std::shared_ptr<const rock::Mesh> {
-    Admission::Slot slot = admission_.acquire(config_.queue_wait);
-    if (!slot) {
-      metrics_.count_rejected();
-      return nullptr;
-    }
-    const auto start = Clock::now();
-    auto mesh = std::make_shared<const rock::Mesh>(rock::generate(params));
-    metrics_.count_generation(seconds_since(start));
-    meshes_.put(key, mesh);
-    return mesh;
-  }, config_.flight_wait);
+  auto outcome = mesh_flights_.run(
+      key,
+      [&]() -> std::shared_ptr<const rock::Mesh> {
+        Admission::Slot slot = admission_.acquire(config_.queue_wait);
+        if (!slot) {
+          metrics_.count_rejected();
+          return nullptr;
+        }
+        const auto start = Clock::now();
+        auto mesh = std::make_shared<const rock::Mesh>(rock::generate(params));
+        metrics_.count_generation(seconds_since(start));
+        meshes_.put(key, mesh);
+        return mesh;
+      },
+      config_.flight_wait);
   return outcome.value ? *outcome.value : nullptr;
 }
 
-std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const {
+std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawParam> raw,
+                                                     httplib::Response& res) const {
   const auto parsed = rock::parse_params(raw);
   if (!parsed) {
     send_problem(res, 400, parsed.error().detail, parsed.error().param);
@@ -164,13 +179,17 @@ std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawPa
   const rock::Params& params = parsed.value();
   const auto tris = rock::triangle_count(params);
   if (tris <= config_.max_triangles) return params;
-  const std::string limit = " triangles; this server allows at most " + std::to_string(config_.max_triangles) + " (--max-triangles)";
+  const std::string limit =
+      " triangles; this server allows at most " + std::to_string(config_.max_triangles) + " (--max-triangles)";
   if (params.method == rock::Method::chip)
-    send_problem(res, 400, "unit=" + rock::format_number(params.unit) + " may make up to " + std::to_string(tris) + limit +
-                               ": use a larger unit", "unit");
+    send_problem(res, 400,
+                 "unit=" + rock::format_number(params.unit) + " may make up to " + std::to_string(tris) + limit +
+                     ": use a larger unit",
+                 "unit");
   else
-    send_problem(res, 400, "iterations=" + std::to_string(params.iterations) + " with base=" +
-                               std::string(rock::to_string(params.base)) + " makes " + std::to_string(tris) + limit,
+    send_problem(res, 400,
+                 "iterations=" + std::to_string(params.iterations) + " with base=" +
+                     std::string(rock::to_string(params.base)) + " makes " + std::to_string(tris) + limit,
                  "iterations");
   return std::nullopt;
 }
@@ -183,7 +202,8 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   if (!has_format) {
     const auto negotiated = format_from_accept(req.get_header_value("Accept"));
     if (!negotiated)
-      return send_problem(res, 406, "Accept names no format rockd makes: model/gltf-binary, model/gltf+json or model/obj", "format");
+      return send_problem(
+          res, 406, "Accept names no format rockd makes: model/gltf-binary, model/gltf+json or model/obj", "format");
     raw.value().emplace_back("format", std::string(rock::to_string(*negotiated)));
   }
   const auto accepted = accept_rock(raw.value(), res);
@@ -287,8 +307,12 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
 nlohmann::json RockService::renderer_state() const {
   if (!renderer_) return {{"state", "disabled"}, {"reason", "started with --no-renderer"}};
   if (!renderer_->ready()) return {{"state", "unavailable"}, {"reason", renderer_->failure()}};
-  return {{"state", "ready"},         {"platform", renderer_->platform()}, {"vendor", renderer_->vendor()},
-          {"renderer", renderer_->renderer()}, {"threads", renderer_->threads()}, {"noise_ms", renderer_->noise_ms()}};
+  return {{"state", "ready"},
+          {"platform", renderer_->platform()},
+          {"vendor", renderer_->vendor()},
+          {"renderer", renderer_->renderer()},
+          {"threads", renderer_->threads()},
+          {"noise_ms", renderer_->noise_ms()}};
 }
 
 void RockService::handle_healthz(const httplib::Request&, httplib::Response& res) {
@@ -299,8 +323,10 @@ void RockService::handle_healthz(const httplib::Request&, httplib::Response& res
       {"version", rock::kRockdVersion},
       {"generator", rock::kGeneratorVersion},
       {"uptime_s", seconds_since(started_)},
-      {"cache", {{"entries", c.entries}, {"bytes", c.bytes}, {"capacity", c.capacity}, {"hits", c.hits}, {"misses", c.misses}}},
-      {"generation", {{"inflight", admission_.inflight()}, {"queued", admission_.queued()}, {"total", metrics_.generations()}}},
+      {"cache",
+       {{"entries", c.entries}, {"bytes", c.bytes}, {"capacity", c.capacity}, {"hits", c.hits}, {"misses", c.misses}}},
+      {"generation",
+       {{"inflight", admission_.inflight()}, {"queued", admission_.queued()}, {"total", metrics_.generations()}}},
       {"renderer", renderer_state()},
       {"previews", {{"entries", pc.entries}, {"bytes", pc.bytes}, {"capacity", pc.capacity}}},
   };
@@ -311,8 +337,8 @@ void RockService::handle_healthz(const httplib::Request&, httplib::Response& res
 void RockService::handle_metrics(const httplib::Request&, httplib::Response& res) {
   const auto c = cache_.stats();
   res.set_header("Cache-Control", "no-store");
-  res.set_content(metrics_.prometheus_text({c, previews_.stats(), meshes_.stats(), admission_.inflight(), admission_.queued(),
-                                            seconds_since(started_)}),
+  res.set_content(metrics_.prometheus_text({c, previews_.stats(), meshes_.stats(), admission_.inflight(),
+                                            admission_.queued(), seconds_since(started_)}),
                   "text/plain; version=0.0.4; charset=utf-8");
 }
 
@@ -325,7 +351,8 @@ void RockService::handle_params(const httplib::Request&, httplib::Response& res)
   // The schema changes only with the binary: cacheable for a while, revalidated by version.
   static const std::string body = params_schema_json().dump(2) + "\n";
   res.set_header("Cache-Control", "public, max-age=3600");
-  res.set_header("ETag", "\"params-" + std::string(rock::kRockdVersion) + "-" + std::to_string(rock::kGeneratorVersion) + "\"");
+  res.set_header("ETag",
+                 "\"params-" + std::string(rock::kRockdVersion) + "-" + std::to_string(rock::kGeneratorVersion) + "\"");
   res.set_content(body, "application/json");
 }
 
@@ -341,7 +368,8 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
 
   // The preview's key extends the rock's: same rock, same view, same bytes.
   const rock::CanonicalKey key = rock::canonical_key(params);
-  const std::string view = rock::hex16(rock::hash_text(key.text + "#" + rock::render::preview_canonical_text(preview.value())));
+  const std::string view =
+      rock::hex16(rock::hash_text(key.text + "#" + rock::render::preview_canonical_text(preview.value())));
   const std::string cache_key = key.hex() + "-" + view + ".png";
   res.set_header("X-Rock-Key", key.hex());
   const std::string etag = "\"" + cache_key + "\"";
@@ -354,8 +382,9 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
   }
   if (!renderer_ || !renderer_->ready()) {
     res.set_header("Retry-After", "60");
-    return send_problem(res, 503, renderer_ ? "the preview renderer is unavailable: " + renderer_->failure()
-                                            : "the preview renderer is disabled (--no-renderer); meshes are still served");
+    return send_problem(res, 503,
+                        renderer_ ? "the preview renderer is unavailable: " + renderer_->failure()
+                                  : "the preview renderer is disabled (--no-renderer); meshes are still served");
   }
   Produced got = obtain(previews_, cache_key, [&]() -> Produced {
     const auto mesh = mesh_for(params, key.hex());
@@ -363,7 +392,8 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
     auto result = renderer_->render(mesh, preview.value(), config_.render_wait);
     if (result.outcome != rock::render::RenderOutcome::ok) {
       // Failures are logged once, by the request that rendered; every waiter answers the same.
-      if (result.outcome == rock::render::RenderOutcome::failed) spdlog::error("preview {}: {}", cache_key, result.detail);
+      if (result.outcome == rock::render::RenderOutcome::failed)
+        spdlog::error("preview {}: {}", cache_key, result.detail);
       return {nullptr, status_of(result.outcome), false, result.detail};
     }
     auto body = std::make_shared<Body>();
@@ -465,11 +495,16 @@ void RockService::install(httplib::Server& server) {
     // whose request line parsed but never reached routing failed in its headers.
     if (r.status == 400 && !t_routed && !q.method.empty()) r.status = 431;
     switch (r.status) {
-      case 404: return send_problem(r, 404, "no route " + q.path.substr(0, 200));
-      case 413: return send_problem(r, 413, "rockd accepts no request bodies");
-      case 414: return send_problem(r, 414, "the request target is too long");
-      case 431: return send_problem(r, 431, "the request headers are too large (at most 8 KiB per header line)");
-      default: return send_problem(r, r.status, "the request could not be served");
+      case 404:
+        return send_problem(r, 404, "no route " + q.path.substr(0, 200));
+      case 413:
+        return send_problem(r, 413, "rockd accepts no request bodies");
+      case 414:
+        return send_problem(r, 414, "the request target is too long");
+      case 431:
+        return send_problem(r, 431, "the request headers are too large (at most 8 KiB per header line)");
+      default:
+        return send_problem(r, r.status, "the request could not be served");
     }
   });
   server.set_exception_handler([](const httplib::Request& q, httplib::Response& r, std::exception_ptr ep) {

@@ -30,8 +30,8 @@ bool affects_bytes(const ParamField<Params>& field, const Params& params);
 std::vector<std::pair<std::string, std::string>> canonical_fields(const Params& params);
 
 struct CanonicalKey {
-  std::string text;        // "rock/1?…"
-  std::uint64_t hash = 0;  // XXH3-64 of text
+  std::string text;         // "rock/1?…"
+  std::uint64_t hash = 0;   // XXH3-64 of text
   std::string hex() const;  // 16 lowercase hex digits
 };
 CanonicalKey canonical_key(const Params& params);

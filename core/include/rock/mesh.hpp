@@ -36,9 +36,9 @@ struct Mesh {
 
 // Geometry a user asks about (/rock.json).
 struct MeshStats {
-  Vec3 min, max;        // bounding box
-  double area = 0;      // surface area, m²
-  double volume = 0;    // enclosed volume, m³ (divergence theorem; exact for a closed mesh)
+  Vec3 min, max;      // bounding box
+  double area = 0;    // surface area, m²
+  double volume = 0;  // enclosed volume, m³ (divergence theorem; exact for a closed mesh)
 };
 MeshStats mesh_stats(const Mesh& mesh);
 

@@ -29,9 +29,7 @@ class Rng {
   // Uniform in [lo, hi]; exactly lo when lo == hi.
   constexpr double uniform(double lo, double hi) { return lo + (hi - lo) * next_unit(); }
   // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; the tiny bias is irrelevant here).
-  constexpr std::uint32_t below(std::uint32_t n) {
-    return static_cast<std::uint32_t>(((next_u64() >> 32) * n) >> 32);
-  }
+  constexpr std::uint32_t below(std::uint32_t n) { return static_cast<std::uint32_t>(((next_u64() >> 32) * n) >> 32); }
 
  private:
   std::uint64_t state_;

@@ -66,16 +66,16 @@ struct ParamInfo {
   std::string_view name;
   ParamType type = ParamType::number;
   std::string_view help;
-  double lo = 0, hi = 0;                   // number, pair, triple: every element lies in lo … hi
-  std::uint64_t min = 0, max = 0;          // integer
+  double lo = 0, hi = 0;                     // number, pair, triple: every element lies in lo … hi
+  std::uint64_t min = 0, max = 0;            // integer
   std::span<const std::string_view> values;  // enumeration, in the order of the C++ enum
   // integer: the upper limit is this other parameter (phase1 ≤ iterations), which is also its
   // default; a preset's value shrinks with a smaller explicit bound, the user's own never does.
   std::string_view bound;
   Applies applies = Applies::all;
   Condition only_when;
-  bool in_key = true;   // false: cannot change the bytes (format) or is an input only (preset)
-  bool stored = true;   // false: input only, no field of its own (preset)
+  bool in_key = true;  // false: cannot change the bytes (format) or is an input only (preset)
+  bool stored = true;  // false: input only, no field of its own (preset)
 };
 
 // A row of the table for the parameter struct S.
@@ -84,14 +84,26 @@ struct ParamField : ParamInfo {
   ParamValue (*get)(const S&) = nullptr;
   void (*set)(S&, const ParamValue&) = nullptr;
 
-  constexpr ParamField only_for(Applies a) const { auto f = *this; f.applies = a; return f; }
+  constexpr ParamField only_for(Applies a) const {
+    auto f = *this;
+    f.applies = a;
+    return f;
+  }
   constexpr ParamField when(std::string_view param, std::string_view value) const {
     auto f = *this;
     f.only_when = {param, value};
     return f;
   }
-  constexpr ParamField not_in_key() const { auto f = *this; f.in_key = false; return f; }
-  constexpr ParamField bounded_by(std::string_view param) const { auto f = *this; f.bound = param; return f; }
+  constexpr ParamField not_in_key() const {
+    auto f = *this;
+    f.in_key = false;
+    return f;
+  }
+  constexpr ParamField bounded_by(std::string_view param) const {
+    auto f = *this;
+    f.bound = param;
+    return f;
+  }
 };
 
 // Strict parsing of one value: the exact grammar of its type (std::from_chars, finite,
@@ -113,15 +125,53 @@ std::string range_text(const ParamInfo& info);
 std::string value_error(const ParamInfo& info, std::string_view got);
 
 // How to move a C++ field in and out of a ParamValue; overloaded for each stored type.
-inline ParamValue to_value(std::uint64_t v) { ParamValue p; p.integer = v; return p; }
-inline ParamValue to_value(int v) { ParamValue p; p.integer = static_cast<std::uint64_t>(v); return p; }
-inline ParamValue to_value(double v) { ParamValue p; p.numbers[0] = v; return p; }
-inline ParamValue to_value(bool v) { ParamValue p; p.index = v ? 1 : 0; return p; }
-inline ParamValue to_value(Interval v) { ParamValue p; p.numbers[0] = v.lo; p.numbers[1] = v.hi; return p; }
-inline ParamValue to_value(Vec3d v) { ParamValue p; p.numbers[0] = v.x; p.numbers[1] = v.y; p.numbers[2] = v.z; return p; }
-inline ParamValue to_value(Rgba v) { ParamValue p; p.numbers[0] = v.r; p.numbers[1] = v.g; p.numbers[2] = v.b; p.numbers[3] = v.a; return p; }
+inline ParamValue to_value(std::uint64_t v) {
+  ParamValue p;
+  p.integer = v;
+  return p;
+}
+inline ParamValue to_value(int v) {
+  ParamValue p;
+  p.integer = static_cast<std::uint64_t>(v);
+  return p;
+}
+inline ParamValue to_value(double v) {
+  ParamValue p;
+  p.numbers[0] = v;
+  return p;
+}
+inline ParamValue to_value(bool v) {
+  ParamValue p;
+  p.index = v ? 1 : 0;
+  return p;
+}
+inline ParamValue to_value(Interval v) {
+  ParamValue p;
+  p.numbers[0] = v.lo;
+  p.numbers[1] = v.hi;
+  return p;
+}
+inline ParamValue to_value(Vec3d v) {
+  ParamValue p;
+  p.numbers[0] = v.x;
+  p.numbers[1] = v.y;
+  p.numbers[2] = v.z;
+  return p;
+}
+inline ParamValue to_value(Rgba v) {
+  ParamValue p;
+  p.numbers[0] = v.r;
+  p.numbers[1] = v.g;
+  p.numbers[2] = v.b;
+  p.numbers[3] = v.a;
+  return p;
+}
 template <class E, class = std::enable_if_t<std::is_enum_v<E>>>
-ParamValue to_value(E v) { ParamValue p; p.index = static_cast<int>(v); return p; }
+ParamValue to_value(E v) {
+  ParamValue p;
+  p.index = static_cast<int>(v);
+  return p;
+}
 
 inline void from_value(const ParamValue& p, std::uint64_t& v) { v = p.integer; }
 inline void from_value(const ParamValue& p, int& v) { v = static_cast<int>(p.integer); }
@@ -134,7 +184,9 @@ inline void from_value(const ParamValue& p, Rgba& v) {
        static_cast<float>(p.numbers[3])};
 }
 template <class E, class = std::enable_if_t<std::is_enum_v<E>>>
-void from_value(const ParamValue& p, E& v) { v = static_cast<E>(p.index); }
+void from_value(const ParamValue& p, E& v) {
+  v = static_cast<E>(p.index);
+}
 
 namespace schema_detail {
 template <auto Member>
@@ -210,7 +262,8 @@ constexpr auto color(std::string_view name, std::string_view help) {
 }
 // A parameter that is input only: it has values but no field (preset).
 template <class S>
-constexpr ParamField<S> input_only(std::string_view name, std::span<const std::string_view> values, std::string_view help) {
+constexpr ParamField<S> input_only(std::string_view name, std::span<const std::string_view> values,
+                                   std::string_view help) {
   ParamField<S> f;
   static_cast<ParamInfo&>(f) = info(name, ParamType::enumeration, help);
   f.values = values;

@@ -7,4 +7,4 @@
 namespace rockd::embedded {
 extern const std::string_view openapi_yaml;  // api/openapi.yaml
 extern const std::string_view gallery_html;  // server/web/index.html
-}
+}  // namespace rockd::embedded

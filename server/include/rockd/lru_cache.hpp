@@ -20,10 +20,10 @@ namespace rockd {
 struct Body {
   std::string bytes;
   std::string content_type;
-  std::string etag;         // with quotes, e.g. "\"0123456789abcdef.glb\""
-  std::string encoding;     // "" or "gzip"
-  std::string key;          // the rock's canonical key (16 hex digits)
-  std::string filename;     // for Content-Disposition
+  std::string etag;      // with quotes, e.g. "\"0123456789abcdef.glb\""
+  std::string encoding;  // "" or "gzip"
+  std::string key;       // the rock's canonical key (16 hex digits)
+  std::string filename;  // for Content-Disposition
 };
 using BodyPtr = std::shared_ptr<const Body>;
 

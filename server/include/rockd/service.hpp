@@ -7,33 +7,32 @@
 
 #include <httplib.h>
 
-#include <nlohmann/json.hpp>
-
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 
+#include "rock/params.hpp"
+#include "rock/render/render_pool.hpp"
 #include "rockd/admission.hpp"
 #include "rockd/lru_cache.hpp"
 #include "rockd/metrics.hpp"
 #include "rockd/single_flight.hpp"
-#include "rock/params.hpp"
-#include "rock/render/render_pool.hpp"
 
 namespace rockd {
 
 struct ServiceConfig {
-  std::size_t cache_mb = 256;          // mesh bodies (GLB, glTF, OBJ, JSON)
-  std::size_t preview_cache_mb = 64;   // PNG previews
-  std::size_t mesh_cache_mb = 64;      // generated meshes, reused by previews and other formats
+  std::size_t cache_mb = 256;                    // mesh bodies (GLB, glTF, OBJ, JSON)
+  std::size_t preview_cache_mb = 64;             // PNG previews
+  std::size_t mesh_cache_mb = 64;                // generated meshes, reused by previews and other formats
   std::chrono::milliseconds render_wait{15000};  // longest wait for a preview
-  std::string three_dir;               // three.js package for the gallery's 3D view ("" = none)
+  std::string three_dir;                         // three.js package for the gallery's 3D view ("" = none)
   std::uint64_t max_triangles = 400'000;
-  std::size_t max_inflight = 2;       // generations at once
-  std::size_t queue = 64;             // requests waiting for a generation slot before 503
+  std::size_t max_inflight = 2;                  // generations at once
+  std::size_t queue = 64;                        // requests waiting for a generation slot before 503
   std::chrono::milliseconds queue_wait{5000};    // longest wait for a slot
   std::chrono::milliseconds flight_wait{30000};  // longest wait for someone else's generation
   std::string public_host = "127.0.0.1:8080";    // for absolute links when Host is unusable
@@ -42,9 +41,9 @@ struct ServiceConfig {
   // HTTP worker threads. httplib serves a keep-alive connection on one thread until it closes,
   // so this is also the number of clients served at once; idle threads cost only memory.
   std::size_t threads = 128;
-  int read_timeout_s = 10;              // a slow client cannot hold a worker longer
+  int read_timeout_s = 10;  // a slow client cannot hold a worker longer
   int write_timeout_s = 10;
-  std::size_t keep_alive_max = 1000;    // requests per connection (each reconnect may wait for a free worker)
+  std::size_t keep_alive_max = 1000;  // requests per connection (each reconnect may wait for a free worker)
   int keep_alive_timeout_s = 5;
   bool access_log = true;
 };
@@ -82,10 +81,13 @@ class RockService {
 
  private:
   struct Produced {
+    Produced() = default;
+    Produced(BodyPtr b, int s, bool h = false, std::string d = {})
+        : body(std::move(b)), status(s), hit(h), detail(std::move(d)) {}
     BodyPtr body;
-    int status = 200;        // 503 when no generation slot was free in time
-    bool hit = false;        // served from the cache without waiting for a generation
-    std::string detail;      // why there is no body; the same for every waiter of a flight
+    int status = 200;    // 503 when no generation slot was free in time
+    bool hit = false;    // served from the cache without waiting for a generation
+    std::string detail;  // why there is no body; the same for every waiter of a flight
   };
   // The body under `cache_key`: from the cache, from a generation already running, or made now
   // by `produce` (which must not throw on bad input: that is checked before).

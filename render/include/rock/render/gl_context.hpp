@@ -21,7 +21,7 @@ class GlContext {
 
   const std::string& platform() const { return platform_; }  // "device", "surfaceless" or "default"
   const std::string& vendor() const { return vendor_; }
-  const std::string& renderer() const { return renderer_; }   // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  const std::string& renderer() const { return renderer_; }  // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
   const std::string& version() const { return version_; }
 
  private:

@@ -8,4 +8,4 @@
 namespace rock::render {
 // RGBA8 PNG of the image; opaque images are written as RGB. Empty string on failure.
 std::string encode_png(const Image& image);
-}
+}  // namespace rock::render

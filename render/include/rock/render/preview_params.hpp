@@ -25,7 +25,7 @@ struct PreviewParams {
   double grain = 4;
   bool wire = false;
   Rgba background{30 / 255.0f, 34 / 255.0f, 40 / 255.0f, 1.0f};  // 1e2228
-  double mix = 0.5;  // from the rock's parameters, not a row of its own
+  double mix = 0.5;                                              // from the rock's parameters, not a row of its own
 };
 
 // Every preview parameter, in canonical order (rock/schema.hpp).

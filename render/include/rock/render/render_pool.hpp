@@ -34,8 +34,8 @@ class RenderPool {
  public:
   struct Options {
     std::size_t threads = 1;
-    std::size_t queue = 16;   // jobs waiting beyond the running ones before 503
-    int noise_size = 128;  // granite texture: 128³ RGBA
+    std::size_t queue = 16;  // jobs waiting beyond the running ones before 503
+    int noise_size = 128;    // granite texture: 128³ RGBA
   };
   struct Result {
     std::string png;  // empty unless outcome == ok
@@ -50,7 +50,7 @@ class RenderPool {
   ~RenderPool();
 
   bool ready() const { return ready_threads_ > 0; }
-  const std::string& failure() const { return failure_; }   // why not ready
+  const std::string& failure() const { return failure_; }  // why not ready
   const std::string& vendor() const { return vendor_; }
   const std::string& renderer() const { return renderer_; }
   const std::string& platform() const { return platform_; }
