@@ -232,11 +232,10 @@ TEST(Chip, ParametersAreValidatedAndOnlyTheMethodsOwnAreInTheKey) {
   EXPECT_EQ(key({{"method", "chip"}, {"box", "1,0.75,0.55"}}), key({{"method", "chip"}, {"box", "1.0,0.750,0.55"}}));
 }
 
-TEST(Chip, OutputIsDeterministicAndExportsLikeInflation) {
+TEST(Chip, OutputIsDeterministic) {
   const auto p = parse_params(std::vector<RawParam>{{"preset", "eroded"}, {"seed", "77"}, {"format", "glb"}}).value();
   const std::string a = encode_rock(generate(p), p), b = encode_rock(generate(p), p);
-  EXPECT_EQ(a, b);
-  EXPECT_EQ(hash_text(a), 0xdc968b16eb71ea29ull) << "golden: 0x" << std::hex << hash_text(a);
+  EXPECT_EQ(a, b);  // the golden bytes of chipped rocks are in golden_test.cpp
 }
 
 }  // namespace

@@ -14,20 +14,21 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 1;
+constexpr int kGoldenGeneratorVersion = 2;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x7748ca98c36422b1ull},
+    {{{"seed", "42"}}, 0x13158e92e207a9ebull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0xcf76feff4581c437ull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x09d2bdaf74c3e1d5ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xe3e3a04d2ca80a06ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xf5cb848c800b1bb6ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x60273c0f604f2bf0ull},
+     0xe85f183f1c74a83bull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x32f2c5b6013141f7ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x3b1f14f06d02cb3eull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x13bda26c5d2f136eull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xfea73ce068dc9445ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x0cdb0f100304d490ull},
 };
 
 std::string hex(std::uint64_t h) {

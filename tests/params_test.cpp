@@ -1,4 +1,4 @@
-// Parameters (shared/CONTRACT.md): strict parsing, presets, validation and the canonical key.
+// Parameters: strict parsing, presets, validation and the canonical key.
 #include "rock/params.hpp"
 
 #include <gtest/gtest.h>
@@ -175,7 +175,7 @@ TEST(CanonicalKey, DifferentMeaningGivesADifferentKey) {
 TEST(CanonicalKey, TextIsVersionedFixedOrderShortestNumbers) {
   const auto key = canonical_key(parse({{"seed", "42"}, {"k", "0.1"}}).value());
   EXPECT_EQ(key.text,
-            "rock/1?method=inflate&base=icosa&iterations=4&phase1=4&movement=edge&k=0.1&smoothing=true&growth=0.5,1"
+            "rock/2?method=inflate&base=icosa&iterations=4&phase1=4&movement=edge&k=0.1&smoothing=true&growth=0.5,1"
             "&squash_y=0.333,0.667&squash_z=0.5,1&roughness=0&size=1&normals=smooth&material=granite&seed=42");
   EXPECT_EQ(key.hex().size(), 16u);
   EXPECT_EQ(key.hex().find_first_not_of("0123456789abcdef"), std::string::npos);

@@ -22,7 +22,7 @@ std::string encode_obj(const VertexBuffer& vb, const ExportInfo& info) {
   out.reserve(vb.positions.size() * 22 + vb.indices.size() * 12 + 512);
   out += "# rockd ";
   out += kRockdVersion;
-  out += " — procedural rock (sphere inflation, Söderlund 2015)\n# key: ";
+  out += " — procedural rock (Söderlund 2015; the method is in the params below)\n# key: ";
   out += info.key.hex();
   out += "\n# params: ";
   out += info.key.text;

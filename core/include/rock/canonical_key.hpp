@@ -2,7 +2,7 @@
 //
 // After presets and defaults are applied, the parameters that change the mesh form a text in a
 // fixed field order with shortest round-trip numbers and the generator version, e.g.
-//   rock/1?method=inflate&base=icosa&iterations=4&…&seed=42
+//   rock/2?method=inflate&base=icosa&iterations=4&…&seed=42
 // Parameters that cannot change the bytes are left out (k under movement=half, mix unless
 // normals=mix, the body format), so equal meaning gives an equal key. The key is XXH3-64 of the
 // text: the cache key, the ETag and the name in Content-Disposition. Bump kGeneratorVersion
@@ -19,7 +19,7 @@
 
 namespace rock {
 
-inline constexpr int kGeneratorVersion = 1;
+inline constexpr int kGeneratorVersion = 2;  // 2: the OBJ header names no single method
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,
@@ -30,7 +30,7 @@ bool affects_bytes(const ParamField<Params>& field, const Params& params);
 std::vector<std::pair<std::string, std::string>> canonical_fields(const Params& params);
 
 struct CanonicalKey {
-  std::string text;         // "rock/1?…"
+  std::string text;         // "rock/2?…"
   std::uint64_t hash = 0;   // XXH3-64 of text
   std::string hex() const;  // 16 lowercase hex digits
 };

@@ -1,6 +1,6 @@
 // rock/generate.hpp — parameters in, finished mesh out: the one entry point of generation.
 //
-// generate() runs the method (sphere inflation for now), the optional roughness pass and scales
+// generate() runs the method (sphere inflation or corner chipping), the roughness pass and scales
 // the rock so that its longest extent is `size` metres. Pure and reentrant: any number of threads
 // may call it at once, and the same Params give the same mesh, bit for bit, everywhere.
 #pragma once

@@ -9,7 +9,7 @@
 //  - earclip: thesis 3.3.2, ears cut in order along the boundary; long thin triangles (fig. 18).
 //  - sharpest: thesis 3.3.3, the sharpest ear first, with a vertex inserted in a new edge of
 //    2·S_unit or more; converges to a circle in the middle (fig. 19).
-// All three return only triangles of positive area, counter-clockwise like the boundary.
+// Every method returns only triangles of positive area, counter-clockwise like the boundary.
 #pragma once
 
 #include <array>
