@@ -18,7 +18,7 @@ TEST(Schema, EveryMeshRowAcceptsItsLimitsAndRejectsJustOutsideNamingItself) {
   for (const auto& f : param_fields())
     for (const auto& c : testing::limit_cases(f, bound_default(f))) {
       SCOPED_TRACE(std::string(f.name) + "=" + c.value);
-      const std::vector<RawParam> raw = {{std::string(f.name), f.name == "preset" && c.accepted ? c.value : c.value}};
+      const std::vector<RawParam> raw = {{std::string(f.name), c.value}};
       const auto p = parse_params(raw);
       EXPECT_EQ(bool(p), c.accepted) << (p ? "" : p.error().detail);
       if (p || c.accepted) continue;
@@ -129,15 +129,10 @@ TEST(Schema, ColoursHaveOneCanonicalText) {
 
 TEST(Schema, PresetSettingsAreRowsWithValidValues) {
   for (const Preset& preset : presets()) {
-    std::string_view rest = preset.settings;
-    while (!rest.empty()) {
-      const auto space = rest.find(' ');
-      const std::string_view item = rest.substr(0, space);
-      rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
-      const auto eq = item.find('=');
-      const auto* f = find_field(param_fields(), item.substr(0, eq));
-      ASSERT_TRUE(f) << preset.name << ": " << item;
-      EXPECT_TRUE(parse_value(*f, item.substr(eq + 1))) << preset.name << ": " << item;
+    for (const auto& [name, value] : preset_settings(preset)) {
+      const auto* f = find_field(param_fields(), name);
+      ASSERT_TRUE(f) << preset.name << ": " << name;
+      EXPECT_TRUE(parse_value(*f, value)) << preset.name << ": " << name << "=" << value;
     }
   }
 }

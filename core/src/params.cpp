@@ -139,14 +139,8 @@ const Preset* find_preset(std::string_view name) {
 // Applies "name=value name=value" settings of a preset. They are ours, so a failure is a bug;
 // it is still reported as a value rather than asserted.
 std::optional<ParamError> apply_preset(Draft& d, const Preset& preset) {
-  std::string_view rest = preset.settings;
-  while (!rest.empty()) {
-    const auto space = rest.find(' ');
-    const std::string_view item = rest.substr(0, space);
-    rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
-    const auto eq = item.find('=');
-    if (auto e = set_param(d, item.substr(0, eq), item.substr(eq + 1), Source::preset)) return e;
-  }
+  for (const auto& [name, value] : preset_settings(preset))
+    if (auto e = set_param(d, name, value, Source::preset)) return e;
   return std::nullopt;
 }
 
@@ -170,6 +164,19 @@ void resolve_bounds(Draft& d) {
 
 std::span<const ParamField<Params>> param_fields() { return kFields; }
 std::span<const Preset> presets() { return kPresets; }
+
+std::vector<std::pair<std::string_view, std::string_view>> preset_settings(const Preset& preset) {
+  std::vector<std::pair<std::string_view, std::string_view>> out;
+  std::string_view rest = preset.settings;
+  while (!rest.empty()) {
+    const auto space = rest.find(' ');
+    const std::string_view item = rest.substr(0, space);
+    rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
+    const auto eq = item.find('=');
+    out.emplace_back(item.substr(0, eq), eq == std::string_view::npos ? std::string_view{} : item.substr(eq + 1));
+  }
+  return out;
+}
 
 Expected<Params> parse_params(std::span<const RawParam> raw) {
   // Names must be known and unique before anything is applied, so that the error names the

@@ -50,15 +50,10 @@ nlohmann::json table_json(std::span<const rock::ParamField<S>> fields) {
 // A preset's settings as typed values, read through the same rows as user input.
 nlohmann::json preset_json(const rock::Preset& preset) {
   nlohmann::json settings = nlohmann::json::object();
-  std::string_view rest = preset.settings;
-  while (!rest.empty()) {
-    const auto space = rest.find(' ');
-    const std::string_view item = rest.substr(0, space);
-    rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
-    const auto eq = item.find('=');
-    const auto* f = rock::find_field(rock::param_fields(), item.substr(0, eq));
-    const auto v = f ? rock::parse_value(*f, item.substr(eq + 1)) : std::nullopt;
-    settings[std::string(item.substr(0, eq))] = v ? value_json(*f, *v) : nlohmann::json(item.substr(eq + 1));
+  for (const auto& [name, text] : rock::preset_settings(preset)) {
+    const auto* f = rock::find_field(rock::param_fields(), name);
+    const auto v = f ? rock::parse_value(*f, text) : std::nullopt;
+    settings[std::string(name)] = v ? value_json(*f, *v) : nlohmann::json(text);
   }
   return {{"name", preset.name}, {"help", preset.help}, {"settings", settings}};
 }

@@ -96,6 +96,9 @@ struct Preset {
 };
 std::span<const Preset> presets();
 
+// A preset's settings as (name, value) pairs, in the order written ("k=0.3" → {"k", "0.3"}).
+std::vector<std::pair<std::string_view, std::string_view>> preset_settings(const Preset& preset);
+
 using RawParam = std::pair<std::string, std::string>;
 
 // Parses user input into Params: defaults, then the preset named by `preset` (if any), then the

@@ -225,26 +225,25 @@ constexpr auto integer(std::string_view name, std::uint64_t min, std::uint64_t m
   i.max = max;
   return schema_detail::row<Member>(i);
 }
+// number, pair, triple: every element lies in lo … hi.
 template <auto Member>
-constexpr auto number(std::string_view name, double lo, double hi, std::string_view help) {
-  ParamInfo i = info(name, ParamType::number, help);
+constexpr auto ranged(std::string_view name, ParamType type, double lo, double hi, std::string_view help) {
+  ParamInfo i = info(name, type, help);
   i.lo = lo;
   i.hi = hi;
   return schema_detail::row<Member>(i);
+}
+template <auto Member>
+constexpr auto number(std::string_view name, double lo, double hi, std::string_view help) {
+  return ranged<Member>(name, ParamType::number, lo, hi, help);
 }
 template <auto Member>
 constexpr auto pair(std::string_view name, double lo, double hi, std::string_view help) {
-  ParamInfo i = info(name, ParamType::pair, help);
-  i.lo = lo;
-  i.hi = hi;
-  return schema_detail::row<Member>(i);
+  return ranged<Member>(name, ParamType::pair, lo, hi, help);
 }
 template <auto Member>
 constexpr auto triple(std::string_view name, double lo, double hi, std::string_view help) {
-  ParamInfo i = info(name, ParamType::triple, help);
-  i.lo = lo;
-  i.hi = hi;
-  return schema_detail::row<Member>(i);
+  return ranged<Member>(name, ParamType::triple, lo, hi, help);
 }
 template <auto Member>
 constexpr auto enumeration(std::string_view name, std::span<const std::string_view> values, std::string_view help) {
