@@ -1,6 +1,7 @@
 #include "rock/generate.hpp"
 
 #include <algorithm>
+#include <cassert>
 
 #include "rock/chip.hpp"
 #include "rock/inflate.hpp"
@@ -29,6 +30,7 @@ void scale_to_size(Mesh& mesh, double size) {
 }
 
 Mesh generate(const Params& params) {
+  assert(!validate(params) && "generate() needs valid Params: call parse_params() or validate() first");
   if (params.method == Method::chip) {
     Mesh mesh = std::move(chip_rock(params).mesh);  // roughened inside: it knows its corners
     scale_to_size(mesh, params.size);

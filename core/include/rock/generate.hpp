@@ -10,7 +10,7 @@
 
 namespace rock {
 
-// Preconditions: validate(params) succeeded (parse_params guarantees it).
+// Preconditions: validate(params) succeeded (parse_params guarantees it); asserted in debug builds.
 Mesh generate(const Params& params);
 
 // The roughness pass (thesis 5.1.2): every vertex moves along its own ray by
