@@ -152,13 +152,13 @@ bool chip_corner(Polyhedron& p, std::uint32_t v, const std::array<double, 3>& t,
   return true;
 }
 
-ChipRock chip_rock(const Params& params) {
-  Polyhedron poly = make_box({params.box.x, params.box.y, params.box.z});
-  const double unit = params.unit;
-  const double min_edge = 0.6 * unit;
+namespace {
 
-  // Rounds of chipping: round 1 picks among the box's corners, every later round among the
-  // corners the round before it made (3.3.6: many rounds erode, few break off blocks).
+// Phase 1 — chipping rounds (3.3.6). Round 1 picks among the box's corners, every later round
+// among the corners the round before it made: many rounds erode, few break off blocks.
+// Before: `params` valid. After: check_features(result) is empty (exact, convex, degree three).
+Polyhedron chip_rounds(const Params& params, double min_edge) {
+  Polyhedron poly = make_box({params.box.x, params.box.y, params.box.z});
   std::vector<std::uint32_t> candidates = {0, 1, 2, 3, 4, 5, 6, 7};
   Rng order(params.seed, kChipOrder);
   Rng depth(params.seed, kChipDepth);
@@ -184,133 +184,182 @@ ChipRock chip_rock(const Params& params) {
     for (std::uint32_t w : made)
       if (used.count(w)) candidates.push_back(w);
   }
+  return poly;
+}
 
-  // Mesh vertices: the polyhedron's corners, then the segment points of every feature edge.
-  ChipRock out;
+// The segmented feature edges: mesh positions (corners first), and for every polyhedron edge the
+// chain of mesh vertices along it, from its lower to its higher polyhedron vertex.
+struct SegmentedEdges {
+  std::vector<Vec3> positions;
+  std::vector<std::uint32_t> corners;                          // mesh indices of the polyhedron's corners
+  std::map<std::uint64_t, std::vector<std::uint32_t>> chains;  // edge_id → mesh vertices, end to end
+  double shortest = 0;                                         // the shortest feature edge (or unit)
+
+  // The boundary of face `f` as mesh vertices, counter-clockwise; `where` (if given) receives,
+  // for each boundary segment, its chain and segment index in that chain.
+  std::vector<std::uint32_t> boundary_of(const std::vector<std::uint32_t>& f,
+                                         std::vector<std::pair<std::uint64_t, std::size_t>>* where) const {
+    std::vector<std::uint32_t> boundary;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::uint32_t a = f[i], b = f[(i + 1) % f.size()];
+      const auto& chain = chains.at(edge_id(a, b));
+      for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+        boundary.push_back(a < b ? chain[k] : chain[chain.size() - 1 - k]);
+        if (where) where->emplace_back(edge_id(a, b), a < b ? k : chain.size() - 2 - k);
+      }
+    }
+    return boundary;
+  }
+};
+
+// Phase 2 — edge segmentation (3.3.1). Each feature edge is divided once into N = floor(L / unit)
+// segments, its inner points jittered along the edge, so they stay on both faces.
+// Before: check_features(poly) is empty. After: every polyhedron edge has a chain whose ends are
+// its corners' mesh vertices, and chain points are strictly ordered along the edge.
+SegmentedEdges segment_edges(const Polyhedron& poly, const Params& params) {
+  assert(check_features(poly).empty());
+  SegmentedEdges out;
   std::map<std::uint32_t, std::uint32_t> corner_index;
   for (const auto& f : poly.faces)
     for (std::uint32_t v : f)
       if (!corner_index.count(v)) {
-        corner_index[v] = static_cast<std::uint32_t>(out.mesh.positions.size());
-        out.mesh.positions.push_back(poly.vertices[v]);
+        corner_index[v] = static_cast<std::uint32_t>(out.positions.size());
+        out.positions.push_back(poly.vertices[v]);
         out.corners.push_back(corner_index[v]);
       }
-  // The shortest feature edge: a face narrower than S_unit needs its jitter and its segment
-  // splits scaled to its own width to be tessellated well.
-  double shortest = unit;
+  // A face narrower than the unit needs its jitter and its segment splits scaled to its width.
+  const double unit = params.unit;
+  out.shortest = unit;
   for (const auto& f : poly.faces)
     for (std::size_t i = 0; i < f.size(); ++i)
-      shortest = std::min(shortest, length(poly.vertices[f[(i + 1) % f.size()]] - poly.vertices[f[i]]));
-  const double jitter_scale = std::min(unit, shortest);
+      out.shortest = std::min(out.shortest, length(poly.vertices[f[(i + 1) % f.size()]] - poly.vertices[f[i]]));
+  const double jitter_scale = std::min(unit, out.shortest);
 
-  // Each edge is segmented once, from its lower to its higher vertex index (3.3.1).
-  std::map<std::uint64_t, std::vector<std::uint32_t>> chains;
   for (const auto& f : poly.faces)
     for (std::size_t i = 0; i < f.size(); ++i) {
       const std::uint32_t a = std::min(f[i], f[(i + 1) % f.size()]), b = std::max(f[i], f[(i + 1) % f.size()]);
       const std::uint64_t id = edge_id(a, b);
-      if (chains.count(id)) continue;
+      if (out.chains.count(id)) continue;
       const Vec3 pa = poly.vertices[a], pb = poly.vertices[b];
       const double L = length(pb - pa);
       const int n = std::max(1, static_cast<int>(std::floor(L / unit)));
       std::vector<std::uint32_t> chain = {corner_index[a]};
       for (int k = 1; k < n; ++k) {
-        // Jitter along the edge keeps the point on both faces; |shift| ≤ ¼·S ≤ ¼ segment.
+        // |shift| ≤ ½·jitter·S ≤ ¼ segment (jitter ≤ 0.5), so the points keep their order.
         const double shift = params.jitter * jitter_scale *
                              (unit_at(params.seed, kSegmentJitter, id * 64 + static_cast<std::uint64_t>(k)) - 0.5);
         const double s = static_cast<double>(k) / n + shift / L;
-        chain.push_back(static_cast<std::uint32_t>(out.mesh.positions.size()));
-        out.mesh.positions.push_back(pa + (pb - pa) * s);
+        chain.push_back(static_cast<std::uint32_t>(out.positions.size()));
+        out.positions.push_back(pa + (pb - pa) * s);
       }
       chain.push_back(corner_index[b]);
-      chains[id] = std::move(chain);
+      out.chains[id] = std::move(chain);
     }
+  return out;
+}
 
-  // Each face in its own plane: the boundary from the chains, the inside from the tessellator.
-  // Where a face's refinement needs a boundary segment split, the chain is split at its
-  // midpoint — for both faces that share it — and the faces are tessellated again.
-  struct FaceFrame {
-    Vec3 o, u, w;
-  };
+// A face's plane: origin, and two orthonormal in-plane axes (u, w) with u × w the outward normal.
+struct FaceFrame {
+  Vec3 o, u, w;
+  Point2 flatten(Vec3 p) const { return {dot(p - o, u), dot(p - o, w)}; }
+  Vec3 lift(Point2 q) const { return o + u * q.x + w * q.y; }
+};
+
+// Each face's triangulation in its own plane, and the mesh vertices of its boundary points.
+struct FaceMeshes {
   std::vector<FaceFrame> frames;
+  std::vector<PolygonMesh> meshes;
+  std::vector<std::vector<std::uint32_t>> boundaries;
+};
+
+// Splits chain segment `k` of `chain`: at the midpoint, or, next to a corner, at unit·2^j from
+// the corner (Ruppert's concentric shells), so split points on the two sides of a corner sit at
+// equal distances and the splits stop chasing each other into it.
+void split_segment(std::vector<std::uint32_t>& chain, std::size_t k, double unit, std::vector<Vec3>& positions) {
+  const Vec3 a = positions[chain[k]], b = positions[chain[k + 1]];
+  const double L = length(b - a);
+  double d = unit;
+  while (d > 0.75 * L) d *= 0.5;
+  while (d < 0.25 * L) d *= 2;
+  Vec3 m = (a + b) * 0.5;
+  if (k == 0)
+    m = a + (b - a) * (d / L);
+  else if (k + 2 == chain.size())
+    m = b + (a - b) * (d / L);
+  chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(k) + 1, static_cast<std::uint32_t>(positions.size()));
+  positions.push_back(m);
+}
+
+// Phase 3 — face tessellation (3.3.2–3.3.4). Each face is tessellated inside the boundary its
+// chains give it. Where refinement needs a boundary segment split, the chain is split — for both
+// faces that share it — and the faces are tessellated again, at most kPasses times.
+// Before: `edges` made by segment_edges(poly). After: every face has a triangulation whose first
+// points are exactly its boundary, and both faces of an edge see the same chain.
+FaceMeshes tessellate_faces(const Polyhedron& poly, SegmentedEdges& edges, const Params& params) {
+  FaceMeshes out;
   for (const auto& f : poly.faces) {
     const Vec3 n = newell_normal(poly, f);
     const Vec3 o = poly.vertices[f[0]];
     const Vec3 u = normalize(poly.vertices[f[1]] - o);
-    frames.push_back({o, u, cross(n, u)});
+    out.frames.push_back({o, u, cross(n, u)});
   }
-  auto boundary_of = [&](const std::vector<std::uint32_t>& f,
-                         std::vector<std::pair<std::uint64_t, std::size_t>>* where) {
-    std::vector<std::uint32_t> boundary;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const std::uint32_t a = f[i], b = f[(i + 1) % f.size()];
-      const auto& chain = chains[edge_id(a, b)];
-      for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
-        boundary.push_back(a < b ? chain[k] : chain[chain.size() - 1 - k]);
-        // Segment `boundary.size() - 1` is segment (a < b ? k : size - 2 - k) of the chain.
-        if (where) where->emplace_back(edge_id(a, b), a < b ? k : chain.size() - 2 - k);
-      }
-    }
-    return boundary;
-  };
-  const double min_split = 0.3 * shortest;  // splits stop there
-  std::vector<PolygonMesh> meshes(poly.faces.size());
-  std::vector<std::vector<std::uint32_t>> boundaries(poly.faces.size());
+  const double min_split = 0.3 * edges.shortest;  // splits stop there
+  out.meshes.resize(poly.faces.size());
+  out.boundaries.resize(poly.faces.size());
   constexpr int kPasses = 16;
   for (int pass = 0; pass < kPasses; ++pass) {
     std::map<std::uint64_t, std::set<std::size_t>> splits;
     for (std::size_t fi = 0; fi < poly.faces.size(); ++fi) {
       std::vector<std::pair<std::uint64_t, std::size_t>> where;
-      boundaries[fi] = boundary_of(poly.faces[fi], &where);
-      const FaceFrame& fr = frames[fi];
+      out.boundaries[fi] = edges.boundary_of(poly.faces[fi], &where);
       std::vector<Point2> flat;
-      for (std::uint32_t v : boundaries[fi]) {
-        const Vec3 d = out.mesh.positions[v] - fr.o;
-        flat.push_back({dot(d, fr.u), dot(d, fr.w)});
-      }
+      for (std::uint32_t v : out.boundaries[fi]) flat.push_back(out.frames[fi].flatten(edges.positions[v]));
       std::vector<std::size_t> encroached;
-      meshes[fi] = tessellate_polygon(flat, unit, params.tessellation, &encroached);
+      out.meshes[fi] = tessellate_polygon(flat, params.unit, params.tessellation, &encroached);
       for (std::size_t k : encroached) {
-        const auto& chain = chains[where[k].first];
-        const Vec3 a = out.mesh.positions[chain[where[k].second]], b = out.mesh.positions[chain[where[k].second + 1]];
+        const auto& chain = edges.chains.at(where[k].first);
+        const Vec3 a = edges.positions[chain[where[k].second]], b = edges.positions[chain[where[k].second + 1]];
         if (length(b - a) > min_split) splits[where[k].first].insert(where[k].second);
       }
     }
     if (splits.empty() || pass == kPasses - 1) break;  // the last pass meshes what is there
-    for (auto& [id, segments] : splits) {
-      auto& chain = chains[id];
-      for (auto it = segments.rbegin(); it != segments.rend(); ++it) {  // back to front: indices stay valid
-        // A segment that starts or ends at a corner is split at unit·2^k from the corner
-        // (Ruppert's concentric shells): split points on the two sides of a corner then sit at
-        // equal distances, which stops the splits from chasing each other into the corner.
-        const Vec3 a = out.mesh.positions[chain[*it]], b = out.mesh.positions[chain[*it + 1]];
-        const double L = length(b - a);
-        double d = unit;
-        while (d > 0.75 * L) d *= 0.5;
-        while (d < 0.25 * L) d *= 2;
-        Vec3 m = (a + b) * 0.5;
-        if (*it == 0)
-          m = a + (b - a) * (d / L);
-        else if (*it + 2 == chain.size())
-          m = b + (a - b) * (d / L);
-        chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(*it) + 1,
-                     static_cast<std::uint32_t>(out.mesh.positions.size()));
-        out.mesh.positions.push_back(m);
-      }
-    }
+    for (auto& [id, segments] : splits)
+      for (auto it = segments.rbegin(); it != segments.rend(); ++it)  // back to front: indices stay valid
+        split_segment(edges.chains.at(id), *it, params.unit, edges.positions);
   }
-  for (const auto& [id, chain] : chains)
+  return out;
+}
+
+// Phase 4 — assembly: the chains' segments become the feature edges, each face's interior points
+// are lifted back into 3D, its triangles renumbered into the shared mesh.
+// Before: `faces` made by tessellate_faces(poly, edges). After: a closed, outward-oriented mesh.
+ChipRock assemble(SegmentedEdges&& edges, const FaceMeshes& faces) {
+  ChipRock out;
+  out.mesh.positions = std::move(edges.positions);
+  out.corners = std::move(edges.corners);
+  for (const auto& [id, chain] : edges.chains)
     for (std::size_t k = 0; k + 1 < chain.size(); ++k) out.feature_edges.emplace_back(chain[k], chain[k + 1]);
-  for (std::size_t fi = 0; fi < poly.faces.size(); ++fi) {
-    const PolygonMesh& pm = meshes[fi];
-    const FaceFrame& fr = frames[fi];
-    std::vector<std::uint32_t> global(boundaries[fi]);
-    for (std::size_t k = boundaries[fi].size(); k < pm.points.size(); ++k) {
+  for (std::size_t fi = 0; fi < faces.meshes.size(); ++fi) {
+    const PolygonMesh& pm = faces.meshes[fi];
+    assert(pm.points.size() >= faces.boundaries[fi].size());
+    std::vector<std::uint32_t> global(faces.boundaries[fi]);
+    for (std::size_t k = global.size(); k < pm.points.size(); ++k) {
       global.push_back(static_cast<std::uint32_t>(out.mesh.positions.size()));
-      out.mesh.positions.push_back(fr.o + fr.u * pm.points[k].x + fr.w * pm.points[k].y);
+      out.mesh.positions.push_back(faces.frames[fi].lift(pm.points[k]));
     }
     for (const auto& t : pm.triangles) out.mesh.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
   }
+  return out;
+}
+
+}  // namespace
+
+ChipRock chip_rock(const Params& params) {
+  const double min_edge = 0.6 * params.unit;  // no feature edge shorter: faces stay meshable
+  const Polyhedron poly = chip_rounds(params, min_edge);
+  SegmentedEdges edges = segment_edges(poly, params);
+  const FaceMeshes faces = tessellate_faces(poly, edges, params);
+  ChipRock out = assemble(std::move(edges), faces);
   roughen(out.mesh, params.roughness, params.seed);
   return out;
 }
