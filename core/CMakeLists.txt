@@ -9,6 +9,8 @@ add_library(rock_core STATIC
   src/noise.cpp
   src/normals.cpp
   src/mesh_stats.cpp
+  src/shape.cpp
+  src/material.cpp
   src/chip.cpp
   src/polygon_mesh.cpp
   src/generate.cpp

@@ -82,6 +82,7 @@ TEST(Chip, AHandBuiltCubeChippedOnceHasTheKnownCountsAndAFlatCap) {
   // n − 2 triangles per face: 3 pentagons, 3 squares and the cap.
   Params p = chip_params(0);
   p.box = {1, 1, 1};
+  p.box_variation = 0;
   p.chips = 0;
   p.unit = 0.5;  // the largest S_unit: the unit box's edges are 2 segments
   p.tessellation = Tessellation::earclip;
@@ -154,8 +155,11 @@ TEST(Chip, EveryRockIsAClosedStarShapedGenusZeroManifoldWithItsFeatureEdges) {
           p.unit = seed % 2 ? 0.05 : 0.12;
           p.jitter = seed == 3 ? 0.5 : 0.2;
           p.roughness = seed == 2 ? 0.05 : 0;
-          SCOPED_TRACE(testing::Message() << to_string(tess) << " box " << box.x << "," << box.y << "," << box.z
-                                          << " chips " << chips << " rounds " << rounds << " seed " << p.seed);
+          p.box_variation = seed == 1 ? 0.5 : 0.15;  // the limit, and the default
+          p.shape = seed == 3 ? static_cast<Shape>(1 + cases % 4) : Shape::any;
+          SCOPED_TRACE(testing::Message()
+                       << to_string(tess) << " box " << box.x << "," << box.y << "," << box.z << " chips " << chips
+                       << " rounds " << rounds << " seed " << p.seed << " shape " << to_string(p.shape));
           const ChipRock r = chip_rock(p);
           ASSERT_EQ(test::check_closed_manifold_genus0(r.mesh), "");
           ASSERT_EQ(test::check_star_shaped(r.mesh), "");
@@ -179,6 +183,9 @@ TEST(Chip, DefaultTessellationHasNoTriangleUnderFifteenDegrees) {
       p.chips = 1 + static_cast<int>(seed % 8);
       p.rounds = 1 + static_cast<int>(seed % 4);
       p.unit = seed % 3 == 0 ? 0.05 : 0.1;
+      p.shape = static_cast<Shape>(seed % 5);
+      p.box_variation = seed % 2 ? 0.5 : 0;
+      p.chip_variation = seed % 4 == 1 ? 0.9 : 0.3;
       const auto a = min_angles(chip_rock(p).mesh);
       angles[tess].insert(angles[tess].end(), a.begin(), a.end());
     }
@@ -214,11 +221,11 @@ TEST(Chip, PresetsMakeBlocksSlabsAndErodedStones) {
 
 TEST(Chip, ParametersAreValidatedAndOnlyTheMethodsOwnAreInTheKey) {
   const std::pair<const char*, const char*> bad[] = {
-      {"box", "1,2,0.5"},          {"box", "1,0.5"},       {"box", "1,0.5,0.5,0.5"},
-      {"box", "0.05,1,1"},         {"unit", "0.01"},       {"unit", "1"},
-      {"jitter", "0.6"},           {"chips", "9"},         {"rounds", "7"},
-      {"chip_depth", "0.5"},       {"chip_depth", "0.01"}, {"chip_variation", "1"},
-      {"tessellation", "voronoi"},
+      {"box", "1,2,0.5"},          {"box", "1,0.5"},         {"box", "1,0.5,0.5,0.5"},
+      {"box", "0.05,1,1"},         {"unit", "0.01"},         {"unit", "1"},
+      {"jitter", "0.6"},           {"chips", "9"},           {"rounds", "7"},
+      {"chip_depth", "0.5"},       {"chip_depth", "0.01"},   {"chip_variation", "1"},
+      {"tessellation", "voronoi"}, {"box_variation", "0.6"}, {"shape", "sphere"},
   };
   for (auto [name, value] : bad) {
     const auto p = parse_params(std::vector<RawParam>{{"method", "chip"}, {name, value}});

@@ -80,6 +80,20 @@ TEST(Export, GlbAndGltfRoundTripThroughTinygltf) {
     }
 }
 
+// Each material has its own PBR colour and roughness, the preview's mean colour.
+TEST(Export, EveryMaterialHasItsOwnPbrFactors) {
+  std::vector<std::vector<double>> colours;
+  for (const char* material : {"granite", "basalt", "sandstone", "limestone", "gem"}) {
+    const Params p = params({{"material", material}, {"iterations", "1"}});
+    const tinygltf::Model m = load(encode_rock(generate(p), p), true);
+    ASSERT_EQ(m.materials.size(), 1u);
+    EXPECT_EQ(m.materials[0].name, material);
+    colours.push_back(m.materials[0].pbrMetallicRoughness.baseColorFactor);
+  }
+  for (std::size_t i = 0; i < colours.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(colours[i], colours[j]);
+}
+
 TEST(Export, GemPresetGetsAGlossyMaterial) {
   const Params p = params({{"preset", "gem"}});
   const tinygltf::Model m = load(encode_rock(generate(p), p), true);
@@ -119,7 +133,8 @@ TEST(Export, ObjHasHeaderVerticesNormalsAndFaces) {
     }
   }
   EXPECT_TRUE(key_seen);
-  EXPECT_EQ(v, mesh.positions.size());
+  EXPECT_EQ(v, vb.vertex_count());
+  EXPECT_GE(v, mesh.positions.size());  // split along creases
   EXPECT_EQ(vn, v);
   EXPECT_EQ(f, mesh.triangles.size());
   EXPECT_EQ(positions, vb.positions);  // shortest round-trip text reads back exactly
@@ -130,7 +145,8 @@ TEST(Export, VertexBufferNormalsAreUnitAndFlatOnesPerFace) {
   const Mesh mesh = generate(p);
   for (Normals n : {Normals::smooth, Normals::flat, Normals::mix}) {
     const VertexBuffer vb = make_vertex_buffer(mesh, n, 0.5);
-    EXPECT_EQ(vb.vertex_count(), n == Normals::smooth ? mesh.positions.size() : 3 * mesh.triangles.size());
+    EXPECT_EQ(vb.vertex_count(),
+              n == Normals::smooth ? split_at_creases(mesh).source.size() : 3 * mesh.triangles.size());
     for (std::size_t i = 0; i < vb.normals.size(); i += 3) {
       const double l = std::sqrt(double(vb.normals[i]) * vb.normals[i] + double(vb.normals[i + 1]) * vb.normals[i + 1] +
                                  double(vb.normals[i + 2]) * vb.normals[i + 2]);
@@ -185,6 +201,70 @@ TEST(Determinism, ConcurrentGenerationGivesTheSameBytes) {
     threads.emplace_back([&, i] { parallel[i] = encode_rock(generate(ps[i]), ps[i]); });
   for (auto& t : threads) t.join();
   EXPECT_EQ(serial, parallel);
+}
+
+}  // namespace
+}  // namespace rock
+
+namespace rock {
+namespace {
+
+double corner_face_agreement(const Mesh& mesh, const VertexBuffer& vb) {
+  double worst = 1;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3 face =
+        normalize(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
+    for (int c = 0; c < 3; ++c) {
+      const float* n = &vb.normals[3 * vb.indices[3 * f + c]];
+      worst = std::min(worst, dot(face, Vec3{n[0], n[1], n[2]}));
+    }
+  }
+  return worst;
+}
+
+// A chipped rock is sharp along its feature edges and smooth within each (planar) face: every
+// corner's normal is its face's normal, so three.js shades a block as a block, not a pillow.
+TEST(Creases, ChippedRocksSplitSmoothNormalsAlongFeatureEdges) {
+  for (const char* preset : {"block", "slab", "shard", "eroded"}) {
+    const Params p = params({{"preset", preset}, {"roughness", "0"}, {"seed", "4"}});
+    const Mesh mesh = generate(p);
+    EXPECT_FALSE(mesh.creases.empty());
+    const VertexBuffer vb = make_vertex_buffer(mesh, Normals::smooth, 0);
+    EXPECT_GT(vb.vertex_count(), mesh.positions.size()) << preset;
+    EXPECT_GT(corner_face_agreement(mesh, vb), 0.99999) << preset;
+  }
+}
+
+// Without creases the split vertices are the mesh's own, with vertex_normals()' very bits.
+TEST(Creases, NoCreasesMeansTheSharedVerticesOfSmoothShading) {
+  const Params p = params({{"crease", "180"}, {"seed", "9"}});
+  const Mesh mesh = generate(p);
+  EXPECT_TRUE(mesh.creases.empty());
+  const CreasedVertices split = split_at_creases(mesh);
+  const std::vector<Vec3> plain = vertex_normals(mesh);
+  ASSERT_EQ(split.source.size(), mesh.positions.size());
+  for (std::size_t v = 0; v < plain.size(); ++v) {
+    EXPECT_EQ(split.source[v], v);
+    EXPECT_EQ(split.normals[v], plain[v]);
+  }
+}
+
+// A hand-made regular tetrahedron: its faces' normals are 109.5° apart, so with crease=100 every
+// edge is a crease and smooth shading is flat shading; with crease=120 none is.
+TEST(Creases, ACreaseAngleSplitsExactlyTheSharperEdges) {
+  Mesh tet;
+  tet.positions = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  tet.triangles = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  EXPECT_EQ(crease_edges(tet, 120).size(), 0u);
+  tet.creases = crease_edges(tet, 100);
+  EXPECT_EQ(tet.creases.size(), 6u);
+  const VertexBuffer vb = make_vertex_buffer(tet, Normals::smooth, 0);
+  EXPECT_EQ(vb.vertex_count(), 12u);
+  EXPECT_GT(corner_face_agreement(tet, vb), 0.999999);
+  // One crease alone splits nothing: the fan stays connected the other way round.
+  tet.creases = {{0, 1}};
+  EXPECT_EQ(make_vertex_buffer(tet, Normals::smooth, 0).vertex_count(), 4u);
 }
 
 }  // namespace

@@ -14,21 +14,24 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 2;
+constexpr int kGoldenGeneratorVersion = 3;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x13158e92e207a9ebull},
+    {{{"seed", "42"}}, 0xc1c1544906c070e3ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0xe85f183f1c74a83bull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x32f2c5b6013141f7ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x3b1f14f06d02cb3eull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x13bda26c5d2f136eull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xfea73ce068dc9445ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x0cdb0f100304d490ull},
+     0x480693e7040aa526ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xefe854f45a14e99full},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xd8f1560df70aa76eull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x62f1ee923d8863f7ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xf271b49f40349801ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x62660b480aa27f14ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0xa9bfbc8df92d60d8ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x002fc389410e2544ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x1fbb6efdc2a23677ull},
 };
 
 std::string hex(std::uint64_t h) {

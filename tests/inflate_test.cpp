@@ -80,9 +80,11 @@ TEST(Inflate, InvariantsHoldWithRandomRangesAtTheirLimits) {
               p.squash_z = squash;
               p.roughness = roughness;
               p.phase1 = 2;
+              p.shape = static_cast<Shape>(cases % 5);
               SCOPED_TRACE(testing::Message()
                            << to_string(base) << " " << to_string(movement) << " growth=" << growth.lo << ","
-                           << growth.hi << " squash=" << squash.lo << " roughness=" << roughness << " seed=" << seed);
+                           << growth.hi << " squash=" << squash.lo << " roughness=" << roughness << " seed=" << seed
+                           << " shape=" << to_string(p.shape));
               const Mesh m = generate(p);
               ASSERT_EQ(test::check_closed_manifold_genus0(m), "");
               ASSERT_EQ(test::check_star_shaped(m), "");

@@ -135,7 +135,8 @@ TEST(Params, PresetsFillDefaultsAndExplicitValuesWin) {
   for (const Preset& preset : presets()) {
     const auto p = parse({{"preset", std::string(preset.name)}});
     ASSERT_TRUE(p) << preset.name;
-    const bool chip = preset.name == "block" || preset.name == "slab" || preset.name == "eroded";
+    const bool chip =
+        preset.name == "block" || preset.name == "slab" || preset.name == "shard" || preset.name == "eroded";
     EXPECT_EQ(p.value().method, chip ? Method::chip : Method::inflate) << preset.name;
   }
 }
@@ -174,9 +175,10 @@ TEST(CanonicalKey, DifferentMeaningGivesADifferentKey) {
 
 TEST(CanonicalKey, TextIsVersionedFixedOrderShortestNumbers) {
   const auto key = canonical_key(parse({{"seed", "42"}, {"k", "0.1"}}).value());
-  EXPECT_EQ(key.text,
-            "rock/2?method=inflate&base=icosa&iterations=4&phase1=4&movement=edge&k=0.1&smoothing=true&growth=0.5,1"
-            "&squash_y=0.333,0.667&squash_z=0.5,1&roughness=0&size=1&normals=smooth&material=granite&seed=42");
+  EXPECT_EQ(
+      key.text,
+      "rock/3?method=inflate&shape=any&base=icosa&iterations=4&phase1=4&movement=edge&k=0.1&smoothing=true&growth=0.5,1"
+      "&squash_y=0.333,0.667&squash_z=0.5,1&roughness=0&size=1&normals=smooth&crease=60&material=granite&seed=42");
   EXPECT_EQ(key.hex().size(), 16u);
   EXPECT_EQ(key.hex().find_first_not_of("0123456789abcdef"), std::string::npos);
 }

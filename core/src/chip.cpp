@@ -16,11 +16,12 @@
 #include "rock/generate.hpp"
 #include "rock/polygon_mesh.hpp"
 #include "rock/random.hpp"
+#include "rock/shape.hpp"
 
 namespace rock {
 namespace {
 
-enum Stream : std::uint64_t { kChipOrder = 11, kChipDepth, kSegmentJitter };
+enum Stream : std::uint64_t { kChipOrder = 11, kChipDepth, kSegmentJitter, kBoxVariation, kChipCount };
 
 Vec3 newell_normal(const Polyhedron& p, const std::vector<std::uint32_t>& f) {
   Vec3 n;
@@ -36,6 +37,18 @@ std::uint64_t edge_id(std::uint32_t a, std::uint32_t b) {
 }
 
 }  // namespace
+
+Vec3 chip_box(const Params& params) {
+  if (params.shape != Shape::any) {
+    // Lying flat, as a rock comes to rest: L along x, I along z, S up.
+    const Proportions p = draw_proportions(params.shape, params.seed);
+    return {1.0, p.i_over_l * p.s_over_i, p.i_over_l};
+  }
+  Rng rng(params.seed, kBoxVariation);
+  auto vary = [&](double d) { return d * (1 + params.box_variation * (2 * rng.next_unit() - 1)); };
+  const double x = vary(params.box.x), y = vary(params.box.y), z = vary(params.box.z);
+  return {x, y, z};
+}
 
 Polyhedron make_box(Vec3 box) {
   const double m = std::max({box.x, box.y, box.z});
@@ -158,19 +171,25 @@ namespace {
 // among the corners the round before it made: many rounds erode, few break off blocks.
 // Before: `params` valid. After: check_features(result) is empty (exact, convex, degree three).
 Polyhedron chip_rounds(const Params& params, double min_edge) {
-  Polyhedron poly = make_box({params.box.x, params.box.y, params.box.z});
+  Polyhedron poly = make_box(chip_box(params));
   std::vector<std::uint32_t> candidates = {0, 1, 2, 3, 4, 5, 6, 7};
   Rng order(params.seed, kChipOrder);
   Rng depth(params.seed, kChipDepth);
+  Rng count(params.seed, kChipCount);
+  // The rock's own depth: chip_depth varied by chip_variation, then each edge by it again.
+  const double rock_depth = params.chip_depth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
   for (int round = 0; round < params.rounds && !candidates.empty(); ++round) {
+    // Between ⌈chips/2⌉ and chips corners this round.
+    const int low = (params.chips + 1) / 2;
+    const int chips = low + static_cast<int>(count.below(static_cast<std::uint32_t>(params.chips - low + 1)));
     for (std::uint32_t i = static_cast<std::uint32_t>(candidates.size()) - 1; i > 0; --i)
       std::swap(candidates[i], candidates[order.below(i + 1)]);
     std::vector<std::uint32_t> made;
     int chipped = 0;
     for (std::uint32_t v : candidates) {
-      if (chipped == params.chips) break;
+      if (chipped == chips) break;
       std::array<double, 3> t;
-      for (double& x : t) x = params.chip_depth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
+      for (double& x : t) x = rock_depth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
       const std::uint32_t before = static_cast<std::uint32_t>(poly.vertices.size());
       if (!chip_corner(poly, v, t, min_edge)) continue;
       assert(check_features(poly).empty());  // debug builds check the invariant after every chip

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rock/export.hpp"
+#include "rock/material.hpp"
 
 namespace rock {
 namespace {
@@ -52,7 +53,7 @@ void write_binary(const VertexBuffer& vb, const Layout& l, char* out) {
 json document(const VertexBuffer& vb, const Layout& l, const ExportInfo& info, json buffer) {
   json params = json::object();
   for (const auto& [name, value] : info.fields) params[name] = value;
-  const bool gem = info.material == Material::gem;
+  const MaterialLook look = material_look(info.material);
   return json{
       {"asset",
        {{"version", "2.0"},
@@ -66,11 +67,12 @@ json document(const VertexBuffer& vb, const Layout& l, const ExportInfo& info, j
                                                             {"indices", 2},
                                                             {"material", 0},
                                                             {"mode", 4}}})}}})},
-      {"materials", json::array({{{"name", gem ? "gem" : "granite"},
-                                  {"pbrMetallicRoughness",
-                                   {{"baseColorFactor", gem ? json{0.42, 0.55, 0.5, 1.0} : json{0.46, 0.45, 0.43, 1.0}},
-                                    {"metallicFactor", 0.0},
-                                    {"roughnessFactor", gem ? 0.08 : 0.92}}}}})},
+      {"materials",
+       json::array({{{"name", to_string(info.material)},
+                     {"pbrMetallicRoughness",
+                      {{"baseColorFactor", {look.base_color[0], look.base_color[1], look.base_color[2], 1.0}},
+                       {"metallicFactor", look.metallic},
+                       {"roughnessFactor", look.roughness}}}}})},
       {"accessors", json::array({
                         {{"bufferView", 0},
                          {"componentType", kFloat},

@@ -6,6 +6,8 @@
 #include "rock/chip.hpp"
 #include "rock/inflate.hpp"
 #include "rock/noise.hpp"
+#include "rock/normals.hpp"
+#include "rock/shape.hpp"
 
 namespace rock {
 void roughen(Mesh& mesh, double roughness, std::uint64_t seed) {
@@ -32,13 +34,18 @@ void scale_to_size(Mesh& mesh, double size) {
 Mesh generate(const Params& params) {
   assert(!validate(params) && "generate() needs valid Params: call parse_params() or validate() first");
   if (params.method == Method::chip) {
-    Mesh mesh = std::move(chip_rock(params).mesh);  // roughened inside: it knows its corners
+    ChipRock rock = chip_rock(params);  // roughened inside: it knows its corners
+    Mesh mesh = std::move(rock.mesh);
+    for (const auto& [a, b] : rock.feature_edges) mesh.creases.push_back({std::min(a, b), std::max(a, b)});
+    std::sort(mesh.creases.begin(), mesh.creases.end());
     scale_to_size(mesh, params.size);
     return mesh;
   }
   Mesh mesh = inflate(params);
   roughen(mesh, params.roughness, params.seed);
+  if (params.shape != Shape::any) fit_proportions(mesh, draw_proportions(params.shape, params.seed));
   scale_to_size(mesh, params.size);
+  if (params.normals == Normals::smooth) mesh.creases = crease_edges(mesh, params.crease);
   return mesh;
 }
 

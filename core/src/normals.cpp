@@ -11,7 +11,121 @@ Vec3 area_normal(const Mesh& m, const Triangle& t) {
   const Vec3 a = m.positions[t[0]];
   return cross(m.positions[t[1]] - a, m.positions[t[2]] - a);
 }
+
+// cos of an angle in degrees by its Taylor series: additions and multiplications only, so the
+// crease threshold has the same bits under every libm (std::cos need not be correctly rounded).
+double cos_degrees(double degrees) {
+  const double x = degrees * (3.14159265358979323846 / 180);
+  double term = 1, sum = 1;
+  for (int k = 1; k <= 20; ++k) {
+    term *= -x * x / ((2 * k - 1) * (2 * k));
+    sum += term;
+  }
+  return sum;
+}
+
+// For each triangle edge (corner i to corner i+1), the corner of the neighbouring triangle that
+// holds the same edge's start vertex: 3 per triangle, found through each vertex's triangle list
+// (a closed 2-manifold has exactly one neighbour per edge). UINT32_MAX where there is none.
+std::vector<std::uint32_t> edge_neighbours(const Mesh& mesh) {
+  const std::size_t V = mesh.positions.size(), F = mesh.triangles.size();
+  std::vector<std::uint32_t> offset(V + 1, 0), around(3 * F);
+  for (const Triangle& t : mesh.triangles)
+    for (std::uint32_t v : t) ++offset[v + 1];
+  for (std::size_t v = 0; v < V; ++v) offset[v + 1] += offset[v];
+  std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+  for (std::uint32_t k = 0; k < 3 * F; ++k) around[fill[mesh.triangles[k / 3][k % 3]]++] = k;
+  std::vector<std::uint32_t> out(3 * F, UINT32_MAX);
+  for (std::uint32_t k = 0; k < 3 * F; ++k) {
+    const std::uint32_t t = k / 3, a = mesh.triangles[t][k % 3], b = mesh.triangles[t][(k + 1) % 3];
+    for (std::uint32_t i = offset[a]; i < offset[a + 1]; ++i) {
+      const std::uint32_t c = around[i], n = c / 3;         // corner c of triangle n is at a
+      if (n != t && mesh.triangles[n][(c + 2) % 3] == b) {  // n runs b → a: the same edge
+        out[k] = c;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+bool is_crease(const std::vector<Edge>& creases, std::uint32_t a, std::uint32_t b) {
+  const Edge e = {std::min(a, b), std::max(a, b)};
+  return std::binary_search(creases.begin(), creases.end(), e);
+}
 }  // namespace
+
+std::vector<Edge> crease_edges(const Mesh& mesh, double degrees) {
+  std::vector<Edge> out;
+  if (degrees >= 180) return out;
+  const double threshold = cos_degrees(degrees);
+  const std::vector<Vec3> n = face_normals(mesh);
+  const std::vector<std::uint32_t> next = edge_neighbours(mesh);
+  for (std::uint32_t k = 0; k < next.size(); ++k) {
+    if (next[k] == UINT32_MAX || next[k] / 3 < k / 3) continue;  // each edge once
+    if (dot(n[k / 3], n[next[k] / 3]) < threshold) {
+      const std::uint32_t a = mesh.triangles[k / 3][k % 3], b = mesh.triangles[k / 3][(k + 1) % 3];
+      out.push_back({std::min(a, b), std::max(a, b)});
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+CreasedVertices split_at_creases(const Mesh& mesh) {
+  CreasedVertices out;
+  const std::size_t F = mesh.triangles.size();
+  out.corner_vertex.resize(3 * F);
+  if (mesh.creases.empty()) {
+    std::memcpy(out.corner_vertex.data(), mesh.triangles.data(), 3 * F * sizeof(std::uint32_t));
+    out.source.resize(mesh.positions.size());
+    for (std::uint32_t v = 0; v < out.source.size(); ++v) out.source[v] = v;
+    out.normals = vertex_normals(mesh);
+    return out;
+  }
+  // Corners that share a vertex across an edge that is not a crease are one split vertex.
+  std::vector<std::uint32_t> parent(3 * F);
+  for (std::uint32_t k = 0; k < parent.size(); ++k) parent[k] = k;
+  auto root = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto join = [&](std::uint32_t x, std::uint32_t y) {
+    x = root(x);
+    y = root(y);
+    if (x != y) parent[std::max(x, y)] = std::min(x, y);
+  };
+  const std::vector<std::uint32_t> next = edge_neighbours(mesh);
+  for (std::uint32_t k = 0; k < 3 * F; ++k) {
+    const std::uint32_t c = next[k];
+    if (c == UINT32_MAX || c / 3 < k / 3) continue;
+    const std::uint32_t t = k / 3, a = mesh.triangles[t][k % 3], b = mesh.triangles[t][(k + 1) % 3];
+    if (is_crease(mesh.creases, a, b)) continue;
+    join(k, c);                                            // at a
+    join(3 * t + (k + 1) % 3, 3 * (c / 3) + (c + 2) % 3);  // at b
+  }
+  std::vector<std::uint32_t> id(3 * F, UINT32_MAX);
+  for (std::uint32_t k = 0; k < 3 * F; ++k) {
+    std::uint32_t& r = id[root(k)];
+    if (r == UINT32_MAX) {
+      r = static_cast<std::uint32_t>(out.source.size());
+      out.source.push_back(mesh.triangles[k / 3][k % 3]);
+    }
+    out.corner_vertex[k] = r;
+  }
+  // The same sums, in the same order, as vertex_normals(): equal bits where nothing was split.
+  std::vector<Vec3> sum(out.source.size());
+  for (std::uint32_t t = 0; t < F; ++t) {
+    const Vec3 c = area_normal(mesh, mesh.triangles[t]);
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      Vec3& s = sum[out.corner_vertex[3 * t + i]];
+      s = {s.x + c.x, s.y + c.y, s.z + c.z};
+    }
+  }
+  out.normals.resize(sum.size());
+  for (std::size_t v = 0; v < sum.size(); ++v) out.normals[v] = normalize(sum[v]);
+  return out;
+}
 
 std::vector<Vec3> face_normals(const Mesh& mesh) {
   std::vector<Vec3> n(mesh.triangles.size());
@@ -47,22 +161,21 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh) {
 VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
   VertexBuffer vb;
   // Flat normals need no vertex normals at all.
-  const std::vector<Vec3> smooth = mode == Normals::flat ? std::vector<Vec3>{} : vertex_normals(mesh);
+  const CreasedVertices smooth = mode == Normals::flat ? CreasedVertices{} : split_at_creases(mesh);
   auto put = [](float* out, Vec3 v) {
     out[0] = static_cast<float>(v.x);
     out[1] = static_cast<float>(v.y);
     out[2] = static_cast<float>(v.z);
   };
   if (mode == Normals::smooth) {
-    const std::size_t n = mesh.positions.size();
+    const std::size_t n = smooth.source.size();
     vb.positions.resize(3 * n);
     vb.normals.resize(3 * n);
     for (std::size_t v = 0; v < n; ++v) {
-      put(&vb.positions[3 * v], mesh.positions[v]);
-      put(&vb.normals[3 * v], smooth[v]);
+      put(&vb.positions[3 * v], mesh.positions[smooth.source[v]]);
+      put(&vb.normals[3 * v], smooth.normals[v]);
     }
-    vb.indices.resize(3 * mesh.triangles.size());
-    std::memcpy(vb.indices.data(), mesh.triangles.data(), vb.indices.size() * sizeof(std::uint32_t));
+    vb.indices = smooth.corner_vertex;
   } else {
     const double w = mode == Normals::mix ? mix : 0.0;
     const std::size_t n = 3 * mesh.triangles.size();
@@ -75,7 +188,8 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
       for (std::size_t c = 0; c < 3; ++c) {
         const std::size_t v = 3 * f + c;
         put(&vb.positions[3 * v], mesh.positions[t[c]]);
-        put(&vb.normals[3 * v], w == 0 ? face : normalize(face * (1 - w) + smooth[t[c]] * w));
+        put(&vb.normals[3 * v],
+            w == 0 ? face : normalize(face * (1 - w) + smooth.normals[smooth.corner_vertex[v]] * w));
         vb.indices[v] = static_cast<std::uint32_t>(v);
       }
     }

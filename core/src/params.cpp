@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "rock/chip.hpp"
+
 namespace rock {
 namespace {
 
@@ -17,30 +19,44 @@ constexpr std::string_view kBases[] = {"tetra", "octa", "icosa", "cube"};
 constexpr std::string_view kMovements[] = {"edge", "half"};
 constexpr std::string_view kFormats[] = {"glb", "gltf", "obj"};
 constexpr std::string_view kNormals[] = {"smooth", "flat", "mix"};
-constexpr std::string_view kMaterials[] = {"granite", "gem"};
+constexpr std::string_view kMaterials[] = {"granite", "basalt", "sandstone", "limestone", "gem"};
+constexpr std::string_view kShapes[] = {"any", "equant", "disc", "rod", "blade"};
 constexpr std::string_view kTessellations[] = {"delaunay", "subdivide", "earclip", "sharpest"};
 
 constexpr std::array kPresets = {
-    Preset{"boulder", "base=icosa movement=edge iterations=3",
-           "a rounded boulder: icosahedron, local movement, 3 steps (4.4.1)"},
-    Preset{
-        "pebble",
-        "base=icosa movement=edge iterations=2 k=0.25 growth=0.6,0.9 squash_y=0.45,0.6 squash_z=0.6,0.8 normals=smooth",
-        "a smooth oval pebble, 2 steps (fig. 15)"},
-    Preset{"chunky", "base=icosa movement=edge iterations=3 phase1=2 k=0.3 growth=0.2,1.6",
+    Preset{"boulder", "base=icosa movement=edge iterations=3 material=granite",
+           "a rounded granite boulder: icosahedron, local movement, 3 steps (4.4.1)"},
+    Preset{"pebble",
+           "base=icosa movement=edge iterations=2 k=0.25 growth=0.6,0.9 squash_y=0.45,0.6 squash_z=0.6,0.8 "
+           "shape=disc normals=smooth material=basalt",
+           "a smooth flat basalt pebble, 2 steps (fig. 15)"},
+    Preset{"chunky", "base=icosa movement=edge iterations=3 phase1=2 k=0.3 growth=0.2,1.6 material=granite",
            "two full and one half step with wide growth (fig. 31)"},
-    Preset{"lumpy", "base=icosa movement=edge iterations=4 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02",
-           "two full and two half steps, strong features (fig. 32)"},
-    Preset{
-        "gem",
-        "base=icosa movement=edge iterations=2 growth=0.8,1 squash_y=0.5,0.7 squash_z=0.7,1 normals=flat material=gem",
-        "a smooth faceted gemstone with a glossy material (5.1.2)"},
-    Preset{"block", "method=chip box=1,0.8,0.65 chips=3 rounds=1 chip_depth=0.22",
-           "an angular block chipped at a few corners, crisp faces"},
-    Preset{"slab", "method=chip box=1,0.8,0.22 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5",
-           "a flat slab with broken-off corners"},
-    Preset{"eroded", "method=chip box=1,0.8,0.7 chips=8 rounds=3 chip_depth=0.32 unit=0.06 roughness=0.01",
-           "a rounder stone from several rounds of chipping"},
+    Preset{"lumpy",
+           "base=icosa movement=edge iterations=4 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02 material=sandstone",
+           "two full and two half steps, strong features, sandstone (fig. 32)"},
+    Preset{"menhir",
+           "base=icosa movement=edge iterations=4 phase1=3 k=0.25 growth=0.4,1.2 shape=rod roughness=0.01 "
+           "material=granite",
+           "a long standing stone, rod-shaped"},
+    Preset{"gem",
+           "base=icosa movement=edge iterations=2 growth=0.8,1 squash_y=0.5,0.7 squash_z=0.7,1 shape=equant "
+           "normals=flat material=gem",
+           "a smooth faceted gemstone with a glossy material (5.1.2)"},
+    Preset{"block",
+           "method=chip box=1,0.8,0.65 box_variation=0.4 chips=8 rounds=1 chip_depth=0.25 chip_variation=0.8 "
+           "material=limestone",
+           "an angular limestone block chipped at a few corners, crisp faces"},
+    Preset{"slab",
+           "method=chip box=1,0.8,0.22 box_variation=0.25 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5 "
+           "material=sandstone",
+           "a flat sandstone slab with broken-off corners"},
+    Preset{"shard", "method=chip shape=blade chips=6 rounds=2 chip_depth=0.3 chip_variation=0.6 material=basalt",
+           "a long, flat basalt shard, blade-shaped"},
+    Preset{"eroded",
+           "method=chip box=1,0.8,0.7 box_variation=0.4 chips=8 rounds=3 chip_depth=0.32 chip_variation=0.8 "
+           "unit=0.06 roughness=0.01 material=limestone",
+           "a rounder limestone stone from several rounds of chipping"},
 };
 constexpr auto kPresetNames = [] {
   std::array<std::string_view, kPresets.size()> names{};
@@ -56,6 +72,9 @@ constexpr std::array kFields = {
     input_only<P>("preset", kPresetNames, "named defaults; explicit parameters override them"),
     enumeration<&P::method>("method", kMethods,
                             "sphere inflation (thesis 3.2) or segmented edges + corner chipping (3.3)"),
+    enumeration<&P::shape>("shape", kShapes,
+                           "Zingg class the proportions are drawn from by the seed; any leaves them to the "
+                           "method's own parameters (squash, box)"),
     enumeration<&P::base>("base", kBases, "base solid of sphere inflation (3.2.1)").only_for(kInflate),
     integer<&P::iterations>("iterations", 0, 8, "subdivision steps; inflation gives exactly B·4^iterations triangles")
         .only_for(kInflate),
@@ -72,17 +91,26 @@ constexpr std::array kFields = {
         .only_for(kInflate),
     pair<&P::squash_z>("squash_z", 0.05, 1, "random z scale of the base vertices (3.2.1 Randomization)")
         .only_for(kInflate),
-    triple<&P::box>("box", 0.1, 1, "relative box dimensions, scaled so the longest is 1 (3.3)").only_for(kChip),
+    triple<&P::box>("box", 0.1, 1, "relative box dimensions, scaled so the longest is 1 (3.3), for shape=any")
+        .only_for(kChip)
+        .when("shape", "any"),
+    number<&P::box_variation>("box_variation", 0, 0.5,
+                              "random relative variation of each box dimension by the seed, for shape=any")
+        .only_for(kChip)
+        .when("shape", "any"),
     number<&P::unit>("unit", 0.02, 0.5,
                      "S_unit, the edge segment length relative to the box (3.3.1); smaller means more triangles")
         .only_for(kChip),
     number<&P::jitter>("jitter", 0, 0.5, "random shift of segment points along their edge, a fraction of S_unit")
         .only_for(kChip),
-    integer<&P::chips>("chips", 0, 8, "corners chipped per round (3.3.6)").only_for(kChip),
+    integer<&P::chips>("chips", 0, 8,
+                       "most corners chipped per round (3.3.6); the seed chips between half of them and all")
+        .only_for(kChip),
     integer<&P::rounds>("rounds", 0, 6, "rounds of chipping, each on the corners the last one made").only_for(kChip),
     number<&P::chip_depth>("chip_depth", 0.05, 0.45, "fraction of each feature edge cut away at a corner")
         .only_for(kChip),
-    number<&P::chip_variation>("chip_variation", 0, 0.9, "random relative variation of chip_depth per edge")
+    number<&P::chip_variation>("chip_variation", 0, 0.9,
+                               "random relative variation of chip_depth per rock, and again per edge")
         .only_for(kChip),
     enumeration<&P::tessellation>(
         "tessellation", kTessellations,
@@ -93,10 +121,16 @@ constexpr std::array kFields = {
     enumeration<&P::format>("format", kFormats, "body format; over HTTP the Accept header decides when it is absent")
         .not_in_key(),
     enumeration<&P::normals>("normals", kNormals, "exported normals; mix interpolates flat and smooth by mix (3.4.2)"),
+    number<&P::crease>("crease", 0, 180,
+                       "smooth normals are split where faces meet at more than this many degrees (180: never); "
+                       "method=chip always splits them along its feature edges")
+        .only_for(kInflate)
+        .when("normals", "smooth"),
     number<&P::mix>("mix", 0, 1, "flat (0) ↔ phong (1) interpolation, for normals=mix and previews")
         .when("normals", "mix"),
-    enumeration<&P::material>("material", kMaterials,
-                              "exported PBR material: rough granite grey, or a glossy gem (5.1.2)"),
+    enumeration<&P::material>(
+        "material", kMaterials,
+        "the rock's material: its preview shader and its exported PBR colour and roughness (5.1.2)"),
     integer<&P::seed>("seed", 0, UINT64_MAX, "random seed; the same parameters give byte-identical output"),
 };
 
@@ -223,8 +257,9 @@ std::uint64_t triangle_count(const Params& p) {
   if (p.method == Method::chip) {
     // Refined Delaunay triangles have circumradius ≤ 0.8·S_unit and angles ≥ 25° where it can
     // insert points; 0.1·S² is well below their smallest area, so this bounds the count.
-    const double m = std::max({p.box.x, p.box.y, p.box.z});
-    const double x = p.box.x / m, y = p.box.y / m, z = p.box.z / m;
+    const Vec3 box = chip_box(p);
+    const double m = std::max({box.x, box.y, box.z});
+    const double x = box.x / m, y = box.y / m, z = box.z / m;
     const double area = 2 * (x * y + y * z + z * x);
     return static_cast<std::uint64_t>(area / (0.1 * p.unit * p.unit)) + 256;
   }
@@ -253,6 +288,7 @@ std::string_view to_string(Format f) { return name_of(kFormats, f); }
 std::string_view to_string(Normals n) { return name_of(kNormals, n); }
 std::string_view to_string(Tessellation t) { return name_of(kTessellations, t); }
 std::string_view to_string(Material m) { return name_of(kMaterials, m); }
+std::string_view to_string(Shape s) { return name_of(kShapes, s); }
 std::string_view file_extension(Format f) { return to_string(f); }
 std::string_view mime_type(Format f) {
   switch (f) {

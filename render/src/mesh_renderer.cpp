@@ -207,14 +207,16 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   take_gl_errors();  // what an earlier frame left is not this frame's failure
   const auto t0 = Clock::now();
   // Each triangle gets its own vertices: position, face normal, vertex normal, barycentric.
-  const std::vector<Vec3> smooth = vertex_normals(mesh);
+  // The vertex normal is the export's: split along the mesh's creases, as a viewer shows the GLB.
+  const CreasedVertices smooth = split_at_creases(mesh);
   std::vector<float> data(mesh.triangles.size() * 36);
   float* out = data.data();
-  for (const Triangle& t : mesh.triangles) {
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
     const Vec3 a = mesh.positions[t[0]];
     const Vec3 face = normalize(cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a));
     for (int c = 0; c < 3; ++c) {
-      const Vec3 v = mesh.positions[t[c]], n = smooth[t[c]];
+      const Vec3 v = mesh.positions[t[c]], n = smooth.normals[smooth.corner_vertex[3 * f + c]];
       const float values[12] = {float(v.x),    float(v.y),         float(v.z),         float(face.x),
                                 float(face.y), float(face.z),      float(n.x),         float(n.y),
                                 float(n.z),    c == 0 ? 1.f : 0.f, c == 1 ? 1.f : 0.f, c == 2 ? 1.f : 0.f};

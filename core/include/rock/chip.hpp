@@ -31,7 +31,12 @@ struct Polyhedron {
   std::vector<std::vector<std::uint32_t>> faces;
 };
 
-// The box of relative dimensions `box`, centred on the origin.
+// The box a chipped rock starts from, before make_box() scales its longest side to 1: for
+// shape=any, `box` with each dimension varied by ±box_variation by the seed; for another shape,
+// the proportions draw_proportions() gives, lying flat (L along x, I along z, S along y).
+Vec3 chip_box(const Params& params);
+
+// The box of relative dimensions `box`, centred on the origin, longest side 1.
 Polyhedron make_box(Vec3 box);
 
 // "" when every vertex has exactly three feature edges (polyhedron edges), every edge borders

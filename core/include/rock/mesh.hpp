@@ -1,7 +1,7 @@
 // rock/mesh.hpp — the triangle mesh that flows from generation to export.
 //
-// Plain data: positions and counter-clockwise (outward-facing) triangles. Normals are computed
-// from it on export (rock/normals.hpp), never stored twice.
+// Plain data: positions, counter-clockwise (outward-facing) triangles, and the edges that are
+// creases. Normals are computed from it on export (rock/normals.hpp), never stored twice.
 #pragma once
 
 #include <array>
@@ -28,10 +28,14 @@ inline Vec3 normalize(Vec3 v) {  // the zero vector stays zero
 }
 
 using Triangle = std::array<std::uint32_t, 3>;
+using Edge = std::array<std::uint32_t, 2>;  // vertex indices, lower first
 
 struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Triangle> triangles;  // counter-clockwise seen from outside
+  // Creases: edges where the surface is not smooth (a chipped rock's feature edges, or where the
+  // faces meet at more than `crease` degrees). Sorted; smooth normals are not averaged across them.
+  std::vector<Edge> creases;
 };
 
 // Geometry a user asks about (/rock.json).

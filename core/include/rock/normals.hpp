@@ -16,6 +16,20 @@ namespace rock {
 std::vector<Vec3> face_normals(const Mesh& mesh);    // one per triangle, unit length
 std::vector<Vec3> vertex_normals(const Mesh& mesh);  // one per vertex, unit length
 
+// Every edge whose two faces' normals differ by more than `degrees` (0 … 180), sorted. Used for
+// inflated rocks, which have no feature edges of their own; 180 gives none.
+std::vector<Edge> crease_edges(const Mesh& mesh, double degrees);
+
+// The vertices of smooth shading with creases: a mesh vertex is split into one vertex per fan of
+// its triangles between creases, each with the area-weighted normal of its own fan. Without
+// creases there is one vertex per mesh vertex, with vertex_normals()' normal, bit for bit.
+struct CreasedVertices {
+  std::vector<std::uint32_t> corner_vertex;  // 3 per triangle: the split vertex of each corner
+  std::vector<std::uint32_t> source;         // per split vertex: the mesh vertex it came from
+  std::vector<Vec3> normals;                 // per split vertex, unit length
+};
+CreasedVertices split_at_creases(const Mesh& mesh);
+
 // Interleaving-free float arrays ready for a file or a GPU: xyz per vertex, 3 indices per triangle.
 struct VertexBuffer {
   std::vector<float> positions;
@@ -25,9 +39,9 @@ struct VertexBuffer {
   std::size_t vertex_count() const { return positions.size() / 3; }
 };
 
-// normals=smooth shares vertices and uses vertex normals. normals=flat gives each triangle its
-// own three vertices with the face normal; normals=mix does the same with
-// normalize(lerp(face, vertex, mix)) (3.4.2), so mix = 0 is flat and mix = 1 is smooth.
+// normals=smooth shares vertices and uses vertex normals, split along the mesh's creases. normals=flat gives each
+// triangle its own three vertices with the face normal; normals=mix does the same with normalize(lerp(face, vertex,
+// mix)) (3.4.2), so mix = 0 is flat and mix = 1 is smooth.
 VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals normals, double mix);
 
 }  // namespace rock

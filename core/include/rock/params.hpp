@@ -27,7 +27,8 @@ enum class Base { tetra, octa, icosa, cube };
 enum class Movement { edge, half };
 enum class Format { glb, gltf, obj };
 enum class Normals { smooth, flat, mix };
-enum class Material { granite, gem };
+enum class Material { granite, basalt, sandstone, limestone, gem };
+enum class Shape { any, equant, disc, rod, blade };                  // Zingg's classes (rock/shape.hpp); any: unsteered
 enum class Tessellation { delaunay, subdivide, earclip, sharpest };  // method=chip face tessellation
 
 // Every parameter of a rock after the preset and the defaults are applied. The initialisers
@@ -35,6 +36,7 @@ enum class Tessellation { delaunay, subdivide, earclip, sharpest };  // method=c
 struct Params {
   std::uint64_t seed = 0;
   Method method = Method::inflate;
+  Shape shape = Shape::any;
   Base base = Base::icosa;
   int iterations = 4;
   int phase1 = 4;  // default: follows iterations
@@ -48,11 +50,13 @@ struct Params {
   double size = 1;
   Format format = Format::glb;
   Normals normals = Normals::smooth;
+  double crease = 60;  // degrees
   double mix = 0.5;
   Material material = Material::granite;
 
   // method=chip (thesis 3.3): a box of relative dimensions, segmented edges, corner chipping.
   Vec3d box{1.0, 0.75, 0.55};
+  double box_variation = 0.15;
   double unit = 0.08;
   double jitter = 0.2;
   int chips = 3;
@@ -121,6 +125,7 @@ std::string_view to_string(Movement);
 std::string_view to_string(Format);
 std::string_view to_string(Normals);
 std::string_view to_string(Material);
+std::string_view to_string(Shape);
 std::string_view to_string(Tessellation);
 
 // File extension and MIME type of a body format.

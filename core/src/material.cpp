@@ -1,0 +1,23 @@
+// Mean colours measured by eye against photographs of each stone (linear RGB, so sRGB values of
+// about 0.60, 0.58, 0.56 for granite), roughness as a rock's surface reads under one light.
+#include "rock/material.hpp"
+
+namespace rock {
+
+MaterialLook material_look(Material material) {
+  switch (material) {
+    case Material::granite:
+      return {{0.31, 0.29, 0.27}, 0.85, 0};
+    case Material::basalt:
+      return {{0.055, 0.055, 0.06}, 0.8, 0};
+    case Material::sandstone:
+      return {{0.52, 0.33, 0.18}, 0.95, 0};
+    case Material::limestone:
+      return {{0.60, 0.58, 0.51}, 0.9, 0};
+    case Material::gem:
+      return {{0.18, 0.42, 0.32}, 0.08, 0};
+  }
+  return {{0.5, 0.5, 0.5}, 1, 0};
+}
+
+}  // namespace rock
