@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   if (!parsed) return fail(parsed.error().detail);
 #ifdef ROCKGEN_WITH_RENDER
   std::vector<rock::RawParam> preview_raw(preview_given.begin(), preview_given.end());
-  const auto preview = rock::render::parse_preview_params(preview_raw, parsed.value().mix);
+  const auto preview = rock::render::parse_preview_params(preview_raw, parsed.value());
   if (!preview) return fail(preview.error().detail);
   if (!preview_given.empty() && preview_output.empty()) return fail("preview parameters need --preview FILE");
 #endif

@@ -11,6 +11,7 @@ add_library(rock_core STATIC
   src/mesh_stats.cpp
   src/shape.cpp
   src/material.cpp
+  src/occlusion.cpp
   src/chip.cpp
   src/polygon_mesh.cpp
   src/generate.cpp

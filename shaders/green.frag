@@ -1,8 +1,10 @@
 // The thesis's modelling view: plain green, lit by the key light; with the default mix of 0.5
 // it is the "half flat / half phong" look of most of its figures (3.4.2).
 in vec3 v_normal;
+in vec3 v_model_normal;
 in vec3 v_model_position;
 in vec3 v_barycentric;
+in float v_occlusion;
 out vec4 fragment;
 
 void main() {

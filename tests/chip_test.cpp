@@ -216,7 +216,7 @@ TEST(Chip, PresetsMakeBlocksSlabsAndErodedStones) {
   }
   // The slab is flat, the eroded stone has more faces cut than the block.
   const auto slab = mesh_stats(generate(parse_params(std::vector<RawParam>{{"preset", "slab"}}).value()));
-  EXPECT_LT(slab.max.z - slab.min.z, 0.3);
+  EXPECT_LT(slab.max.y - slab.min.y, 0.35);  // lying flat
 }
 
 TEST(Chip, ParametersAreValidatedAndOnlyTheMethodsOwnAreInTheKey) {

@@ -24,14 +24,14 @@ const Golden kGolden[] = {
     {{{"seed", "42"}}, 0xc1c1544906c070e3ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
      0x480693e7040aa526ull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xefe854f45a14e99full},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0xd8f1560df70aa76eull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x62f1ee923d8863f7ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xf271b49f40349801ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x62660b480aa27f14ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xfd0fd56980676ed2ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xe9804fdbfc59ffbeull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x76ee15b06ee399a7ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x89e3ff3ecff1a278ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x01ba4a7a065ef0b7ull},
     {{{"preset", "menhir"}, {"seed", "11"}}, 0xa9bfbc8df92d60d8ull},
     {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x002fc389410e2544ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x1fbb6efdc2a23677ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x3c7e5afbd2f54e3eull},
 };
 
 std::string hex(std::uint64_t h) {

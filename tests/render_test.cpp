@@ -60,7 +60,7 @@ class Render : public testing::Test {
     const auto [mesh_only, view] = split_preview_params(mesh_raw);
     const auto p = parse_params(mesh_only);
     EXPECT_TRUE(p) << p.error().detail;
-    const auto v = parse_preview_params(view, p.value().mix);
+    const auto v = parse_preview_params(view, p.value());
     EXPECT_TRUE(v) << v.error().detail;
     std::string gl_error;
     Image image = renderer_->render(generate(p.value()), v.value(), nullptr, &gl_error);

@@ -32,7 +32,7 @@ TEST(Schema, EveryPreviewRowAcceptsItsLimitsAndRejectsJustOutsideNamingItself) {
     for (const auto& c : testing::limit_cases(f)) {
       SCOPED_TRACE(std::string(f.name) + "=" + c.value);
       const std::vector<RawParam> raw = {{std::string(f.name), c.value}};
-      const auto p = render::parse_preview_params(raw, 0.5);
+      const auto p = render::parse_preview_params(raw, Params{});
       EXPECT_EQ(bool(p), c.accepted) << (p ? "" : p.error().detail);
       if (!p && !c.accepted) {
         EXPECT_EQ(p.error().param, f.name);

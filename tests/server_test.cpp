@@ -10,6 +10,7 @@
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/shape.hpp"
 #include "rock/render/preview_params.hpp"
 #include "rockd/negotiation.hpp"
 #include "rockd/query.hpp"
@@ -191,6 +192,19 @@ TEST(Server, RockJsonHasMetadataAndLinks) {
   EXPECT_NEAR(j["volume"].get<double>(), rock::mesh_stats(mesh).volume, 1e-12);
   EXPECT_GT(j["area"].get<double>(), 0);
   EXPECT_EQ(j["bbox"]["min"].size(), 3u);
+  // Zingg's description, of the very mesh served; a rod asked for is a rod.
+  const auto& shape = j["shape"];
+  const auto extents = shape["extents"].get<std::vector<double>>();
+  ASSERT_EQ(extents.size(), 3u);
+  EXPECT_GE(extents[0], extents[1]);
+  EXPECT_GE(extents[1], extents[2]);
+  EXPECT_NEAR(shape["i_over_l"].get<double>(), extents[1] / extents[0], 1e-12);
+  EXPECT_NEAR(shape["s_over_i"].get<double>(), extents[2] / extents[1], 1e-12);
+  EXPECT_GT(shape["sphericity"].get<double>(), 0.5);
+  EXPECT_LE(shape["sphericity"].get<double>(), 1.0);
+  EXPECT_EQ(shape["zingg"], rock::to_string(rock::shape_stats(mesh).zingg));
+  auto rod = c.Get("/rock.json?seed=3&shape=rod");
+  EXPECT_EQ(nlohmann::json::parse(rod->body)["shape"]["zingg"], "rod");
   for (const char* link : {"glb", "gltf", "obj", "preview"})
     EXPECT_EQ(j["links"][link].get<std::string>().rfind("http://rocks.example:9000/rock", 0), 0u) << link;
   // The links lead to the same rock.

@@ -11,7 +11,7 @@ MaterialLook material_look(Material material) {
     case Material::basalt:
       return {{0.055, 0.055, 0.06}, 0.8, 0};
     case Material::sandstone:
-      return {{0.52, 0.33, 0.18}, 0.95, 0};
+      return {{0.50, 0.36, 0.24}, 0.95, 0};
     case Material::limestone:
       return {{0.60, 0.58, 0.51}, 0.9, 0};
     case Material::gem:

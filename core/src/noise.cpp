@@ -10,6 +10,7 @@ namespace rock {
 namespace {
 
 double fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
+double fade_derivative(double t) { return 30 * t * t * (t * (t - 2) + 1); }
 double lerp(double a, double b, double t) { return a + t * (b - a); }
 
 }  // namespace
@@ -33,7 +34,7 @@ GradientNoise::GradientNoise(std::uint64_t seed) {
   for (int i = 0; i < 512; ++i) perm_[i] = p[i & 255];
 }
 
-double GradientNoise::eval(double x, double y, double z, int period) const {
+double GradientNoise::eval(double x, double y, double z, int period, double* gradient) const {
   const double fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
   const double dx = x - fx, dy = y - fy, dz = z - fz;
   // Lattice coordinates wrapped to the period (256 when not periodic: the permutation's own).
@@ -42,21 +43,48 @@ double GradientNoise::eval(double x, double y, double z, int period) const {
     return static_cast<int>(i < 0 ? i + period : i);
   };
   const int ix = wrap(fx), iy = wrap(fy), iz = wrap(fz);
-  auto corner = [&](int ox, int oy, int oz) {
+  auto grad = [&](int ox, int oy, int oz) -> const std::array<double, 3>& {
     const int cx = (ix + ox) % period & 255, cy = (iy + oy) % period & 255, cz = (iz + oz) % period & 255;
-    const auto& g = grad_[perm_[perm_[perm_[cx] + cy] + cz]];
+    return grad_[perm_[perm_[perm_[cx] + cy] + cz]];
+  };
+  auto corner = [&](int ox, int oy, int oz) {
+    const auto& g = grad(ox, oy, oz);
     return g[0] * (dx - ox) + g[1] * (dy - oy) + g[2] * (dz - oz);
   };
   const double u = fade(dx), v = fade(dy), w = fade(dz);
   const double x00 = lerp(corner(0, 0, 0), corner(1, 0, 0), u), x10 = lerp(corner(0, 1, 0), corner(1, 1, 0), u);
   const double x01 = lerp(corner(0, 0, 1), corner(1, 0, 1), u), x11 = lerp(corner(0, 1, 1), corner(1, 1, 1), u);
+  if (gradient) {
+    // d/dx of Σ weights·corner values: the weights' derivatives times the values, plus the
+    // weights times each corner's own gradient.
+    const double du = fade_derivative(dx), dv = fade_derivative(dy), dw = fade_derivative(dz);
+    double g[3] = {0, 0, 0};
+    for (int oz = 0; oz < 2; ++oz)
+      for (int oy = 0; oy < 2; ++oy)
+        for (int ox = 0; ox < 2; ++ox) {
+          const double wx = ox ? u : 1 - u, wy = oy ? v : 1 - v, wz = oz ? w : 1 - w;
+          const double sx = ox ? du : -du, sy = oy ? dv : -dv, sz = oz ? dw : -dw;
+          const double c = corner(ox, oy, oz);
+          const auto& cg = grad(ox, oy, oz);
+          g[0] += sx * wy * wz * c + wx * wy * wz * cg[0];
+          g[1] += wx * sy * wz * c + wx * wy * wz * cg[1];
+          g[2] += wx * wy * sz * c + wx * wy * wz * cg[2];
+        }
+    for (int i = 0; i < 3; ++i) gradient[i] = 1.2 * g[i];
+  }
   // With unit gradients the values stay within about ±0.9; 1.2 spreads them over about [−1, 1].
   return 1.2 * lerp(lerp(x00, x10, v), lerp(x01, x11, v), w);
 }
 
-double GradientNoise::at(double x, double y, double z) const { return eval(x, y, z, 256); }
+double GradientNoise::at(double x, double y, double z) const { return eval(x, y, z, 256, nullptr); }
 
-double GradientNoise::at_periodic(double x, double y, double z, int period) const { return eval(x, y, z, period); }
+double GradientNoise::at_periodic(double x, double y, double z, int period) const {
+  return eval(x, y, z, period, nullptr);
+}
+
+double GradientNoise::at_periodic(double x, double y, double z, int period, double gradient[3]) const {
+  return eval(x, y, z, period, gradient);
+}
 
 double GradientNoise::fbm(double x, double y, double z, int octaves) const {
   double sum = 0, amplitude = 1, total = 0, f = 1;
@@ -84,6 +112,26 @@ std::vector<std::uint8_t> noise_volume_rgba8(std::uint64_t seed, int size) {
           n = n < 0 ? 0 : n > 1 ? 1 : n;
           out[o++] = static_cast<std::uint8_t>(n * 255 + 0.5);
         }
+  return out;
+}
+
+std::vector<float> bump_volume_rgba32f(std::uint64_t seed, int size) {
+  GradientNoise noise(seed);
+  std::vector<float> out(static_cast<std::size_t>(size) * size * size * 4);
+  const double inv = 1.0 / size;
+  std::size_t o = 0;
+  for (int z = 0; z < size; ++z)
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        double h = 0, g[3] = {0, 0, 0};
+        for (int period : {16, 32}) {
+          double d[3];
+          h += 0.5 * noise.at_periodic(x * inv * period, y * inv * period, z * inv * period, period, d);
+          for (int i = 0; i < 3; ++i) g[i] += 0.5 * period * d[i];  // chain rule: d/d(x·inv) = period·d/dx
+        }
+        for (int i = 0; i < 3; ++i) out[o++] = static_cast<float>(g[i]);
+        out[o++] = static_cast<float>(h);
+      }
   return out;
 }
 

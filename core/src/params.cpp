@@ -44,17 +44,17 @@ constexpr std::array kPresets = {
            "normals=flat material=gem",
            "a smooth faceted gemstone with a glossy material (5.1.2)"},
     Preset{"block",
-           "method=chip box=1,0.8,0.65 box_variation=0.4 chips=8 rounds=1 chip_depth=0.25 chip_variation=0.8 "
+           "method=chip box=1,0.65,0.8 box_variation=0.4 chips=8 rounds=1 chip_depth=0.25 chip_variation=0.8 "
            "material=limestone",
            "an angular limestone block chipped at a few corners, crisp faces"},
     Preset{"slab",
-           "method=chip box=1,0.8,0.22 box_variation=0.25 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5 "
+           "method=chip box=1,0.22,0.8 box_variation=0.25 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5 "
            "material=sandstone",
            "a flat sandstone slab with broken-off corners"},
     Preset{"shard", "method=chip shape=blade chips=6 rounds=2 chip_depth=0.3 chip_variation=0.6 material=basalt",
            "a long, flat basalt shard, blade-shaped"},
     Preset{"eroded",
-           "method=chip box=1,0.8,0.7 box_variation=0.4 chips=8 rounds=3 chip_depth=0.32 chip_variation=0.8 "
+           "method=chip box=1,0.7,0.8 box_variation=0.4 chips=8 rounds=3 chip_depth=0.32 chip_variation=0.8 "
            "unit=0.06 roughness=0.01 material=limestone",
            "a rounder limestone stone from several rounds of chipping"},
 };

@@ -12,8 +12,12 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <numbers>
 
+#include "rock/material.hpp"
 #include "rock/noise.hpp"
 #include "rock/normals.hpp"
+#include "rock/occlusion.hpp"
+#include "rock/random.hpp"
+#include "rock/shape.hpp"
 #include "shaders_embedded.hpp"
 
 namespace rock::render {
@@ -92,27 +96,44 @@ GLuint link(std::string_view fragment_body, std::string* error) {
 // A linked program and its uniform locations, resolved once at link time.
 struct Program {
   GLuint id = 0;
-  GLint model_view_projection = -1, normal_to_view = -1, flat_to_phong = -1, size = -1, grain = -1, wire = -1,
-        light_direction = -1, noise_volume = -1;
+  GLint model_view_projection = -1, normal_to_view = -1, flat_to_phong = -1, grain = -1, wire = -1,
+        light_direction = -1, up_direction = -1, noise_volume = -1, bump_volume = -1, material = -1, base_color = -1,
+        roughness = -1, bump = -1, bedding = -1, variant = -1, footprint_centre = -1, footprint_radii = -1;
 
   explicit Program(GLuint program) : id(program) {
-    model_view_projection = glGetUniformLocation(id, "model_view_projection");
-    normal_to_view = glGetUniformLocation(id, "normal_to_view");
-    flat_to_phong = glGetUniformLocation(id, "flat_to_phong");
-    size = glGetUniformLocation(id, "size");
-    grain = glGetUniformLocation(id, "grain");
-    wire = glGetUniformLocation(id, "wire");
-    light_direction = glGetUniformLocation(id, "light_direction");
-    noise_volume = glGetUniformLocation(id, "noise_volume");
+    auto at = [&](const char* name) { return glGetUniformLocation(id, name); };
+    model_view_projection = at("model_view_projection");
+    normal_to_view = at("normal_to_view");
+    flat_to_phong = at("flat_to_phong");
+    grain = at("grain");
+    wire = at("wire");
+    light_direction = at("light_direction");
+    up_direction = at("up_direction");
+    noise_volume = at("noise_volume");
+    bump_volume = at("bump_volume");
+    material = at("material");
+    base_color = at("base_color");
+    roughness = at("roughness");
+    bump = at("bump");
+    bedding = at("bedding");
+    variant = at("variant");
+    footprint_centre = at("footprint_centre");
+    footprint_radii = at("footprint_radii");
   }
   Program() = default;
 };
 
+// The programs, by what they draw.
+enum ProgramKind { kMaterialProgram, kGreenProgram, kNormalsProgram, kGroundProgram, kProgramCount };
+
+// Floats per vertex: position, face normal, vertex normal, barycentric, occlusion.
+constexpr int kVertexFloats = 13;
+
 }  // namespace
 
 struct MeshRenderer::Gl {
-  Program programs[3];  // by Shader
-  GLuint noise_texture = 0;
+  Program programs[kProgramCount];
+  GLuint noise_texture = 0, bump_texture = 0;
   GLuint vao = 0, vbo = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
   int fbo_width = 0, fbo_height = 0;
@@ -144,6 +165,7 @@ struct MeshRenderer::Gl {
     for (const Program& p : programs)
       if (p.id) glDeleteProgram(p.id);
     glDeleteTextures(1, &noise_texture);
+    glDeleteTextures(1, &bump_texture);
     glDeleteBuffers(1, &vbo);
     glDeleteVertexArrays(1, &vao);
     release_framebuffers();
@@ -163,35 +185,45 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
   std::unique_ptr<MeshRenderer> r(new MeshRenderer);
   r->gl_ = std::make_unique<Gl>();
   Gl& g = *r->gl_;
-  const std::string_view fragments[3] = {embedded::granite_frag, embedded::green_frag, embedded::normals_frag};
-  for (int i = 0; i < 3; ++i) {
+  const std::string_view fragments[kProgramCount] = {embedded::material_frag, embedded::green_frag,
+                                                     embedded::normals_frag, embedded::ground_frag};
+  for (int i = 0; i < kProgramCount; ++i) {
     const GLuint program = link(fragments[i], error);
     if (!program) return nullptr;
     g.programs[i] = Program(program);
   }
 
-  // The granite texture: four octaves of the project's noise, one per channel (3.4.3).
+  // The material texture: four octaves of the project's noise, one per channel (3.4.3), and the
+  // bump height with its analytic gradient (5.1.2). Both tile, both are mip-mapped against the
+  // aliasing of fig. 23c.
   const auto start = Clock::now();
-  const std::vector<std::uint8_t> volume = noise_volume_rgba8(0x6772616e697465ull /* "granite" */, noise_size);
+  const std::uint64_t seed = 0x6772616e697465ull;  // "granite"
+  const std::vector<std::uint8_t> volume = noise_volume_rgba8(seed, noise_size);
+  const int bump_size = std::min(noise_size, 64);  // its finest octave has 32 cells: 2 texels each
+  const std::vector<float> bump = bump_volume_rgba32f(seed, bump_size);
   r->noise_ms_ = ms_since(start);
   r->noise_size_ = noise_size;
-  glGenTextures(1, &g.noise_texture);
-  glBindTexture(GL_TEXTURE_3D, g.noise_texture);
-  glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, noise_size, noise_size, noise_size, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-               volume.data());
-  glGenerateMipmap(GL_TEXTURE_3D);  // mipmaps against the aliasing of fig. 23c
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-    glTexParameteri(GL_TEXTURE_3D, wrap, GL_REPEAT);
+  auto upload = [](GLuint* texture, int size, GLenum internal, GLenum type, const void* data) {
+    glGenTextures(1, texture);
+    glBindTexture(GL_TEXTURE_3D, *texture);
+    glTexImage3D(GL_TEXTURE_3D, 0, static_cast<GLint>(internal), size, size, size, 0, GL_RGBA, type, data);
+    glGenerateMipmap(GL_TEXTURE_3D);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+      glTexParameteri(GL_TEXTURE_3D, wrap, GL_REPEAT);
+  };
+  upload(&g.noise_texture, noise_size, GL_RGBA8, GL_UNSIGNED_BYTE, volume.data());
+  upload(&g.bump_texture, bump_size, GL_RGBA16F, GL_FLOAT, bump.data());
 
   glGenVertexArrays(1, &g.vao);
   glGenBuffers(1, &g.vbo);
   glBindVertexArray(g.vao);
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  for (GLuint a = 0; a < 4; ++a) {
+  for (GLuint a = 0; a < 5; ++a) {
     glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 12 * sizeof(float), reinterpret_cast<void*>(a * 3 * sizeof(float)));
+    glVertexAttribPointer(a, a < 4 ? 3 : 1, GL_FLOAT, GL_FALSE, kVertexFloats * sizeof(float),
+                          reinterpret_cast<void*>(a * 3 * sizeof(float)));
   }
   if (const std::string e = take_gl_errors(); !e.empty()) {
     if (error) *error = "OpenGL error while setting up the renderer: " + e;
@@ -206,10 +238,17 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   Gl& g = *gl_;
   take_gl_errors();  // what an earlier frame left is not this frame's failure
   const auto t0 = Clock::now();
-  // Each triangle gets its own vertices: position, face normal, vertex normal, barycentric.
-  // The vertex normal is the export's: split along the mesh's creases, as a viewer shows the GLB.
+  const MeshStats s = mesh_stats(mesh);
+  const Vec3 centre = (s.min + s.max) * 0.5;
+  double radius = 1e-6;  // of the bounding sphere about the box centre: tighter than the box's
+  for (const Vec3& v : mesh.positions) radius = std::max(radius, length(v - centre));
+
+  // Each triangle gets its own vertices: position, face normal, vertex normal (the export's,
+  // split along the mesh's creases, as a viewer shows the GLB), barycentric, occlusion.
   const CreasedVertices smooth = split_at_creases(mesh);
-  std::vector<float> data(mesh.triangles.size() * 36);
+  const bool lit = p.drawn_material().has_value();
+  const std::vector<float> occlusion = lit ? vertex_occlusion(mesh) : std::vector<float>(mesh.positions.size(), 1.f);
+  std::vector<float> data((mesh.triangles.size() * 3 + (p.ground ? 6 : 0)) * kVertexFloats);
   float* out = data.data();
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const Triangle& t = mesh.triangles[f];
@@ -217,11 +256,22 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
     const Vec3 face = normalize(cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a));
     for (int c = 0; c < 3; ++c) {
       const Vec3 v = mesh.positions[t[c]], n = smooth.normals[smooth.corner_vertex[3 * f + c]];
-      const float values[12] = {float(v.x),    float(v.y),         float(v.z),         float(face.x),
-                                float(face.y), float(face.z),      float(n.x),         float(n.y),
-                                float(n.z),    c == 0 ? 1.f : 0.f, c == 1 ? 1.f : 0.f, c == 2 ? 1.f : 0.f};
-      std::copy(values, values + 12, out);
-      out += 12;
+      const float values[kVertexFloats] = {float(v.x),     float(v.y),         float(v.z),         float(face.x),
+                                           float(face.y),  float(face.z),      float(n.x),         float(n.y),
+                                           float(n.z),     c == 0 ? 1.f : 0.f, c == 1 ? 1.f : 0.f, c == 2 ? 1.f : 0.f,
+                                           occlusion[t[c]]};
+      std::copy(values, values + kVertexFloats, out);
+      out += kVertexFloats;
+    }
+  }
+  if (p.ground) {  // a square twice the bounding sphere wide, just under the rock
+    const float y = static_cast<float>(s.min.y - 1e-3 * radius), r = static_cast<float>(2.5 * radius);
+    const float cx = static_cast<float>(centre.x), cz = static_cast<float>(centre.z);
+    const float corners[6][2] = {{-r, -r}, {-r, r}, {r, r}, {-r, -r}, {r, r}, {r, -r}};
+    for (const auto& q : corners) {
+      const float values[kVertexFloats] = {cx + q[0], y, cz + q[1], 0, 1, 0, 0, 1, 0, 0, 0, 0, 1};
+      std::copy(values, values + kVertexFloats, out);
+      out += kVertexFloats;
     }
   }
   glBindVertexArray(g.vao);
@@ -229,25 +279,24 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STREAM_DRAW);
   const auto t1 = Clock::now();
 
-  // Camera: frame the bounding sphere of the box from yaw/pitch with a 30° field of view.
-  const MeshStats s = mesh_stats(mesh);
-  const Vec3 centre = (s.min + s.max) * 0.5;
-  double radius = 1e-6;  // of the bounding sphere about the box centre: tighter than the box's
-  for (const Vec3& v : mesh.positions) radius = std::max(radius, length(v - centre));
+  // Camera: the bounding sphere fits the narrower side of the frame with a margin, at any aspect
+  // ratio, seen from yaw/pitch through a 30° field of view.
   const double deg = std::numbers::pi / 180, fov = 30 * deg;
   const double aspect = static_cast<double>(p.width) / p.height;
   const double fovy = aspect >= 1 ? fov : 2 * std::atan(std::tan(fov / 2) / aspect);
-  const double distance = radius / std::sin(fov / 2) * 1.04;
+  const double distance = radius / std::sin(fov / 2) * 1.08;
   const double yaw = p.yaw * deg, pitch = p.pitch * deg;
   const glm::dvec3 c(centre.x, centre.y, centre.z);
   const glm::dvec3 eye =
       c + glm::dvec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw)) * distance;
   const glm::dvec3 up = std::abs(p.pitch) > 89.9 ? glm::dvec3(0, 0, p.pitch > 0 ? -1.0 : 1.0) : glm::dvec3(0, 1, 0);
   const glm::dmat4 view = glm::lookAt(eye, c, up);
+  const double reach = p.ground ? 3.6 * radius : 1.1 * radius;  // the ground reaches farther than the rock
   const glm::dmat4 projection =
-      glm::perspective(fovy, aspect, std::max(distance - 1.1 * radius, 1e-3 * distance), distance + 1.1 * radius);
+      glm::perspective(fovy, aspect, std::max(distance - reach, 1e-3 * distance), distance + reach);
   const glm::mat4 mvp(projection * view);
   const glm::mat3 normal_to_view(view);  // a rotation: its own inverse transpose
+  const glm::vec3 world_up = normal_to_view * glm::vec3(0, 1, 0);
 
   g.resize(p.width, p.height);
   glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
@@ -257,21 +306,61 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_CULL_FACE);  // closed and outward: back faces are never seen
   glCullFace(GL_BACK);
-  const Program& program = g.programs[static_cast<int>(p.shader)];
-  glUseProgram(program.id);
-  glUniformMatrix4fv(program.model_view_projection, 1, GL_FALSE, glm::value_ptr(mvp));
-  glUniformMatrix3fv(program.normal_to_view, 1, GL_FALSE, glm::value_ptr(normal_to_view));
-  glUniform1f(program.flat_to_phong, static_cast<float>(p.mix));
-  glUniform1f(program.size,
-              static_cast<float>(std::max({s.max.x - s.min.x, s.max.y - s.min.y, s.max.z - s.min.z, 1e-6})));
-  glUniform1f(program.grain, static_cast<float>(p.grain));
-  glUniform1i(program.wire, p.wire ? 1 : 0);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  const std::optional<Material> material = p.drawn_material();
+  const Program& program = g.programs[material                    ? kMaterialProgram
+                                      : p.shader == Shader::green ? kGreenProgram
+                                                                  : kNormalsProgram];
   const Vec3 light = normalize({-0.45, 0.7, 0.55});
-  glUniform3f(program.light_direction, float(light.x), float(light.y), float(light.z));
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_3D, g.noise_texture);
-  glUniform1i(program.noise_volume, 0);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(mesh.triangles.size() * 3));
+  auto common = [&](const Program& pr) {
+    glUseProgram(pr.id);
+    glUniformMatrix4fv(pr.model_view_projection, 1, GL_FALSE, glm::value_ptr(mvp));
+    glUniformMatrix3fv(pr.normal_to_view, 1, GL_FALSE, glm::value_ptr(normal_to_view));
+    glUniform1f(pr.flat_to_phong, static_cast<float>(p.mix));
+    glUniform1i(pr.wire, p.wire ? 1 : 0);
+    glUniform3f(pr.light_direction, float(light.x), float(light.y), float(light.z));
+    glUniform3f(pr.up_direction, world_up.x, world_up.y, world_up.z);
+  };
+  common(program);
+  if (material) {
+    const MaterialLook look = material_look(*material);
+    glUniform1i(program.material, static_cast<int>(*material));
+    glUniform3f(program.base_color, float(look.base_color[0]), float(look.base_color[1]), float(look.base_color[2]));
+    glUniform1f(program.roughness, static_cast<float>(look.roughness));
+    glUniform1f(program.grain, static_cast<float>(p.grain));
+    glUniform1f(program.bump, static_cast<float>(p.bump));
+    // Bedding parallel to the rock's broad faces (a sedimentary stone splits along it): the
+    // shortest principal axis, tilted up to about 14° by the seed, which also picks the variant.
+    Rng rng(p.seed, 0x626564ull /* "bed" */);
+    const ShapeStats shape = shape_stats(mesh);
+    const Vec3 tilt{rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25)};
+    const Vec3 bedding = normalize(shape.axes[2] + tilt);
+    glUniform3f(program.bedding, float(bedding.x), float(bedding.y), float(bedding.z));
+    glUniform1f(program.variant, static_cast<float>(rng.next_unit()));
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_3D, g.noise_texture);
+    glUniform1i(program.noise_volume, 0);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_3D, g.bump_texture);
+    glUniform1i(program.bump_volume, 1);
+  }
+  const auto rock_vertices = static_cast<GLsizei>(mesh.triangles.size() * 3);
+  glDrawArrays(GL_TRIANGLES, 0, rock_vertices);
+  if (p.ground) {  // blended over what is there, behind the rock: a shadow only
+    const Program& ground = g.programs[kGroundProgram];
+    common(ground);
+    glUniform2f(ground.footprint_centre, float(centre.x), float(centre.z));
+    glUniform2f(ground.footprint_radii, float(std::max(0.5 * (s.max.x - s.min.x), 1e-6)),
+                float(std::max(0.5 * (s.max.z - s.min.z), 1e-6)));
+    glDisable(GL_CULL_FACE);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDrawArrays(GL_TRIANGLES, rock_vertices, 6);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+  }
 
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaa_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolve_fbo);

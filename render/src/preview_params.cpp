@@ -8,7 +8,8 @@
 namespace rock::render {
 namespace {
 
-constexpr std::string_view kShaders[] = {"granite", "green", "normals"};
+constexpr std::string_view kShaders[] = {"material",  "granite", "basalt", "sandstone",
+                                         "limestone", "gem",     "green",  "normals"};
 
 using V = PreviewParams;
 constexpr std::array kFields = {
@@ -17,9 +18,12 @@ constexpr std::array kFields = {
     number<&V::yaw>("yaw", -360, 360, "camera angle around the vertical axis, degrees"),
     number<&V::pitch>("pitch", -90, 90, "camera elevation, degrees"),
     enumeration<&V::shader>("shader", kShaders,
-                            "granite 3D texture (3.4.3), the thesis's green modelling view, or normals as colours"),
-    number<&V::grain>("grain", 0.5, 64, "granite texture scale: repeats across the rock"),
+                            "the rock's own material, a material by name, the thesis's green modelling view, or "
+                            "normals as colours"),
+    number<&V::grain>("grain", 0.5, 64, "material texture scale: repeats per metre, so a bigger rock has more grains"),
+    number<&V::bump>("bump", 0, 1, "bump mapping strength from the noise's analytic gradient (5.1.2); 0 = off"),
     boolean<&V::wire>("wire", "overlay the triangle edges"),
+    boolean<&V::ground>("ground", "a ground plane under the rock with a soft contact shadow"),
     color<&V::background>("background", "background colour as hex (a leading '#' is allowed) or transparent"),
 };
 
@@ -33,9 +37,11 @@ std::pair<std::vector<RawParam>, std::vector<RawParam>> split_preview_params(std
   return out;
 }
 
-Expected<PreviewParams> parse_preview_params(std::span<const RawParam> raw, double mix) {
+Expected<PreviewParams> parse_preview_params(std::span<const RawParam> raw, const Params& rock) {
   PreviewParams p;
-  p.mix = mix;
+  p.mix = rock.mix;
+  p.material = rock.material;
+  p.seed = rock.seed;
   for (std::size_t i = 0; i < raw.size(); ++i) {
     const auto& [name, text] = raw[i];
     for (std::size_t j = 0; j < i; ++j)
@@ -53,6 +59,21 @@ std::string preview_canonical_text(const PreviewParams& p) {
   std::string text;
   for (const auto& f : kFields) text += std::string(f.name) + "=" + format_value(f, f.get(p)) + "&";
   return text + "mix=" + format_number(p.mix);
+}
+
+static_assert(static_cast<int>(Shader::gem) - static_cast<int>(Shader::granite) == static_cast<int>(Material::gem),
+              "the material shaders follow Material's order");
+
+std::optional<Material> PreviewParams::drawn_material() const {
+  switch (shader) {
+    case Shader::material:
+      return material;
+    case Shader::green:
+    case Shader::normals:
+      return std::nullopt;
+    default:  // the material shaders, in Material's order after `material`
+      return static_cast<Material>(static_cast<int>(shader) - static_cast<int>(Shader::granite));
+  }
 }
 
 std::string_view to_string(Shader s) {

@@ -8,6 +8,7 @@
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/shape.hpp"
 #include "rock/render/preview_params.hpp"
 #include "rockd/embedded.hpp"
 #include "rockd/gzip.hpp"
@@ -258,6 +259,20 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   send_body(req, res, got.body, got.hit);
 }
 
+namespace {
+// Zingg's description of the rock: principal extents L ≥ I ≥ S (metres), their ratios, class, ψ.
+nlohmann::json shape_json(const rock::ShapeStats& s) {
+  nlohmann::json axes = nlohmann::json::array();
+  for (const rock::Vec3& a : s.axes) axes.push_back({a.x, a.y, a.z});
+  return {{"extents", {s.extents[0], s.extents[1], s.extents[2]}},
+          {"axes", axes},
+          {"i_over_l", s.i_over_l},
+          {"s_over_i", s.s_over_i},
+          {"zingg", rock::to_string(s.zingg)},
+          {"sphericity", s.sphericity}};
+}
+}  // namespace
+
 void RockService::handle_rock_json(const httplib::Request& req, httplib::Response& res) {
   auto raw = parse_query(req.target);
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
@@ -285,6 +300,7 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
         {"bbox", {{"min", {s.min.x, s.min.y, s.min.z}}, {"max", {s.max.x, s.max.y, s.max.z}}}},
         {"area", s.area},
         {"volume", s.volume},
+        {"shape", shape_json(rock::shape_stats(mesh))},
         {"links",
          {{"glb", base + "/rock?" + q + "&format=glb"},
           {"gltf", base + "/rock?" + q + "&format=gltf"},
@@ -363,7 +379,7 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
   const auto accepted = accept_rock(mesh_raw, res);
   if (!accepted) return;
   const rock::Params& params = *accepted;
-  const auto preview = rock::render::parse_preview_params(preview_raw, params.mix);
+  const auto preview = rock::render::parse_preview_params(preview_raw, params);
   if (!preview) return send_problem(res, 400, preview.error().detail, preview.error().param);
 
   // The preview's key extends the rock's: same rock, same view, same bytes.

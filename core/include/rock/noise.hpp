@@ -27,8 +27,12 @@ class GradientNoise {
   // Noise whose lattice repeats every `period` cells (1 … 256), for tileable textures.
   double at_periodic(double x, double y, double z, int period) const;
 
+  // The same periodic noise and its exact gradient (the derivative of the interpolation, not a
+  // finite difference), written to `gradient`: what bump mapping needs (thesis 5.1.2).
+  double at_periodic(double x, double y, double z, int period, double gradient[3]) const;
+
  private:
-  double eval(double x, double y, double z, int period) const;
+  double eval(double x, double y, double z, int period, double* gradient) const;
   std::array<std::uint8_t, 512> perm_;
   std::array<std::array<double, 3>, 256> grad_;
 };
@@ -37,5 +41,9 @@ class GradientNoise {
 // in channel o, 128 meaning zero. Every octave tiles, so the texture can repeat. This is the 3D
 // texture of the granite shader (thesis 3.4.3).
 std::vector<std::uint8_t> noise_volume_rgba8(std::uint64_t seed, int size);
+
+// A size³ RGBA float volume of the bump height h = ½·n₁₆ + ½·n₃₂ (octaves of 16 and 32 cells
+// across, so it tiles) with its analytic gradient: RGB = ∇h in units of the volume's side, A = h.
+std::vector<float> bump_volume_rgba32f(std::uint64_t seed, int size);
 
 }  // namespace rock

@@ -55,7 +55,7 @@ struct Params {
   Material material = Material::granite;
 
   // method=chip (thesis 3.3): a box of relative dimensions, segmented edges, corner chipping.
-  Vec3d box{1.0, 0.75, 0.55};
+  Vec3d box{1.0, 0.55, 0.75};  // lying flat: the short side up
   double box_variation = 0.15;
   double unit = 0.08;
   double jitter = 0.2;
