@@ -139,11 +139,13 @@ double p50(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
-// A 512×512 granite preview on whatever GL the machine has (llvmpipe here): p50 of upload, draw,
-// readback and PNG encode over 31 frames, the total, and the total as a ratio to readback +
-// encode of an empty frame of the same size (the floor any preview pays). Also the time to
-// precompute the granite noise texture at 64³ and 128³ (thesis 4.5: 610 ms and 4,307 ms).
-void BM_Preview512Granite(benchmark::State& state) {
+// A 512×512 preview on whatever GL the machine has (llvmpipe here), of an icosa rock at
+// iterations range(0) in shader range(1) (rock::render::Shader: 1 granite … 5 gem, 6 green):
+// p50 of upload (with the ambient occlusion), draw, readback and PNG encode over 31 frames, the
+// total, and the total as a ratio to readback + encode of an empty frame of the same size (the
+// floor any preview pays). Also the time to precompute the noise and bump textures at 64³ and
+// 128³ (thesis 4.5: 610 ms and 4,307 ms for its noise alone).
+void BM_Preview512(benchmark::State& state) {
   std::string error;
   auto context = rock::render::GlContext::create(&error);
   auto renderer = context ? rock::render::MeshRenderer::create(&error, 64) : nullptr;
@@ -155,6 +157,8 @@ void BM_Preview512Granite(benchmark::State& state) {
   const double noise128 = rock::render::MeshRenderer::create(&error, 128)->noise_ms();
   const rock::Mesh mesh = rock::generate(icosa(static_cast<int>(state.range(0))));
   rock::render::PreviewParams view;
+  view.shader = static_cast<rock::render::Shader>(state.range(1));
+  state.SetLabel(std::string(rock::render::to_string(view.shader)));
   std::vector<double> upload, draw, readback, encode, total, floor;
   for (auto _ : state) {
     for (int frame = 0; frame < 31; ++frame) {
@@ -185,7 +189,11 @@ void BM_Preview512Granite(benchmark::State& state) {
   state.counters["noise64_ms"] = noise64;
   state.counters["noise128_ms"] = noise128;
 }
-BENCHMARK(BM_Preview512Granite)->Arg(4)->Arg(6)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Preview512)
+    ->ArgsProduct({{4}, {1, 2, 3, 4, 5, 6}})
+    ->Args({6, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

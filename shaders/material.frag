@@ -51,7 +51,7 @@ Surface granite(vec4 n) {
 // Basalt: dark and fine, a slight tint from the seed, and a few round vesicles.
 Surface basalt(vec4 n) {
   vec3 tint = mix(vec3(1.0, 1.0, 1.05), vec3(1.08, 1.0, 0.95), variant);
-  vec3 c = base_color * tint * (1.0 + (n.a - 0.5) * 0.9 + (n.g - 0.5) * 0.3);
+  vec3 c = base_color * tint * (1.0 + (n.a - 0.5) * 1.4 + (n.b - 0.5) * 0.6 + (n.g - 0.5) * 0.4);
   float vesicle = band(0.69, n.b * 0.8 + n.a * 0.2);
   c = mix(c, base_color * 0.35, vesicle);
   return Surface(c, 0.6, 0.0);
@@ -72,10 +72,10 @@ Surface sandstone(vec4 n, vec3 p) {
 
 // Limestone: pale, softly mottled, stained yellow in places, with small weathered pits.
 Surface limestone(vec4 n) {
-  vec3 c = base_color * (1.0 + (n.r - 0.5) * 0.35 + (n.g - 0.5) * 0.2);
-  c = mix(c, c * vec3(1.05, 0.97, 0.80), band(0.58, n.r));
-  float pit = band(0.68, n.a * 0.7 + n.b * 0.3);
-  c = mix(c, base_color * 0.5, pit);
+  vec3 c = base_color * (1.0 + (n.r - 0.5) * 0.5 + (n.g - 0.5) * 0.35 + (n.a - 0.5) * 0.2);
+  c = mix(c, c * vec3(1.04, 0.95, 0.78), band(0.56, n.r));
+  float pit = band(0.65, n.a * 0.7 + n.b * 0.3);
+  c = mix(c, base_color * 0.45, pit);
   return Surface(c, 1.2, 0.0);
 }
 

@@ -25,12 +25,12 @@ const Golden kGolden[] = {
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
      0x480693e7040aa526ull},
     {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xfd0fd56980676ed2ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0xe9804fdbfc59ffbeull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x76ee15b06ee399a7ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x4df53830dc87eb98ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xb751a1150279e46aull},
     {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x89e3ff3ecff1a278ull},
     {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x01ba4a7a065ef0b7ull},
     {{{"preset", "menhir"}, {"seed", "11"}}, 0xa9bfbc8df92d60d8ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x002fc389410e2544ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x0896d5eff62b5306ull},
     {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x3c7e5afbd2f54e3eull},
 };
 

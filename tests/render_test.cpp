@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <spng.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -104,14 +105,22 @@ struct Golden {
 
 TEST_F(Render, MatchesTheGoldenImagesWithinTolerance) {
   const Golden cases[] = {
+      // Each material on the preset that wears it, as shader=material draws it by default.
       {"boulder-granite", {{"preset", "boulder"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
+      {"pebble-basalt", {{"preset", "pebble"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
+      {"lumpy-sandstone", {{"preset", "lumpy"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
+      {"block-limestone", {{"preset", "block"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
+      {"gem-gem", {{"preset", "gem"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
+      {"slab-sandstone-ground",
+       {{"preset", "slab"}, {"seed", "2"}},
+       {{"width", "320"}, {"height", "240"}, {"ground", "true"}, {"pitch", "30"}}},
+      // The views.
       {"icosa-green-wire",
        {{"seed", "2"}, {"iterations", "3"}},
        {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}}},
       {"cube-normals",
        {{"seed", "3"}, {"base", "cube"}},
        {{"width", "192"}, {"height", "256"}, {"shader", "normals"}, {"yaw", "-60"}}},
-      {"block-granite", {{"preset", "block"}, {"seed", "1"}}, {{"width", "256"}, {"height", "256"}}},
       {"eroded-green-wire",
        {{"preset", "eroded"}, {"seed", "2"}},
        {{"width", "256"}, {"height", "256"}, {"shader", "green"}, {"wire", "true"}, {"yaw", "120"}}},
@@ -157,16 +166,84 @@ TEST_F(Render, TheRockFillsASensibleShareOfTheFrame) {
     EXPECT_GT(c, 0.15) << base;
     EXPECT_LT(c, 0.85) << base;
   }
-  // Wide and tall frames keep the whole rock: its border rows and columns are background.
-  for (auto [w, h] : {std::pair{400, 100}, std::pair{100, 400}}) {
-    const Image im = draw({{"seed", "6"}}, {{"width", std::to_string(w)}, {"height", std::to_string(h)}});
-    for (int x = 0; x < w; ++x) EXPECT_EQ(im.rgba[x * 4], im.rgba[0]) << "top row touched at " << x;
-    EXPECT_GT(coverage(im), 0.05);
+  // The whole rock inside any frame, with a margin: every pixel within 2% of each border is
+  // background, for long, flat and round rocks at wide, tall and very wide aspect ratios.
+  for (const char* preset : {"boulder", "menhir", "slab", "shard"})
+    for (auto [w, h] : {std::pair{320, 240}, std::pair{240, 320}, std::pair{512, 128}, std::pair{100, 400}})
+      for (const char* yaw : {"35", "90"}) {
+        SCOPED_TRACE(testing::Message() << preset << " " << w << "×" << h << " yaw " << yaw);
+        const Image im = draw({{"preset", preset}, {"seed", "6"}},
+                              {{"width", std::to_string(w)}, {"height", std::to_string(h)}, {"yaw", yaw}});
+        const int mx = std::max(1, w / 50), my = std::max(1, h / 50);
+        std::size_t touched = 0;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            if (x >= mx && x < w - mx && y >= my && y < h - my) continue;
+            const std::size_t i = (std::size_t(y) * w + x) * 4;
+            touched += im.rgba[i] != im.rgba[0] || im.rgba[i + 1] != im.rgba[1] || im.rgba[i + 2] != im.rgba[2];
+          }
+        EXPECT_EQ(touched, 0u);
+        EXPECT_GT(coverage(im), 0.04);
+      }
+}
+
+// Mean colour of the rock's pixels (those that differ from the background corner).
+std::array<double, 3> mean_rock_colour(const Image& im) {
+  std::array<double, 3> sum{};
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < im.rgba.size(); i += 4) {
+    if (std::abs(im.rgba[i] - im.rgba[0]) + std::abs(im.rgba[i + 1] - im.rgba[1]) +
+            std::abs(im.rgba[i + 2] - im.rgba[2]) <=
+        12)
+      continue;
+    for (int c = 0; c < 3; ++c) sum[c] += im.rgba[i + c];
+    ++n;
   }
+  for (double& v : sum) v /= std::max<std::size_t>(n, 1);
+  return sum;
+}
+
+TEST_F(Render, EveryMaterialHasItsOwnColour) {
+  const std::vector<RawParam> rock = {{"seed", "7"}, {"iterations", "4"}};
+  std::vector<std::pair<std::string, std::array<double, 3>>> means;
+  for (const char* m : {"granite", "basalt", "sandstone", "limestone", "gem"})
+    means.emplace_back(m, mean_rock_colour(draw(rock, {{"width", "128"}, {"height", "128"}, {"shader", m}})));
+  for (std::size_t i = 0; i < means.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::abs(means[i].second[c] - means[j].second[c]);
+      EXPECT_GT(d, 15) << means[i].first << " and " << means[j].first << " look alike";
+    }
+  // shader=material draws the rock's own material: the same image as naming it.
+  const Image own =
+      draw({{"seed", "7"}, {"iterations", "4"}, {"material", "basalt"}}, {{"width", "64"}, {"height", "64"}});
+  const Image named = draw({{"seed", "7"}, {"iterations", "4"}, {"material", "basalt"}},
+                           {{"width", "64"}, {"height", "64"}, {"shader", "basalt"}});
+  EXPECT_EQ(own.rgba, named.rgba);
+}
+
+// Bump mapping makes a smooth mesh read as a rough surface: more local contrast than without.
+TEST_F(Render, BumpMappingRaisesLocalContrastOnASmoothMesh) {
+  const std::vector<RawParam> smooth = {{"seed", "3"}, {"iterations", "5"}, {"material", "limestone"}};
+  const double flat = grain(draw(smooth, {{"width", "256"}, {"height", "256"}, {"bump", "0"}}));
+  const double bumped = grain(draw(smooth, {{"width", "256"}, {"height", "256"}, {"bump", "1"}}));
+  EXPECT_GT(bumped, 1.15 * flat) << "bump=1 " << bumped << " vs bump=0 " << flat;
+}
+
+// ground=true puts a soft shadow under the rock and nothing else: below the rock the image darkens.
+TEST_F(Render, GroundAddsAContactShadowUnderTheRock) {
+  const std::vector<RawParam> rock = {{"preset", "boulder"}, {"seed", "2"}};
+  const Image bare = draw(rock, {{"width", "128"}, {"height", "128"}, {"pitch", "30"}, {"background", "ffffff"}});
+  const Image ground =
+      draw(rock, {{"width", "128"}, {"height", "128"}, {"pitch", "30"}, {"background", "ffffff"}, {"ground", "true"}});
+  std::size_t darker = 0;
+  for (std::size_t i = 0; i < bare.rgba.size(); i += 4) darker += ground.rgba[i] + 8 < bare.rgba[i];
+  EXPECT_GT(darker, bare.rgba.size() / 4 / 50);
+  EXPECT_EQ(ground.rgba[0], 255);  // the corner stays background
 }
 
 TEST_F(Render, GraniteHasGrainGreenDoesNotAndWireAddsEdges) {
-  const std::vector<RawParam> rock = {{"seed", "7"}, {"iterations", "3"}};
+  const std::vector<RawParam> rock = {{"seed", "7"}, {"iterations", "3"}, {"material", "granite"}};
   const double granite = grain(draw(rock, {{"width", "256"}, {"height", "256"}}));
   const double green = grain(draw(rock, {{"width", "256"}, {"height", "256"}, {"shader", "green"}}));
   EXPECT_GT(granite, 3 * green) << "granite " << granite << " vs green " << green;

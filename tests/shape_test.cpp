@@ -12,6 +12,8 @@
 #include "mesh_check.hpp"
 #include "rock/chip.hpp"
 #include "rock/generate.hpp"
+#include "rock/inflate.hpp"
+#include "rock/occlusion.hpp"
 
 namespace rock {
 namespace {
@@ -33,6 +35,17 @@ Mesh unit_cube() {
     m.triangles.push_back({q[0], q[2], q[3]});
   }
   return m;
+}
+
+Mesh unit_sphere(int iterations) {
+  Params p;
+  p.iterations = iterations;
+  p.squash_y = {1, 1};
+  p.squash_z = {1, 1};
+  p.movement = Movement::half;
+  p.growth = {2, 2};  // half-distance movement with R = 2 puts every midpoint on the unit sphere
+  p.smoothing = false;
+  return inflate(p);
 }
 
 TEST(Shape, BoxMomentsAndExtentsAreExact) {
@@ -85,18 +98,28 @@ TEST(Shape, EigenvectorsOfARotatedTensorAreFound) {
 }
 
 TEST(Shape, SphericityOfAFineIcosphereIsNearlyOne) {
-  Params p;
-  p.iterations = 6;
-  p.growth = {0, 0};  // subdivision only: vertices stay on the distorted base; undo the squash too
-  p.squash_y = {1, 1};
-  p.squash_z = {1, 1};
-  p.movement = Movement::half;
-  p.growth = {2, 2};  // half-distance movement with R = 2 puts every midpoint on the unit sphere
-  p.smoothing = false;
-  const ShapeStats s = shape_stats(generate(p));
+  const ShapeStats s = shape_stats(unit_sphere(6));
   EXPECT_GT(s.sphericity, 0.99);
   EXPECT_LE(s.sphericity, 1.0);
   EXPECT_EQ(s.zingg, Zingg::equant);
+}
+
+// A convex surface occludes nothing; a hand-made hollow (a sphere with a dimple pressed in) is
+// darkest at the bottom of the hollow and open on the far side.
+TEST(Occlusion, ConvexIsOpenAndAHollowIsDark) {
+  const Mesh sphere = unit_sphere(3);
+  for (float ao : vertex_occlusion(sphere)) EXPECT_GT(ao, 0.999f);
+  Mesh dimpled = sphere;
+  std::size_t bottom = 0, far_side = 0;  // the vertices on +x and −x, before the press
+  for (std::size_t v = 0; v < sphere.positions.size(); ++v) {
+    if (sphere.positions[v].x > sphere.positions[bottom].x) bottom = v;
+    if (sphere.positions[v].x < sphere.positions[far_side].x) far_side = v;
+    Vec3& p = dimpled.positions[v];
+    if (p.x > 0.85) p = p * (1 - 0.35 * (p.x - 0.85) / 0.15);  // deepest at x = 1
+  }
+  const std::vector<float> ao = vertex_occlusion(dimpled);
+  EXPECT_LT(ao[bottom], 0.95f);
+  EXPECT_GT(ao[far_side], 0.999f);
 }
 
 struct Spread {

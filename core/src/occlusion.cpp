@@ -21,12 +21,12 @@ std::vector<float> vertex_occlusion(const Mesh& mesh) {
     for (std::uint32_t v : t) area[v] += third;
   }
   // Occluders: every vertex, or every k-th one standing for k vertices' area.
-  constexpr std::size_t kMaxOccluders = 4096;
+  constexpr std::size_t kMaxOccluders = 1024;
   const std::size_t stride = (V + kMaxOccluders - 1) / kMaxOccluders;
 
   const MeshStats bounds = mesh_stats(mesh);
-  const double reach = 0.25 * std::max({bounds.max.x - bounds.min.x, bounds.max.y - bounds.min.y,
-                                        bounds.max.z - bounds.min.z, 1e-12});
+  const double reach =
+      0.2 * std::max({bounds.max.x - bounds.min.x, bounds.max.y - bounds.min.y, bounds.max.z - bounds.min.z, 1e-12});
   auto cell_of = [&](double x, double lo) { return static_cast<int>((x - lo) / reach); };
   const int nx = cell_of(bounds.max.x, bounds.min.x) + 1, ny = cell_of(bounds.max.y, bounds.min.y) + 1,
             nz = cell_of(bounds.max.z, bounds.min.z) + 1;

@@ -25,13 +25,13 @@ try {
   page.on('pageerror', (e) => errors.push(String(e)));
 
   const decodedImages = () => page.$$eval('main img', (imgs) => imgs.map((i) => [i.complete && i.naturalWidth > 0, i.src]));
-  const waitForImages = async () => {
-    await page.waitForFunction(() => {
+  const waitForImages = async (count = 24) => {
+    await page.waitForFunction((n) => {
       const imgs = [...document.querySelectorAll('main img')];
-      return imgs.length === 24 && imgs.every((i) => i.complete);
-    }, null, { timeout: 90000 });
+      return imgs.length === n && imgs.every((i) => i.complete);
+    }, count, { timeout: 90000 });
     const images = await decodedImages();
-    if (images.length !== 24) fail(`expected 24 tiles, got ${images.length}`);
+    if (images.length !== count) fail(`expected ${count} tiles, got ${images.length}`);
     const broken = images.filter(([ok]) => !ok);
     if (broken.length) fail(`${broken.length} previews did not decode, e.g. ${broken[0][1]}`);
     return images.map(([, src]) => src);
@@ -50,6 +50,19 @@ try {
   if (after.every((src, i) => src === before[i])) fail('changing base did not change the previews');
   if (!after[0].includes('base=cube')) fail('previews do not follow the base control: ' + after[0]);
   if (!page.url().includes('base=cube')) fail('the URL does not follow the controls: ' + page.url());
+
+  // The presets view: a heading and a row of previews per preset of the schema, each tile that preset.
+  await page.setViewportSize({ width: 1600, height: 9000 });  // every lazy tile of every row loads
+  await page.selectOption('select[name=view]', 'presets');
+  const rows = await waitForImages(schema.presets.length * 6);
+  const headings = await page.$$eval('main h2', (hs) => hs.map((h) => h.firstChild.textContent));
+  if (headings.join() !== schema.presets.map((p) => p.name).join()) fail(`presets view shows ${headings}`);
+  for (const [i, p] of schema.presets.entries())
+    if (!rows[i * 6].includes('preset=' + p.name)) fail(`row ${p.name} shows ${rows[i * 6]}`);
+  await page.screenshot({ path: screenshot.replace(/\.png$/, '') + '-presets.png', fullPage: false });
+  await page.setViewportSize({ width: 1280, height: 4000 });
+  await page.selectOption('select[name=view]', 'seeds');
+  await waitForImages();
 
   // Links of a tile lead to the rock in each format.
   const links = await page.$$eval('main .tile:first-child a', (as) => as.map((a) => a.href));

@@ -5,8 +5,9 @@
 // by a disc at q of area A facing it by A / (πd² + A) · max(0, n·v) · max(0, −n_q·v), v the unit
 // direction from p to q and d the distance. On a convex surface every other point lies below the
 // tangent plane, so nothing is occluded; in a hollow the rim is above it and faces inward.
-// Occluders farther than a quarter of the rock's extent are ignored (a uniform grid finds the
-// near ones), and a fine mesh is thinned to about 4,096 occluders, so the cost stays O(V).
+// Occluders farther than a fifth of the rock's extent are ignored (a uniform grid finds the near
+// ones), and a fine mesh is thinned to about 1,024 occluders, so the cost stays O(V): ambient
+// occlusion is low-frequency, and 1,024 discs over a rock are about 5 cm apart on a 1 m one.
 #pragma once
 
 #include <vector>
