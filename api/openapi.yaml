@@ -683,7 +683,7 @@ components:
         in_key: {type: boolean}
     RockInfo:
       type: object
-      required: [key, params, vertices, triangles, bbox, area, volume, links]
+      required: [key, params, vertices, triangles, bbox, area, volume, shape, links]
       properties:
         key: {type: string}
         canonical: {type: string, description: The canonical parameter text the key hashes.}
@@ -697,6 +697,17 @@ components:
             max: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
         area: {type: number, description: Surface area in m².}
         volume: {type: number, description: Enclosed volume in m³.}
+        shape:
+          type: object
+          description: Zingg's description of the served mesh, measured along the principal axes of the solid.
+          required: [extents, axes, i_over_l, s_over_i, zingg, sphericity]
+          properties:
+            extents: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: "L ≥ I ≥ S in metres"}
+            axes: {type: array, items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}, description: Unit principal axes of L, I and S.}
+            i_over_l: {type: number}
+            s_over_i: {type: number}
+            zingg: {type: string, enum: [equant, disc, rod, blade]}
+            sphericity: {type: number, description: "Wadell's π^⅓(6V)^⅔/A, 1 for a ball"}
         links:
           type: object
           properties:

@@ -15,8 +15,12 @@ for base in tetra octa icosa cube; do
     done
   done
 done
-for preset in boulder pebble chunky lumpy gem block slab eroded; do
+for preset in boulder pebble chunky lumpy menhir gem block slab shard eroded; do
   "$rockgen" -q --preset $preset --seed 5 -o "$dir/$preset.glb"
+done
+for shape in equant disc rod blade; do  # proportions steered, creases split, every material
+  "$rockgen" -q --shape $shape --seed 6 --crease 20 --material sandstone -o "$dir/shape-$shape.glb"
+  "$rockgen" -q --method chip --shape $shape --seed 6 --material limestone -o "$dir/chip-shape-$shape.gltf"
 done
 "$rockgen" -q --seed 8 --iterations 7 --size 1000 --roughness 0.25 -o "$dir/big.glb"          # 32-bit indices
 "$rockgen" -q --seed 9 --size 0.01 --movement half --smoothing false --growth 0,2 -o "$dir/tiny.gltf"

@@ -10,8 +10,8 @@
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
-#include "rock/shape.hpp"
 #include "rock/render/preview_params.hpp"
+#include "rock/shape.hpp"
 #include "rockd/negotiation.hpp"
 #include "rockd/query.hpp"
 #include "schema_cases.hpp"
@@ -288,13 +288,18 @@ TEST(Server, ParamsJsonPublishesEveryRow) {
     EXPECT_EQ(row["default_text"], rock::default_text(f));
     EXPECT_EQ(row["in_key"], f.in_key);
   }
-  const auto& iterations = j["mesh"][3];
+  auto row_named = [&](const char* name) {
+    for (const auto& row : j["mesh"])
+      if (row["name"] == name) return row;
+    return nlohmann::json{};
+  };
+  const auto iterations = row_named("iterations");
   EXPECT_EQ(iterations["name"], "iterations");
   EXPECT_EQ(iterations["minimum"], 0);
   EXPECT_EQ(iterations["maximum"], 8);
   EXPECT_EQ(iterations["default"], 4);
   EXPECT_EQ(iterations["methods"], nlohmann::json({"inflate"}));
-  EXPECT_EQ(j["mesh"][4]["bound"], "iterations");
+  EXPECT_EQ(row_named("phase1")["bound"], "iterations");
   ASSERT_EQ(j["preview"].size(), rock::render::preview_fields().size());
   ASSERT_EQ(j["presets"].size(), rock::presets().size());
   EXPECT_EQ(j["presets"][0]["name"], "boulder");

@@ -51,7 +51,8 @@ constexpr std::array kPresets = {
            "method=chip box=1,0.22,0.8 box_variation=0.25 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5 "
            "material=sandstone",
            "a flat sandstone slab with broken-off corners"},
-    Preset{"shard", "method=chip shape=blade chips=8 rounds=1 chip_depth=0.4 chip_variation=0.5 roughness=0.01 material=basalt",
+    Preset{"shard",
+           "method=chip shape=blade chips=8 rounds=1 chip_depth=0.4 chip_variation=0.5 roughness=0.01 material=basalt",
            "a long, flat basalt shard, blade-shaped"},
     Preset{"eroded",
            "method=chip box=1,0.7,0.8 box_variation=0.4 chips=8 rounds=3 chip_depth=0.32 chip_variation=0.8 "
