@@ -52,6 +52,7 @@ paths:
         - $ref: '#/components/parameters/crease'
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
+        - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:mesh-refs
         - $ref: '#/components/parameters/Accept'
@@ -123,6 +124,7 @@ paths:
         - $ref: '#/components/parameters/crease'
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
+        - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:json-refs
         - $ref: '#/components/parameters/IfNoneMatch'
@@ -173,6 +175,7 @@ paths:
         - $ref: '#/components/parameters/crease'
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
+        - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         - $ref: '#/components/parameters/width'
         - $ref: '#/components/parameters/height'
@@ -486,8 +489,8 @@ components:
     crease:
       name: crease
       in: query
-      description: 'method=inflate: smooth normals are split where faces meet at more than this many degrees (180: never); method=chip always splits them along its feature edges (only with normals=smooth)'
-      schema: {type: number, minimum: 0, maximum: 180, default: 60}
+      description: 'method=inflate: smooth normals are split where faces'' normals differ by more than this many degrees (180: never); method=chip always splits them along its feature edges (only with normals=smooth)'
+      schema: {type: number, minimum: 0, maximum: 180, default: 180}
       x-rock-methods: [inflate]
       x-rock-in-key: true
     mix:
@@ -502,6 +505,13 @@ components:
       in: query
       description: 'the rock''s material: its preview shader and its exported PBR colour and roughness (5.1.2)'
       schema: {type: string, enum: [granite, basalt, sandstone, limestone, gem], default: 'granite'}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    density:
+      name: density
+      in: query
+      description: 'kg/m³ for the rigid body''s mass and inertia (granite 2,700; pumice 500, iron ore 5,000+)'
+      schema: {type: number, minimum: 500, maximum: 8000, default: 2700}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true
     seed:
@@ -683,7 +693,7 @@ components:
         in_key: {type: boolean}
     RockInfo:
       type: object
-      required: [key, params, vertices, triangles, bbox, area, volume, shape, links]
+      required: [key, params, vertices, triangles, bbox, area, volume, shape, physics, links]
       properties:
         key: {type: string}
         canonical: {type: string, description: The canonical parameter text the key hashes.}
@@ -708,6 +718,17 @@ components:
             s_over_i: {type: number}
             zingg: {type: string, enum: [equant, disc, rod, blade]}
             sphericity: {type: number, description: "Wadell's π^⅓(6V)^⅔/A, 1 for a ball"}
+        physics:
+          type: object
+          description: The rock as a rigid body at `density`, exact for the closed mesh (divergence theorem). The GLB carries the same on its node (OMI_physics_body motion, and extras.rockd.physics).
+          required: [mass, center_of_mass, inertia, principal_moments, principal_axes, orientation]
+          properties:
+            mass: {type: number, description: kg}
+            center_of_mass: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: m}
+            inertia: {type: array, items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}, description: "kg·m² about the centre of mass, 3×3"}
+            principal_moments: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: "kg·m², descending"}
+            principal_axes: {type: array, items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}, description: Unit and right-handed.}
+            orientation: {type: array, items: {type: number}, minItems: 4, maxItems: 4, description: "Quaternion x, y, z, w from the mesh's axes onto the principal axes"}
         links:
           type: object
           properties:

@@ -3,6 +3,7 @@
 // Every case reports ns per output triangle and its time as a ratio to memcpy of the same number
 // of output bytes, measured in the same run, since the machines here are shared and noisy.
 #include <benchmark/benchmark.h>
+#include <meshoptimizer.h>
 
 #include <algorithm>
 #include <chrono>
@@ -85,6 +86,34 @@ void BM_VertexBuffer(benchmark::State& state) {
   report(state, start, mesh.triangles.size(), bytes);
 }
 BENCHMARK(BM_VertexBuffer)->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
+
+// The vertex cache order of the exported buffer: ACMR (vertex shader runs per triangle with a
+// 16-entry FIFO cache; 3 is none reused, 0.5 the limit for large meshes) of the generator's own
+// triangle order and of the buffer after meshopt_optimizeVertexCache, for smooth normals (shared
+// vertices). The time is that of make_vertex_buffer, optimisation included.
+void BM_VertexCacheOrder(benchmark::State& state) {
+  rock::Params p = icosa(static_cast<int>(state.range(0)));
+  if (state.range(1)) {
+    p.method = rock::Method::chip;
+    p.unit = 0.03;
+  }
+  const rock::Mesh mesh = rock::generate(p);
+  const rock::CreasedVertices split = rock::split_at_creases(mesh);
+  const auto before =
+      meshopt_analyzeVertexCache(split.corner_vertex.data(), split.corner_vertex.size(), split.source.size(), 16, 0, 0);
+  rock::VertexBuffer vb;
+  for (auto _ : state) {
+    vb = rock::make_vertex_buffer(mesh, rock::Normals::smooth, 0);
+    benchmark::DoNotOptimize(vb.indices.data());
+  }
+  const auto after = meshopt_analyzeVertexCache(vb.indices.data(), vb.indices.size(), vb.vertex_count(), 16, 0, 0);
+  if (vb.vertex_count() != split.source.size()) state.SkipWithError("the optimised buffer lost or gained vertices");
+  state.SetLabel(state.range(1) ? "chip" : "inflate");
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+  state.counters["acmr_before"] = before.acmr;
+  state.counters["acmr_after"] = after.acmr;
+}
+BENCHMARK(BM_VertexCacheOrder)->Args({5, 0})->Args({7, 0})->Args({5, 1})->Unit(benchmark::kMicrosecond);
 
 // GLB encoding of a vertex buffer: the JSON and the container around one copy of the data.
 void BM_EncodeGlb(benchmark::State& state) {

@@ -12,6 +12,7 @@ add_library(rock_core STATIC
   src/shape.cpp
   src/material.cpp
   src/occlusion.cpp
+  src/physics.cpp
   src/chip.cpp
   src/polygon_mesh.cpp
   src/generate.cpp
@@ -21,8 +22,10 @@ add_library(rock_core STATIC
 add_library(rock::core ALIAS rock_core)
 set_target_properties(rock_core PROPERTIES EXPORT_NAME core OUTPUT_NAME rock_core)
 target_include_directories(rock_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-# Both are private to the .cpp files; a static library still hands xxhash to the final link.
+# All are private to the .cpp files; a static library still hands them to the final link.
+# meshoptimizer (vertex cache and fetch order) is a shared library: the package finds it again.
 target_link_libraries(rock_core PRIVATE $<BUILD_INTERFACE:PkgConfig::XXHASH> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                                        meshoptimizer::meshoptimizer
                                 INTERFACE $<INSTALL_INTERFACE:xxhash>)
 
 include(GNUInstallDirs)

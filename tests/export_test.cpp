@@ -80,6 +80,25 @@ TEST(Export, GlbAndGltfRoundTripThroughTinygltf) {
     }
 }
 
+// The node is a dynamic rigid body (OMI_physics_body): mass, centre and principal inertia.
+TEST(Export, TheNodeCarriesItsRigidBody) {
+  const Params p = params({{"preset", "block"}, {"seed", "2"}, {"density", "2500"}});
+  const Mesh mesh = generate(p);
+  const RigidBody body = rigid_body(mesh, 2500);
+  const tinygltf::Model m = load(encode_rock(mesh, p), true);
+  ASSERT_EQ(m.nodes.size(), 1u);
+  ASSERT_TRUE(m.nodes[0].extensions.count("OMI_physics_body"));
+  const auto& motion = m.nodes[0].extensions.at("OMI_physics_body").Get("motion");
+  EXPECT_EQ(motion.Get("type").Get<std::string>(), "dynamic");
+  EXPECT_DOUBLE_EQ(motion.Get("mass").GetNumberAsDouble(), body.mass);
+  EXPECT_DOUBLE_EQ(motion.Get("centerOfMass").Get(1).GetNumberAsDouble(), body.center_of_mass.y);
+  EXPECT_DOUBLE_EQ(motion.Get("inertiaDiagonal").Get(0).GetNumberAsDouble(), body.principal_moments[0]);
+  EXPECT_EQ(motion.Get("inertiaOrientation").ArrayLen(), 4u);
+  EXPECT_EQ(m.extensionsUsed, std::vector<std::string>{"OMI_physics_body"});
+  EXPECT_DOUBLE_EQ(m.nodes[0].extras.Get("rockd").Get("physics").Get("inertia").Get(2).Get(2).GetNumberAsDouble(),
+                   body.inertia[2][2]);
+}
+
 // Each material has its own PBR colour and roughness, the preview's mean colour.
 TEST(Export, EveryMaterialHasItsOwnPbrFactors) {
   std::vector<std::vector<double>> colours;

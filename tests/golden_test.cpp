@@ -21,17 +21,17 @@ struct Golden {
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0xc1c1544906c070e3ull},
+    {{{"seed", "42"}}, 0xad92c5d033182505ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0x480693e7040aa526ull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xfd0fd56980676ed2ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x4df53830dc87eb98ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xb751a1150279e46aull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x89e3ff3ecff1a278ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x01ba4a7a065ef0b7ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0xa9bfbc8df92d60d8ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x0896d5eff62b5306ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x3c7e5afbd2f54e3eull},
+     0xae0380530e0450dfull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xcc0abe365e37e84aull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xfdf504fd907e2f26ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x535c10f311d724beull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x4bc326aba74b284aull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x0dd739f1e7afa3d7ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x4315660e55c1bee2ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xd392167e7550228eull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xf19dcdc7cbe5a9eaull},
 };
 
 std::string hex(std::uint64_t h) {

@@ -115,4 +115,18 @@ inline std::string check_star_shaped(const Mesh& m, Vec3 c = {}) {
   return {};
 }
 
+// A unit cube centred on the origin, twelve outward triangles.
+inline Mesh unit_cube() {
+  Mesh m;
+  m.positions = {{-.5, -.5, -.5}, {.5, -.5, -.5}, {.5, .5, -.5}, {-.5, .5, -.5},
+                 {-.5, -.5, .5},  {.5, -.5, .5},  {.5, .5, .5},  {-.5, .5, .5}};
+  const std::array<std::array<std::uint32_t, 4>, 6> quads = {
+      {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
+  for (const auto& q : quads) {
+    m.triangles.push_back({q[0], q[1], q[2]});
+    m.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return m;
+}
+
 }  // namespace rock::test

@@ -203,6 +203,13 @@ TEST(Server, RockJsonHasMetadataAndLinks) {
   EXPECT_GT(shape["sphericity"].get<double>(), 0.5);
   EXPECT_LE(shape["sphericity"].get<double>(), 1.0);
   EXPECT_EQ(shape["zingg"], rock::to_string(rock::shape_stats(mesh).zingg));
+  // The rigid body at the density asked for: mass = density × volume, a symmetric tensor.
+  const auto& physics = j["physics"];
+  EXPECT_NEAR(physics["mass"].get<double>(), 2700 * rock::mesh_stats(mesh).volume, 1e-9);
+  EXPECT_EQ(physics["inertia"][0][1], physics["inertia"][1][0]);
+  EXPECT_EQ(physics["principal_moments"].size(), 3u);
+  const auto heavy = nlohmann::json::parse(c.Get("/rock.json?seed=3&base=octa&iterations=2&density=5400")->body);
+  EXPECT_NEAR(heavy["physics"]["mass"].get<double>(), 2 * physics["mass"].get<double>(), 1e-9);
   auto rod = c.Get("/rock.json?seed=3&shape=rod");
   EXPECT_EQ(nlohmann::json::parse(rod->body)["shape"]["zingg"], "rod");
   for (const char* link : {"glb", "gltf", "obj", "preview"})

@@ -24,19 +24,6 @@ Params parsed(std::vector<RawParam> raw) {
   return p ? p.value() : Params{};
 }
 
-Mesh unit_cube() {
-  Mesh m;
-  m.positions = {{-.5, -.5, -.5}, {.5, -.5, -.5}, {.5, .5, -.5}, {-.5, .5, -.5},
-                 {-.5, -.5, .5},  {.5, -.5, .5},  {.5, .5, .5},  {-.5, .5, .5}};
-  const std::array<std::array<std::uint32_t, 4>, 6> quads = {
-      {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return m;
-}
-
 Mesh unit_sphere(int iterations) {
   Params p;
   p.iterations = iterations;
@@ -49,7 +36,7 @@ Mesh unit_sphere(int iterations) {
 }
 
 TEST(Shape, BoxMomentsAndExtentsAreExact) {
-  Mesh m = unit_cube();
+  Mesh m = test::unit_cube();
   for (Vec3& p : m.positions) p = Vec3{p.x * 4, p.y * 1, p.z * 2} + Vec3{1, 2, 3};  // 4 × 1 × 2, off-centre
   const SolidMoments s = solid_moments(m);
   EXPECT_NEAR(s.volume, 8, 1e-12);

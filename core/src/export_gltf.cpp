@@ -50,18 +50,45 @@ void write_binary(const VertexBuffer& vb, const Layout& l, char* out) {
   std::memset(idx + l.index_bytes, 0, l.total() - 2 * l.attr_bytes - l.index_bytes);
 }
 
+json vec3(Vec3 v) { return json::array({v.x, v.y, v.z}); }
+
+// The rock's node: its mesh, and as a dynamic rigid body when the physics is known.
+json rock_node(const ExportInfo& info) {
+  json node = {{"name", "rock-" + info.key.hex()}, {"mesh", 0}};
+  if (!info.body) return node;
+  const RigidBody& b = *info.body;
+  node["extensions"]["OMI_physics_body"]["motion"] = {
+      {"type", "dynamic"},
+      {"mass", b.mass},
+      {"centerOfMass", vec3(b.center_of_mass)},
+      {"inertiaDiagonal", b.principal_moments},
+      {"inertiaOrientation", b.orientation},
+  };
+  json tensor = json::array();
+  for (const auto& row : b.inertia) tensor.push_back(row);
+  node["extras"]["rockd"]["physics"] = {
+      {"mass", b.mass},
+      {"center_of_mass", vec3(b.center_of_mass)},
+      {"inertia", tensor},
+      {"principal_moments", b.principal_moments},
+      {"principal_axes",
+       json::array({vec3(b.principal_axes[0]), vec3(b.principal_axes[1]), vec3(b.principal_axes[2])})},
+  };
+  return node;
+}
+
 json document(const VertexBuffer& vb, const Layout& l, const ExportInfo& info, json buffer) {
   json params = json::object();
   for (const auto& [name, value] : info.fields) params[name] = value;
   const MaterialLook look = material_look(info.material);
-  return json{
+  json doc = json{
       {"asset",
        {{"version", "2.0"},
         {"generator", std::string("rockd ") + kRockdVersion},
         {"extras", {{"rockd", {{"key", info.key.hex()}, {"canonical", info.key.text}, {"params", params}}}}}}},
       {"scene", 0},
       {"scenes", json::array({{{"nodes", {0}}}})},
-      {"nodes", json::array({{{"name", "rock-" + info.key.hex()}, {"mesh", 0}}})},
+      {"nodes", json::array({rock_node(info)})},
       {"meshes", json::array({{{"name", "rock"},
                                {"primitives", json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}},
                                                             {"indices", 2},
@@ -97,6 +124,8 @@ json document(const VertexBuffer& vb, const Layout& l, const ExportInfo& info, j
        })},
       {"buffers", json::array({std::move(buffer)})},
   };
+  if (info.body) doc["extensionsUsed"] = json::array({"OMI_physics_body"});
+  return doc;
 }
 
 void append_u32(std::string& out, std::uint32_t v) {
@@ -130,7 +159,7 @@ void append_base64(std::string& out, const char* data, std::size_t n) {
 }  // namespace
 
 ExportInfo export_info(const Params& params) {
-  return {canonical_key(params), canonical_fields(params), params.material};
+  return {canonical_key(params), canonical_fields(params), params.material, std::nullopt};
 }
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info) {
@@ -177,7 +206,9 @@ std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info
 }
 
 std::string encode_rock(const Mesh& mesh, const Params& params) {
-  return encode(make_vertex_buffer(mesh, params.normals, params.mix), params.format, export_info(params));
+  ExportInfo info = export_info(params);
+  info.body = rigid_body(mesh, params.density);
+  return encode(make_vertex_buffer(mesh, params.normals, params.mix), params.format, info);
 }
 
 }  // namespace rock

@@ -1,5 +1,7 @@
 #include "rock/normals.hpp"
 
+#include <meshoptimizer.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -47,6 +49,19 @@ std::vector<std::uint32_t> edge_neighbours(const Mesh& mesh) {
     }
   }
   return out;
+}
+
+// GPU order (meshoptimizer): triangles reordered for the post-transform vertex cache (Forsyth's
+// method), then vertices in the order the triangles first use them, so fetches stream.
+void optimize_for_gpu(VertexBuffer& vb) {
+  const std::size_t n = vb.vertex_count();
+  if (n == 0) return;
+  meshopt_optimizeVertexCache(vb.indices.data(), vb.indices.data(), vb.indices.size(), n);
+  std::vector<unsigned int> remap(n);
+  meshopt_optimizeVertexFetchRemap(remap.data(), vb.indices.data(), vb.indices.size(), n);
+  meshopt_remapIndexBuffer(vb.indices.data(), vb.indices.data(), vb.indices.size(), remap.data());
+  meshopt_remapVertexBuffer(vb.positions.data(), vb.positions.data(), n, 3 * sizeof(float), remap.data());
+  meshopt_remapVertexBuffer(vb.normals.data(), vb.normals.data(), n, 3 * sizeof(float), remap.data());
 }
 
 bool is_crease(const std::vector<Edge>& creases, std::uint32_t a, std::uint32_t b) {
@@ -194,6 +209,7 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
       }
     }
   }
+  optimize_for_gpu(vb);
   for (int a = 0; a < 3; ++a) {
     vb.min[a] = vb.positions.empty() ? 0 : vb.positions[a];
     vb.max[a] = vb.min[a];

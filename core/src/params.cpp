@@ -30,10 +30,11 @@ constexpr std::array kPresets = {
            "base=icosa movement=edge iterations=2 k=0.25 growth=0.6,0.9 squash_y=0.45,0.6 squash_z=0.6,0.8 "
            "shape=disc normals=smooth material=basalt",
            "a smooth flat basalt pebble, 2 steps (fig. 15)"},
-    Preset{"chunky", "base=icosa movement=edge iterations=3 phase1=2 k=0.3 growth=0.2,1.6 material=granite",
+    Preset{"chunky", "base=icosa movement=edge iterations=3 phase1=2 k=0.3 growth=0.2,1.6 crease=45 material=granite",
            "two full and one half step with wide growth (fig. 31)"},
     Preset{"lumpy",
-           "base=icosa movement=edge iterations=4 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02 material=sandstone",
+           "base=icosa movement=edge iterations=4 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02 crease=45 "
+           "material=sandstone",
            "two full and two half steps, strong features, sandstone (fig. 32)"},
     Preset{"menhir",
            "base=icosa movement=edge iterations=4 phase1=3 k=0.25 growth=0.4,1.2 shape=rod roughness=0.01 "
@@ -122,9 +123,10 @@ constexpr std::array kFields = {
     enumeration<&P::format>("format", kFormats, "body format; over HTTP the Accept header decides when it is absent")
         .not_in_key(),
     enumeration<&P::normals>("normals", kNormals, "exported normals; mix interpolates flat and smooth by mix (3.4.2)"),
-    number<&P::crease>("crease", 0, 180,
-                       "smooth normals are split where faces meet at more than this many degrees (180: never); "
-                       "method=chip always splits them along its feature edges")
+    number<&P::crease>(
+        "crease", 0, 180,
+        "smooth normals are split where faces' normals differ by more than this many degrees (180: never); "
+        "method=chip always splits them along its feature edges")
         .only_for(kInflate)
         .when("normals", "smooth"),
     number<&P::mix>("mix", 0, 1, "flat (0) ↔ phong (1) interpolation, for normals=mix and previews")
@@ -132,6 +134,8 @@ constexpr std::array kFields = {
     enumeration<&P::material>(
         "material", kMaterials,
         "the rock's material: its preview shader and its exported PBR colour and roughness (5.1.2)"),
+    number<&P::density>("density", 500, 8000,
+                        "kg/m³ for the rigid body's mass and inertia (granite 2,700; pumice 500, iron ore 5,000+)"),
     integer<&P::seed>("seed", 0, UINT64_MAX, "random seed; the same parameters give byte-identical output"),
 };
 

@@ -8,6 +8,7 @@
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/physics.hpp"
 #include "rock/render/preview_params.hpp"
 #include "rock/shape.hpp"
 #include "rockd/embedded.hpp"
@@ -271,6 +272,19 @@ nlohmann::json shape_json(const rock::ShapeStats& s) {
           {"zingg", rock::to_string(s.zingg)},
           {"sphericity", s.sphericity}};
 }
+
+// The rock as a rigid body at the request's density: what a server-side physics engine needs.
+nlohmann::json physics_json(const rock::RigidBody& b) {
+  auto vec = [](rock::Vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+  nlohmann::json tensor = nlohmann::json::array();
+  for (const auto& row : b.inertia) tensor.push_back(row);
+  return {{"mass", b.mass},
+          {"center_of_mass", vec(b.center_of_mass)},
+          {"inertia", tensor},
+          {"principal_moments", b.principal_moments},
+          {"principal_axes", {vec(b.principal_axes[0]), vec(b.principal_axes[1]), vec(b.principal_axes[2])}},
+          {"orientation", b.orientation}};
+}
 }  // namespace
 
 void RockService::handle_rock_json(const httplib::Request& req, httplib::Response& res) {
@@ -301,6 +315,7 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
         {"area", s.area},
         {"volume", s.volume},
         {"shape", shape_json(rock::shape_stats(mesh))},
+        {"physics", physics_json(rock::rigid_body(mesh, params.density))},
         {"links",
          {{"glb", base + "/rock?" + q + "&format=glb"},
           {"gltf", base + "/rock?" + q + "&format=gltf"},

@@ -19,7 +19,7 @@
 
 namespace rock {
 
-inline constexpr int kGeneratorVersion = 3;  // 3: shape, seeded chip boxes, creases, materials
+inline constexpr int kGeneratorVersion = 3;  // 3: shape, chip boxes by seed, creases, materials, physics, GPU order
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,

@@ -5,11 +5,13 @@
 // parameter text and the key: glTF in asset.extras.rockd, OBJ in its header comment.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "rock/canonical_key.hpp"
 #include "rock/normals.hpp"
 #include "rock/params.hpp"
+#include "rock/physics.hpp"
 
 namespace rock {
 
@@ -17,6 +19,10 @@ struct ExportInfo {
   CanonicalKey key;
   std::vector<std::pair<std::string, std::string>> fields;  // canonical_fields(params)
   Material material = Material::granite;
+  // The rock as a rigid body: glTF carries it on the node as OMI_physics_body (a dynamic body
+  // with mass, centre of mass and the inertia's principal moments and orientation) and in the
+  // node's extras.rockd.physics with the whole tensor. None: no physics in the file.
+  std::optional<RigidBody> body;
 };
 ExportInfo export_info(const Params& params);
 
@@ -25,7 +31,8 @@ ExportInfo export_info(const Params& params);
 // every index fits), one PBR material, a node and a scene; .gltf embeds the buffer as a data URI.
 std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info);
 
-// The whole last leg for a generated mesh: vertex buffer for params.normals, then params.format.
+// The whole last leg for a generated mesh: vertex buffer for params.normals, its rigid body at
+// params.density, then params.format.
 std::string encode_rock(const Mesh& mesh, const Params& params);
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info);

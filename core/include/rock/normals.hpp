@@ -39,6 +39,8 @@ struct VertexBuffer {
   std::size_t vertex_count() const { return positions.size() / 3; }
 };
 
+// Every buffer is in GPU order: triangles reordered for the vertex cache and vertices for fetch
+// (meshoptimizer), so the same mesh in another order is another file.
 // normals=smooth shares vertices and uses vertex normals, split along the mesh's creases. normals=flat gives each
 // triangle its own three vertices with the face normal; normals=mix does the same with normalize(lerp(face, vertex,
 // mix)) (3.4.2), so mix = 0 is flat and mix = 1 is smooth.

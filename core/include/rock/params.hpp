@@ -50,9 +50,10 @@ struct Params {
   double size = 1;
   Format format = Format::glb;
   Normals normals = Normals::smooth;
-  double crease = 60;  // degrees
+  double crease = 180;  // degrees: off unless asked (presets ask where rocks have fracture-like edges)
   double mix = 0.5;
   Material material = Material::granite;
+  double density = 2700;  // kg/m³: granite
 
   // method=chip (thesis 3.3): a box of relative dimensions, segmented edges, corner chipping.
   Vec3d box{1.0, 0.55, 0.75};  // lying flat: the short side up
