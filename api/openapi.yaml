@@ -52,6 +52,7 @@ paths:
         - $ref: '#/components/parameters/crease'
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
+        - $ref: '#/components/parameters/lod'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:mesh-refs
@@ -124,6 +125,7 @@ paths:
         - $ref: '#/components/parameters/crease'
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
+        - $ref: '#/components/parameters/lod'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:json-refs
@@ -175,6 +177,7 @@ paths:
         - $ref: '#/components/parameters/crease'
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
+        - $ref: '#/components/parameters/lod'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         - $ref: '#/components/parameters/width'
@@ -507,6 +510,13 @@ components:
       schema: {type: string, enum: [granite, basalt, sandstone, limestone, gem], default: 'granite'}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true
+    lod:
+      name: lod
+      in: query
+      description: 'level of detail: at most ½^lod of the full rock''s triangles (meshopt_simplify)'
+      schema: {type: integer, minimum: 0, maximum: 4, default: 0}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
     density:
       name: density
       in: query
@@ -693,7 +703,7 @@ components:
         in_key: {type: boolean}
     RockInfo:
       type: object
-      required: [key, params, vertices, triangles, bbox, area, volume, shape, physics, links]
+      required: [key, params, vertices, triangles, bbox, area, volume, shape, physics, lods, links]
       properties:
         key: {type: string}
         canonical: {type: string, description: The canonical parameter text the key hashes.}
@@ -718,6 +728,17 @@ components:
             s_over_i: {type: number}
             zingg: {type: string, enum: [equant, disc, rod, blade]}
             sphericity: {type: number, description: "Wadell's π^⅓(6V)^⅔/A, 1 for a ball"}
+        lods:
+          type: array
+          description: Levels of detail 0 … 4 of this rock (lod=0 is the full mesh), made with meshopt_simplify and checked closed, oriented and free of self-intersections.
+          items:
+            type: object
+            required: [lod, triangles, error, glb]
+            properties:
+              lod: {type: integer}
+              triangles: {type: integer}
+              error: {type: number, description: Upper bound of the deformation from level 0, relative to the size.}
+              glb: {type: string, format: uri}
         physics:
           type: object
           description: The rock as a rigid body at `density`, exact for the closed mesh (divergence theorem). The GLB carries the same on its node (OMI_physics_body motion, and extras.rockd.physics).

@@ -13,6 +13,7 @@ add_library(rock_core STATIC
   src/material.cpp
   src/occlusion.cpp
   src/physics.cpp
+  src/lod.cpp
   src/chip.cpp
   src/polygon_mesh.cpp
   src/generate.cpp

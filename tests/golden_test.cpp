@@ -21,17 +21,18 @@ struct Golden {
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0xad92c5d033182505ull},
+    {{{"seed", "42"}}, 0x03d4d4f2cd781a62ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0xae0380530e0450dfull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xcc0abe365e37e84aull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0xfdf504fd907e2f26ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x535c10f311d724beull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x4bc326aba74b284aull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x0dd739f1e7afa3d7ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x4315660e55c1bee2ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xd392167e7550228eull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xf19dcdc7cbe5a9eaull},
+     0x3cee25818bad97fdull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xb645a8470a73fd54ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x142629f41241571aull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x509a984f22366826ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x65a3bc6a0b9397a6ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x84348705b4cc0784ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0xeb1fc2b097bd1015ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x0f0d72551c123b9bull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xb418ccfabf28bbf7ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x730aa18d7804d923ull},
 };
 
 std::string hex(std::uint64_t h) {

@@ -210,6 +210,21 @@ TEST(Server, RockJsonHasMetadataAndLinks) {
   EXPECT_EQ(physics["principal_moments"].size(), 3u);
   const auto heavy = nlohmann::json::parse(c.Get("/rock.json?seed=3&base=octa&iterations=2&density=5400")->body);
   EXPECT_NEAR(heavy["physics"]["mass"].get<double>(), 2 * physics["mass"].get<double>(), 1e-9);
+  // Every level of detail, with its triangles, its error and a link that serves it.
+  const auto& lods = j["lods"];
+  ASSERT_EQ(lods.size(), 5u);
+  EXPECT_EQ(lods[0]["triangles"], 128);
+  for (std::size_t n = 1; n < lods.size(); ++n) {
+    EXPECT_LE(lods[n]["triangles"].get<int>(), lods[n - 1]["triangles"].get<int>());
+    EXPECT_GE(lods[n]["error"].get<double>(), lods[n - 1]["error"].get<double>());
+  }
+  const std::string lod2 = lods[2]["glb"];
+  ASSERT_NE(lod2.find("lod=2"), std::string::npos);
+  auto lod2_body = c.Get(lod2.substr(std::string("http://rocks.example:9000").size()));
+  ASSERT_EQ(lod2_body->status, 200);
+  auto lod2_params = rock::parse_params(
+      std::vector<rock::RawParam>{{"seed", "3"}, {"base", "octa"}, {"iterations", "2"}, {"lod", "2"}});
+  EXPECT_EQ(lod2_body->body, rock::encode_rock(rock::generate(lod2_params.value()), lod2_params.value()));
   auto rod = c.Get("/rock.json?seed=3&shape=rod");
   EXPECT_EQ(nlohmann::json::parse(rod->body)["shape"]["zingg"], "rod");
   for (const char* link : {"glb", "gltf", "obj", "preview"})

@@ -5,6 +5,7 @@
 
 #include "rock/chip.hpp"
 #include "rock/inflate.hpp"
+#include "rock/lod.hpp"
 #include "rock/noise.hpp"
 #include "rock/normals.hpp"
 #include "rock/shape.hpp"
@@ -31,8 +32,8 @@ void scale_to_size(Mesh& mesh, double size) {
   for (Vec3& p : mesh.positions) p = p * s;
 }
 
-Mesh generate(const Params& params) {
-  assert(!validate(params) && "generate() needs valid Params: call parse_params() or validate() first");
+namespace {
+Mesh full_rock(const Params& params) {
   if (params.method == Method::chip) {
     ChipRock rock = chip_rock(params);  // roughened inside: it knows its corners
     Mesh mesh = std::move(rock.mesh);
@@ -47,6 +48,20 @@ Mesh generate(const Params& params) {
   scale_to_size(mesh, params.size);
   if (params.normals == Normals::smooth) mesh.creases = crease_edges(mesh, params.crease);
   return mesh;
+}
+}  // namespace
+
+std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int levels) {
+  // A chipped rock's feature edges do not survive collapses; its simplified faces meet at 30° or more.
+  const double crease = params.normals != Normals::smooth ? 180 : params.method == Method::chip ? 30 : params.crease;
+  return lod_chain(full, levels, crease);
+}
+
+Mesh generate(const Params& params) {
+  assert(!validate(params) && "generate() needs valid Params: call parse_params() or validate() first");
+  Mesh mesh = full_rock(params);
+  if (params.lod == 0) return mesh;
+  return std::move(rock_lods(mesh, params, params.lod)[static_cast<std::size_t>(params.lod)].mesh);
 }
 
 }  // namespace rock

@@ -134,6 +134,7 @@ constexpr std::array kFields = {
     enumeration<&P::material>(
         "material", kMaterials,
         "the rock's material: its preview shader and its exported PBR colour and roughness (5.1.2)"),
+    integer<&P::lod>("lod", 0, 4, "level of detail: at most ½^lod of the full rock's triangles (meshopt_simplify)"),
     number<&P::density>("density", 500, 8000,
                         "kg/m³ for the rigid body's mass and inertia (granite 2,700; pumice 500, iron ore 5,000+)"),
     integer<&P::seed>("seed", 0, UINT64_MAX, "random seed; the same parameters give byte-identical output"),

@@ -287,6 +287,24 @@ nlohmann::json physics_json(const rock::RigidBody& b) {
 }
 }  // namespace
 
+nlohmann::json RockService::lods_json(const rock::Params& params, const std::string& host) {
+  rock::Params full = params;
+  full.lod = 0;
+  const auto mesh = mesh_for(full, rock::canonical_key(full).hex());
+  nlohmann::json out = nlohmann::json::array();
+  if (!mesh) return out;
+  const auto chain = rock::rock_lods(*mesh, full, rock::kMaxLod);
+  for (std::size_t level = 0; level < chain.size(); ++level) {
+    rock::Params at = full;
+    at.lod = static_cast<int>(level);
+    out.push_back({{"lod", level},
+                   {"triangles", chain[level].mesh.triangles.size()},
+                   {"error", chain[level].error},
+                   {"glb", "http://" + host + "/rock?" + canonical_query(at) + "&format=glb"}});
+  }
+  return out;
+}
+
 void RockService::handle_rock_json(const httplib::Request& req, httplib::Response& res) {
   auto raw = parse_query(req.target);
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
@@ -316,6 +334,7 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
         {"volume", s.volume},
         {"shape", shape_json(rock::shape_stats(mesh))},
         {"physics", physics_json(rock::rigid_body(mesh, params.density))},
+        {"lods", lods_json(params, host)},
         {"links",
          {{"glb", base + "/rock?" + q + "&format=glb"},
           {"gltf", base + "/rock?" + q + "&format=gltf"},

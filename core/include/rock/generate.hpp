@@ -5,13 +5,21 @@
 // may call it at once, and the same Params give the same mesh, bit for bit, everywhere.
 #pragma once
 
+#include <vector>
+
+#include "rock/lod.hpp"
 #include "rock/mesh.hpp"
 #include "rock/params.hpp"
 
 namespace rock {
 
 // Preconditions: validate(params) succeeded (parse_params guarantees it); asserted in debug builds.
+// With lod > 0 it is level `lod` of rock_lods() of the full rock.
 Mesh generate(const Params& params);
+
+// Levels 0 … `levels` of the rock whose full mesh (lod=0) is `full`, made as generate() makes
+// them: the same bytes as asking for each level on its own.
+std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int levels);
 
 // The roughness pass (thesis 5.1.2): every vertex moves along its own ray by
 // roughness · extent · fBm(p), 5 octaves of the seeded gradient noise. It moves radially rather

@@ -54,6 +54,7 @@ struct Params {
   double mix = 0.5;
   Material material = Material::granite;
   double density = 2700;  // kg/m³: granite
+  int lod = 0;            // level of detail: ½^lod of the triangles (rock/lod.hpp)
 
   // method=chip (thesis 3.3): a box of relative dimensions, segmented edges, corner chipping.
   Vec3d box{1.0, 0.55, 0.75};  // lying flat: the short side up

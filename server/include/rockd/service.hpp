@@ -95,6 +95,8 @@ class RockService {
   // The mesh of `params`: from the mesh cache, from a generation under way, or generated now
   // within the admission limits (nullptr when no slot was free in time).
   std::shared_ptr<const rock::Mesh> mesh_for(const rock::Params& params, const std::string& key);
+  // /rock.json's "lods": every level's triangles, error (relative to the size) and link.
+  nlohmann::json lods_json(const rock::Params& params, const std::string& host);
   // The rock's parameters, or nullopt after answering 400: malformed, out of range, or over
   // --max-triangles (naming iterations, or unit for method=chip).
   std::optional<rock::Params> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;

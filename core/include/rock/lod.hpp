@@ -1,0 +1,37 @@
+// rock/lod.hpp — levels of detail: the rock simplified to ½ⁿ of its triangles (n = 1 … 4) with
+// meshoptimizer's error-bounded edge-collapse simplifier (meshopt_simplify, quadric error; never
+// the sloppy one), each level from the one before it, or from level 0 when that fails.
+//
+// Every level stays a closed, consistently oriented 2-manifold without self-intersections, as
+// the full rock is, and without slivers (it need not stay star-shaped: a collapse on a steep
+// flank may tilt a triangle past the origin's ray without folding anything). A level that fails
+// the check is made again with another target within ±10 % of ½ⁿ (another sequence of
+// collapses), and if none passes it repeats the one before it. The error is meshoptimizer's measure of the
+// deformation, added up along the chain and given as a fraction of the rock's size.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rock/mesh.hpp"
+
+namespace rock {
+
+constexpr int kMaxLod = 4;
+
+struct LodLevel {
+  Mesh mesh;
+  double error = 0;  // upper bound of the deformation from level 0, relative to the longest extent
+};
+
+// Levels 0 … `levels` of `full` (level 0 is `full` itself). `crease_degrees` marks the creases of
+// each simplified level again (the full mesh's own creases do not survive collapses); 180: none.
+std::vector<LodLevel> lod_chain(const Mesh& full, int levels, double crease_degrees);
+
+// "" when the mesh is a closed, consistently oriented 2-manifold (every directed edge once, and
+// its reverse) with positive volume and no two triangles without a shared vertex intersecting
+// (separating-axis test over a uniform grid); else what breaks.
+std::string check_closed_manifold(const Mesh& mesh);
+std::string check_no_self_intersections(const Mesh& mesh);
+
+}  // namespace rock
