@@ -35,6 +35,7 @@ endforeach()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)
 find_package(nlohmann_json REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(Threads REQUIRED)

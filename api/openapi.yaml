@@ -53,6 +53,9 @@ paths:
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
         - $ref: '#/components/parameters/lod'
+        - $ref: '#/components/parameters/lods'
+        - $ref: '#/components/parameters/collider'
+        - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:mesh-refs
@@ -126,6 +129,9 @@ paths:
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
         - $ref: '#/components/parameters/lod'
+        - $ref: '#/components/parameters/lods'
+        - $ref: '#/components/parameters/collider'
+        - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:json-refs
@@ -178,6 +184,9 @@ paths:
         - $ref: '#/components/parameters/mix'
         - $ref: '#/components/parameters/material'
         - $ref: '#/components/parameters/lod'
+        - $ref: '#/components/parameters/lods'
+        - $ref: '#/components/parameters/collider'
+        - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         - $ref: '#/components/parameters/width'
@@ -515,6 +524,27 @@ components:
       in: query
       description: 'level of detail: at most ½^lod of the full rock''s triangles (meshopt_simplify)'
       schema: {type: integer, minimum: 0, maximum: 4, default: 0}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    lods:
+      name: lods
+      in: query
+      description: 'glTF: every coarser level too, as nodes <name>_LOD1 … under MSFT_lod on <name>_LOD0'
+      schema: {type: boolean, default: false}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    collider:
+      name: collider
+      in: query
+      description: 'collision shape shipped with the rock: none, its convex hull, or its oriented box'
+      schema: {type: string, enum: [none, hull, box], default: 'none'}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    hull_vertices:
+      name: hull_vertices
+      in: query
+      description: 'most vertices of collider=hull (PhysX allows 255); it still contains every vertex (only with collider=hull)'
+      schema: {type: integer, minimum: 4, maximum: 255, default: 64}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true
     density:

@@ -14,6 +14,7 @@ add_library(rock_core STATIC
   src/occlusion.cpp
   src/physics.cpp
   src/lod.cpp
+  src/collider.cpp
   src/chip.cpp
   src/polygon_mesh.cpp
   src/generate.cpp
@@ -26,8 +27,8 @@ target_include_directories(rock_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
 # All are private to the .cpp files; a static library still hands them to the final link.
 # meshoptimizer (vertex cache and fetch order) is a shared library: the package finds it again.
 target_link_libraries(rock_core PRIVATE $<BUILD_INTERFACE:PkgConfig::XXHASH> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-                                        meshoptimizer::meshoptimizer
-                                INTERFACE $<INSTALL_INTERFACE:xxhash>)
+                                        meshoptimizer::meshoptimizer $<BUILD_INTERFACE:PkgConfig::QHULL>
+                                INTERFACE $<INSTALL_INTERFACE:xxhash> $<INSTALL_INTERFACE:qhull_r>)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -12,7 +12,7 @@ RUN ROCK_BOOTSTRAP_BUILD_ONLY=1 scripts/bootstrap && \
 
 FROM debian:bookworm-slim
 RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends \
-      libcpp-httplib0.11 libspdlog1.10 libfmt9 libxxhash0 libmeshoptimizer2d zlib1g libssl3 libbrotli1 curl \
+      libcpp-httplib0.11 libspdlog1.10 libfmt9 libxxhash0 libmeshoptimizer2d libqhull-r8.0 zlib1g libssl3 libbrotli1 curl \
       libegl1 libopengl0 libspng0 libegl-mesa0 libgl1-mesa-dri && \
     rm -rf /var/lib/apt/lists/* && \
     useradd --system --no-create-home --shell /usr/sbin/nologin rockd

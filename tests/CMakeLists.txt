@@ -7,6 +7,7 @@ add_executable(rock_tests
   shape_test.cpp
   physics_test.cpp
   lod_test.cpp
+  collider_test.cpp
 )
 target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 add_executable(rockd_tests server_test.cpp preview_server_test.cpp handler_fuzz_test.cpp)

@@ -99,6 +99,38 @@ TEST(Export, TheNodeCarriesItsRigidBody) {
                    body.inertia[2][2]);
 }
 
+// lods=true and collider=hull: one file for engines that take one — LOD nodes under MSFT_lod
+// with screen coverages, and the collider as a child node named for Godot's importer.
+TEST(Export, GameReadyGlbHasLodNodesAndACollider) {
+  const Params p = params({{"seed", "5"}, {"lods", "true"}, {"collider", "hull"}, {"hull_vertices", "32"}});
+  const Mesh mesh = generate(p);
+  const tinygltf::Model m = load(encode_rock(mesh, p), true);
+  const std::string name = "rock-" + canonical_key(p).hex();
+  ASSERT_EQ(m.nodes.size(), 6u);  // LOD0 … LOD4 and the collider
+  EXPECT_EQ(m.nodes[0].name, name + "_LOD0");
+  const auto& lod = m.nodes[0].extensions.at("MSFT_lod").Get("ids");
+  ASSERT_EQ(lod.ArrayLen(), 4u);
+  const auto chain = rock_lods(mesh, p, kMaxLod);
+  for (int n = 1; n <= 4; ++n) {
+    const auto& node = m.nodes[static_cast<std::size_t>(lod.Get(n - 1).GetNumberAsInt())];
+    EXPECT_EQ(node.name, name + "_LOD" + std::to_string(n));
+    const auto& indices = m.accessors[static_cast<std::size_t>(m.meshes[node.mesh].primitives[0].indices)];
+    EXPECT_EQ(indices.count, 3 * chain[n].mesh.triangles.size());
+  }
+  EXPECT_EQ(m.nodes[0].extras.Get("MSFT_screencoverage").ArrayLen(), 5u);
+  ASSERT_EQ(m.nodes[0].children.size(), 1u);
+  const auto& collider = m.nodes[static_cast<std::size_t>(m.nodes[0].children[0])];
+  EXPECT_EQ(collider.name, name + "-convcolonly");
+  EXPECT_EQ(collider.extensions.at("OMI_physics_body").Get("collider").Get("shape").GetNumberAsInt(), 0);
+  const auto& shape = m.extensions.at("OMI_physics_shape").Get("shapes").Get(0);
+  EXPECT_EQ(shape.Get("type").Get<std::string>(), "convex");
+  EXPECT_EQ(shape.Get("convex").Get("mesh").GetNumberAsInt(), collider.mesh);
+  EXPECT_EQ(m.meshes[collider.mesh].primitives[0].material, -1);  // no material: not for show
+  // Without them the file is the plain rock.
+  const Params plain = params({{"seed", "5"}});
+  EXPECT_EQ(load(encode_rock(generate(plain), plain), true).nodes.size(), 1u);
+}
+
 // Each material has its own PBR colour and roughness, the preview's mean colour.
 TEST(Export, EveryMaterialHasItsOwnPbrFactors) {
   std::vector<std::vector<double>> colours;

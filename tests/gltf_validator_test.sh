@@ -22,6 +22,10 @@ for shape in equant disc rod blade; do  # proportions steered, creases split, ev
   "$rockgen" -q --shape $shape --seed 6 --crease 20 --material sandstone -o "$dir/shape-$shape.glb"
   "$rockgen" -q --method chip --shape $shape --seed 6 --material limestone -o "$dir/chip-shape-$shape.gltf"
 done
+# Game-ready files: every level of detail as MSFT_lod nodes, a collider node, both methods.
+"$rockgen" -q --seed 3 --lods true --collider hull -o "$dir/game-hull.glb"
+"$rockgen" -q --preset block --seed 3 --lods true --collider box --lod 1 -o "$dir/game-box.gltf"
+"$rockgen" -q --preset lumpy --seed 3 --collider hull --hull_vertices 255 -o "$dir/game-255.glb"
 "$rockgen" -q --seed 8 --iterations 7 --size 1000 --roughness 0.25 -o "$dir/big.glb"          # 32-bit indices
 "$rockgen" -q --seed 9 --size 0.01 --movement half --smoothing false --growth 0,2 -o "$dir/tiny.gltf"
 for tess in subdivide earclip sharpest; do

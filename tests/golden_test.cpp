@@ -21,18 +21,19 @@ struct Golden {
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x03d4d4f2cd781a62ull},
+    {{{"seed", "42"}}, 0x7cfee93fa9e48d21ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0x3cee25818bad97fdull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xb645a8470a73fd54ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x142629f41241571aull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x509a984f22366826ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x65a3bc6a0b9397a6ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x84348705b4cc0784ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0xeb1fc2b097bd1015ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x0f0d72551c123b9bull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xb418ccfabf28bbf7ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x730aa18d7804d923ull},
+     0x77948bdd3bc2d5f9ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x3910e960249f7a81ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xe560a1b233c3230bull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x50718bba8675337bull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x664f04c766204aeaull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x77321f85f3b32d73ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x5ebbf7b7e688bcc3ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xdb47e059ad56f119ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x70d187279c2589a9ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x3a0ae81cbd2ce38aull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x6e1500cd253c53aaull},
 };
 
 std::string hex(std::uint64_t h) {

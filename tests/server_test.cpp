@@ -173,6 +173,32 @@ TEST(Server, GzipForTextFormatsOnlyWhenAsked) {
   EXPECT_FALSE(refused->has_header("Content-Encoding"));
 }
 
+// The collider alone: hull by default within its vertex budget, or the box; JSON and OBJ agree.
+TEST(Server, ColliderRoutesServeTheHullOrTheBox) {
+  RunningServer s;
+  auto c = s.client();
+  auto hull = c.Get("/rock/collider.json?preset=lumpy&seed=2&hull_vertices=24");
+  ASSERT_EQ(hull->status, 200);
+  EXPECT_EQ(hull->get_header_value("Content-Type"), "application/json");
+  const auto j = nlohmann::json::parse(hull->body);
+  EXPECT_EQ(j["type"], "hull");
+  EXPECT_LE(j["vertices"].size(), 24u);
+  EXPECT_GT(j["volume"].get<double>(), 0);
+  auto other_budget = c.Get("/rock/collider.json?preset=lumpy&seed=2&hull_vertices=12");
+  EXPECT_LE(nlohmann::json::parse(other_budget->body)["vertices"].size(), 12u);
+  auto box = c.Get("/rock/collider.obj?preset=lumpy&seed=2&collider=box");
+  ASSERT_EQ(box->status, 200);
+  EXPECT_EQ(box->get_header_value("Content-Type"), "model/obj");
+  std::size_t v = 0, f = 0;
+  for (std::size_t at = 0; (at = box->body.find('\n', at)) != std::string::npos; ++at) {
+    v += box->body.compare(at + 1, 2, "v ") == 0;
+    f += box->body.compare(at + 1, 2, "f ") == 0;
+  }
+  EXPECT_EQ(v, 8u);
+  EXPECT_EQ(f, 12u);
+  EXPECT_EQ(c.Get("/rock/collider.json?hull_vertices=300")->status, 400);
+}
+
 TEST(Server, RockJsonHasMetadataAndLinks) {
   RunningServer s;
   auto c = s.client();

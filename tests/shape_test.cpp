@@ -172,7 +172,9 @@ TEST(Shape, TheShapeParameterGivesItsClass) {
         const Params p = parsed({{"method", method}, {"shape", shape}, {"seed", std::to_string(seed)}});
         const Mesh m = generate(p);
         if (to_string(shape_stats(m).zingg) == shape) ++hits;
-        if (seed < 4) EXPECT_EQ(test::check_closed_manifold_genus0(m), "") << method << " " << shape;
+        if (seed < 4) {
+          EXPECT_EQ(test::check_closed_manifold_genus0(m), "") << method << " " << shape;
+        }
       }
       EXPECT_GE(hits, 22) << method << " shape=" << shape;
     }

@@ -21,6 +21,7 @@ constexpr std::string_view kFormats[] = {"glb", "gltf", "obj"};
 constexpr std::string_view kNormals[] = {"smooth", "flat", "mix"};
 constexpr std::string_view kMaterials[] = {"granite", "basalt", "sandstone", "limestone", "gem"};
 constexpr std::string_view kShapes[] = {"any", "equant", "disc", "rod", "blade"};
+constexpr std::string_view kColliders[] = {"none", "hull", "box"};
 constexpr std::string_view kTessellations[] = {"delaunay", "subdivide", "earclip", "sharpest"};
 
 constexpr std::array kPresets = {
@@ -135,6 +136,12 @@ constexpr std::array kFields = {
         "material", kMaterials,
         "the rock's material: its preview shader and its exported PBR colour and roughness (5.1.2)"),
     integer<&P::lod>("lod", 0, 4, "level of detail: at most ½^lod of the full rock's triangles (meshopt_simplify)"),
+    boolean<&P::lods>("lods", "glTF: every coarser level too, as nodes <name>_LOD1 … under MSFT_lod on <name>_LOD0"),
+    enumeration<&P::collider>("collider", kColliders,
+                              "collision shape shipped with the rock: none, its convex hull, or its oriented box"),
+    integer<&P::hull_vertices>("hull_vertices", 4, 255,
+                               "most vertices of collider=hull (PhysX allows 255); it still contains every vertex")
+        .when("collider", "hull"),
     number<&P::density>("density", 500, 8000,
                         "kg/m³ for the rigid body's mass and inertia (granite 2,700; pumice 500, iron ore 5,000+)"),
     integer<&P::seed>("seed", 0, UINT64_MAX, "random seed; the same parameters give byte-identical output"),
@@ -295,6 +302,7 @@ std::string_view to_string(Normals n) { return name_of(kNormals, n); }
 std::string_view to_string(Tessellation t) { return name_of(kTessellations, t); }
 std::string_view to_string(Material m) { return name_of(kMaterials, m); }
 std::string_view to_string(Shape s) { return name_of(kShapes, s); }
+std::string_view to_string(ColliderKind c) { return name_of(kColliders, c); }
 std::string_view file_extension(Format f) { return to_string(f); }
 std::string_view mime_type(Format f) {
   switch (f) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rock/canonical_key.hpp"
+#include "rock/collider.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/physics.hpp"
@@ -40,6 +41,8 @@ constexpr Route kRoutes[] = {
     {"/rock", &RockService::handle_rock},
     {"/rock.json", &RockService::handle_rock_json},
     {"/rock/preview.png", &RockService::handle_preview},
+    {"/rock/collider.json", &RockService::handle_collider},
+    {"/rock/collider.obj", &RockService::handle_collider},
     {"/", &RockService::handle_gallery},
     {"/healthz", &RockService::handle_healthz},
     {"/metrics", &RockService::handle_metrics},
@@ -351,6 +354,61 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
   });
   if (!got.body) return send_overloaded(res);
   res.set_header("Vary", "Host");
+  send_body(req, res, got.body, got.hit);
+}
+
+// The collider alone, for physics engines on the server side: collider=hull (also when the query
+// leaves it at none) or box, as plain arrays or as OBJ.
+void RockService::handle_collider(const httplib::Request& req, httplib::Response& res) {
+  auto raw = parse_query(req.target);
+  if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
+  const auto accepted = accept_rock(raw.value(), res);
+  if (!accepted) return;
+  const rock::Params& params = *accepted;
+  const rock::ColliderKind kind =
+      params.collider == rock::ColliderKind::none ? rock::ColliderKind::hull : params.collider;
+  const bool obj = req.path.ends_with(".obj");
+  const rock::CanonicalKey key = rock::canonical_key(params);
+  // hull_vertices is in the key only under collider=hull; the route's default kind needs it too.
+  const std::string name = std::string(".collider-") + std::string(rock::to_string(kind)) +
+                           (kind == rock::ColliderKind::hull ? std::to_string(params.hull_vertices) : "") +
+                           (obj ? ".obj" : ".json");
+  res.set_header("X-Rock-Key", key.hex());
+  Produced got = obtain(cache_, key.hex() + name, [&]() -> Produced {
+    const auto mesh = mesh_for(params, key.hex());
+    if (!mesh) return {nullptr, 503};
+    const rock::Collider c = rock::make_collider(*mesh, kind, params.hull_vertices);
+    auto body = std::make_shared<Body>();
+    if (obj) {
+      std::string text = "# rockd " + std::string(rock::kRockdVersion) +
+                         " collider=" + std::string(rock::to_string(kind)) + "\n# key: " + key.hex() +
+                         "\n# volume: " + rock::format_number(c.volume) + " m3\n";
+      for (const rock::Vec3& v : c.mesh.positions)
+        text +=
+            "v " + rock::format_number(v.x) + " " + rock::format_number(v.y) + " " + rock::format_number(v.z) + "\n";
+      for (const rock::Triangle& t : c.mesh.triangles)
+        text +=
+            "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+      body->bytes = std::move(text);
+      body->content_type = "model/obj";
+    } else {
+      nlohmann::json vertices = nlohmann::json::array(), triangles = nlohmann::json::array();
+      for (const rock::Vec3& v : c.mesh.positions) vertices.push_back({v.x, v.y, v.z});
+      for (const rock::Triangle& t : c.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
+      body->bytes = nlohmann::json{{"key", key.hex()},
+                                   {"type", rock::to_string(kind)},
+                                   {"vertices", vertices},
+                                   {"triangles", triangles},
+                                   {"volume", c.volume}}
+                        .dump() +
+                    "\n";
+      body->content_type = "application/json";
+    }
+    body->etag = "\"" + key.hex() + name + "\"";
+    body->key = key.hex();
+    return {std::move(body), 200};
+  });
+  if (!got.body) return send_overloaded(res);
   send_body(req, res, got.body, got.hit);
 }
 

@@ -23,6 +23,12 @@ struct ExportInfo {
   // with mass, centre of mass and the inertia's principal moments and orientation) and in the
   // node's extras.rockd.physics with the whole tensor. None: no physics in the file.
   std::optional<RigidBody> body;
+  // Further levels of detail (lods=true): LOD1 … as nodes <name>_LOD1 …, listed by MSFT_lod on the
+  // rock's node (then <name>_LOD0) with screen-coverage hints, for engines that take one file.
+  std::vector<VertexBuffer> lods;
+  // A collision shape (collider=hull|box): a child node <name>-convcolonly (Godot's importer
+  // convention) carrying OMI_physics_shape's convex shape through OMI_physics_body's collider.
+  std::optional<VertexBuffer> collider;
 };
 ExportInfo export_info(const Params& params);
 

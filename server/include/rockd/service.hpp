@@ -64,6 +64,7 @@ class RockService {
   void handle_openapi(const httplib::Request& req, httplib::Response& res);
   void handle_params(const httplib::Request& req, httplib::Response& res);
   void handle_preview(const httplib::Request& req, httplib::Response& res);
+  void handle_collider(const httplib::Request& req, httplib::Response& res);
   void handle_gallery(const httplib::Request& req, httplib::Response& res);
 
   // Counted by the access logger once the response is on its way.
