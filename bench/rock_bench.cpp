@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "allocator_tuning.hpp"
+#include "rock/collider.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/normals.hpp"
@@ -115,6 +116,42 @@ void BM_VertexCacheOrder(benchmark::State& state) {
 }
 BENCHMARK(BM_VertexCacheOrder)->Args({5, 0})->Args({7, 0})->Args({5, 1})->Unit(benchmark::kMicrosecond);
 
+double p50(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// What a game asks for beside the mesh, at icosa iterations range(0): the whole LOD chain (levels
+// 1 … 4, each checked), the convex hull reduced to 64 vertices, and the rigid body, each as a
+// ratio to generating level 0 in the same run.
+void BM_GameReady(benchmark::State& state) {
+  const rock::Params p = icosa(static_cast<int>(state.range(0)));
+  std::vector<double> gen, lods, hull, body;
+  std::size_t lod4 = 0;
+  for (auto _ : state) {
+    auto t = Clock::now();
+    const rock::Mesh mesh = rock::generate(p);
+    gen.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    t = Clock::now();
+    const auto chain = rock::rock_lods(mesh, p, rock::kMaxLod);
+    lods.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    lod4 = chain.back().mesh.triangles.size();
+    t = Clock::now();
+    benchmark::DoNotOptimize(rock::make_collider(mesh, rock::ColliderKind::hull, 64).volume);
+    hull.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    t = Clock::now();
+    benchmark::DoNotOptimize(rock::rigid_body(mesh, 2700).mass);
+    body.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+  }
+  state.counters["generate_ms"] = p50(gen);
+  state.counters["lod_chain_ms"] = p50(lods);
+  state.counters["hull64_ms"] = p50(hull);
+  state.counters["physics_ms"] = p50(body);
+  state.counters["x_lods"] = p50(lods) / p50(gen);
+  state.counters["lod4_triangles"] = static_cast<double>(lod4);
+}
+BENCHMARK(BM_GameReady)->Arg(4)->Arg(5)->Iterations(15)->Unit(benchmark::kMillisecond);
+
 // GLB encoding of a vertex buffer: the JSON and the container around one copy of the data.
 void BM_EncodeGlb(benchmark::State& state) {
   const rock::Params p = icosa(static_cast<int>(state.range(0)));
@@ -162,11 +199,6 @@ void BM_Chip(benchmark::State& state) {
   state.SetLabel(preset);
 }
 BENCHMARK(BM_Chip)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
-
-double p50(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 // A 512×512 preview on whatever GL the machine has (llvmpipe here), of an icosa rock at
 // iterations range(0) in shader range(1) (rock::render::Shader: 1 granite … 5 gem, 6 green):
