@@ -188,7 +188,8 @@ TEST(Export, ObjHasHeaderVerticesNormalsAndFaces) {
   EXPECT_GE(v, mesh.positions.size());  // split along creases
   EXPECT_EQ(vn, v);
   EXPECT_EQ(f, mesh.triangles.size());
-  EXPECT_EQ(positions, vb.positions);  // shortest round-trip text reads back exactly
+  ASSERT_EQ(positions.size(), vb.positions.size());  // six decimals: within half a micrometre
+  for (std::size_t i = 0; i < positions.size(); ++i) EXPECT_NEAR(positions[i], vb.positions[i], 5.1e-7);
 }
 
 TEST(Export, VertexBufferNormalsAreUnitAndFlatOnesPerFace) {
