@@ -4,18 +4,13 @@
 #include <gtest/gtest.h>
 
 #include "mesh_check.hpp"
+#include "parsed.hpp"
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 
 namespace rock {
 namespace {
-
-Params parsed(std::vector<RawParam> raw) {
-  auto p = parse_params(raw);
-  EXPECT_TRUE(p) << p.error().detail;
-  return p ? p.value() : Params{};
-}
 
 // Both methods, many seeds: every level is a closed genus-0 manifold without self-intersections
 // or degenerate triangles, has no more triangles and no less error than the level before, and
@@ -27,7 +22,7 @@ TEST(Lod, EveryLevelKeepsTheInvariantsAndMostHalveTheTriangles) {
   for (const char* preset : {"boulder", "lumpy", "menhir", "block", "slab", "eroded"})
     for (int seed = 0; seed < 6; ++seed) {
       SCOPED_TRACE(testing::Message() << preset << " seed " << seed);
-      const Params p = parsed({{"preset", preset}, {"seed", std::to_string(seed)}, {"iterations", "5"}});
+      const Params p = test::parsed({{"preset", preset}, {"seed", std::to_string(seed)}, {"iterations", "5"}});
       const Mesh full = generate(p);
       const auto chain = rock_lods(full, p, kMaxLod);
       ASSERT_EQ(chain.size(), 5u);
@@ -57,9 +52,9 @@ TEST(Lod, EveryLevelKeepsTheInvariantsAndMostHalveTheTriangles) {
 
 // lod=n asks for level n alone: the same mesh as the chain's, in the key, in any format.
 TEST(Lod, TheLodParameterIsTheChainsLevel) {
-  const Params full = parsed({{"seed", "4"}});
+  const Params full = test::parsed({{"seed", "4"}});
   const auto chain = rock_lods(generate(full), full, 3);
-  const Params lod3 = parsed({{"seed", "4"}, {"lod", "3"}});
+  const Params lod3 = test::parsed({{"seed", "4"}, {"lod", "3"}});
   const Mesh m = generate(lod3);
   EXPECT_EQ(m.triangles.size(), chain[3].mesh.triangles.size());
   EXPECT_EQ(m.positions, chain[3].mesh.positions);
@@ -83,8 +78,8 @@ TEST(Lod, TheChecksFindAFlippedTriangleAHoleAndAnIntersection) {
   pierced.positions[6] = {-0.9, -0.9, -0.9};
   EXPECT_NE(check_no_self_intersections(pierced), "");
   // The generated rocks themselves pass.
-  EXPECT_EQ(check_no_self_intersections(generate(parsed({{"preset", "lumpy"}}))), "");
-  EXPECT_EQ(check_no_self_intersections(generate(parsed({{"preset", "eroded"}}))), "");
+  EXPECT_EQ(check_no_self_intersections(generate(test::parsed({{"preset", "lumpy"}}))), "");
+  EXPECT_EQ(check_no_self_intersections(generate(test::parsed({{"preset", "eroded"}}))), "");
 }
 
 }  // namespace

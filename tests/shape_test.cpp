@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "mesh_check.hpp"
+#include "parsed.hpp"
 #include "rock/chip.hpp"
 #include "rock/generate.hpp"
 #include "rock/inflate.hpp"
@@ -17,12 +18,6 @@
 
 namespace rock {
 namespace {
-
-Params parsed(std::vector<RawParam> raw) {
-  auto p = parse_params(raw);
-  EXPECT_TRUE(p) << p.error().detail;
-  return p ? p.value() : Params{};
-}
 
 Mesh unit_sphere(int iterations) {
   Params p;
@@ -133,7 +128,7 @@ TEST(Shape, PresetsBetweenThemMakeEveryClassAndAWideRangeOfSphericity) {
     std::map<Zingg, int> classes;
     Method method = Method::inflate;
     for (int seed = 0; seed < kSeeds; ++seed) {
-      const Params p = parsed({{"preset", std::string(preset.name)}, {"seed", std::to_string(seed)}});
+      const Params p = test::parsed({{"preset", std::string(preset.name)}, {"seed", std::to_string(seed)}});
       method = p.method;
       const ShapeStats s = shape_stats(generate(p));
       il.push_back(s.i_over_l);
@@ -169,7 +164,7 @@ TEST(Shape, TheShapeParameterGivesItsClass) {
     for (const char* shape : {"equant", "disc", "rod", "blade"}) {
       int hits = 0;
       for (int seed = 0; seed < 24; ++seed) {
-        const Params p = parsed({{"method", method}, {"shape", shape}, {"seed", std::to_string(seed)}});
+        const Params p = test::parsed({{"method", method}, {"shape", shape}, {"seed", std::to_string(seed)}});
         const Mesh m = generate(p);
         if (to_string(shape_stats(m).zingg) == shape) ++hits;
         if (seed < 4) {
