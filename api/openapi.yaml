@@ -56,6 +56,7 @@ paths:
         - $ref: '#/components/parameters/lods'
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
+        - $ref: '#/components/parameters/compress'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:mesh-refs
@@ -132,6 +133,7 @@ paths:
         - $ref: '#/components/parameters/lods'
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
+        - $ref: '#/components/parameters/compress'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:json-refs
@@ -187,6 +189,7 @@ paths:
         - $ref: '#/components/parameters/lods'
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
+        - $ref: '#/components/parameters/compress'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         - $ref: '#/components/parameters/width'
@@ -545,6 +548,13 @@ components:
       in: query
       description: 'most vertices of collider=hull (PhysX allows 255); it still contains every vertex (only with collider=hull)'
       schema: {type: integer, minimum: 4, maximum: 255, default: 64}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    compress:
+      name: compress
+      in: query
+      description: 'glTF vertex data: floats, quantized (KHR_mesh_quantization), or quantized and meshopt-compressed (EXT_meshopt_compression)'
+      schema: {type: string, enum: [none, quantize, meshopt], default: 'none'}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true
     density:

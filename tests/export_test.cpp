@@ -131,6 +131,50 @@ TEST(Export, GameReadyGlbHasLodNodesAndACollider) {
   EXPECT_EQ(load(encode_rock(generate(plain), plain), true).nodes.size(), 1u);
 }
 
+// compress=quantize: tinygltf reads 16-bit positions and 8-bit normals on a child node whose
+// transform gives back the float positions within one quantization step; compress=meshopt is
+// the same data packed (a third of the plain file here), required as an extension.
+TEST(Export, QuantizedAndMeshoptFilesRoundTrip) {
+  const Params plain = params({{"seed", "6"}});
+  const Params quantized = params({{"seed", "6"}, {"compress", "quantize"}});
+  const Params packed = params({{"seed", "6"}, {"compress", "meshopt"}});
+  const Mesh mesh = generate(plain);
+  const VertexBuffer vb = make_vertex_buffer(mesh, plain.normals, plain.mix);
+  const std::string none_bytes = encode_rock(mesh, plain), quant_bytes = encode_rock(mesh, quantized),
+                    meshopt_bytes = encode_rock(mesh, packed);
+  EXPECT_LT(meshopt_bytes.size(), 0.35 * none_bytes.size());
+  EXPECT_LT(quant_bytes.size(), 0.75 * none_bytes.size());
+  const tinygltf::Model m = load(quant_bytes, true);
+  EXPECT_EQ(m.extensionsRequired, std::vector<std::string>{"KHR_mesh_quantization"});
+  ASSERT_EQ(m.nodes.size(), 2u);
+  ASSERT_EQ(m.nodes[0].children, std::vector<int>{1});
+  EXPECT_EQ(m.nodes[0].mesh, -1);  // the body node stays in metres
+  const auto& node = m.nodes[1];
+  const auto& prim = m.meshes[node.mesh].primitives[0];
+  const auto& pos = m.accessors[prim.attributes.at("POSITION")];
+  EXPECT_EQ(pos.componentType, TINYGLTF_COMPONENT_TYPE_SHORT);
+  EXPECT_TRUE(pos.normalized);
+  ASSERT_EQ(pos.count, vb.vertex_count());
+  const auto& view = m.bufferViews[pos.bufferView];
+  EXPECT_EQ(view.byteStride, 8u);
+  const double scale = node.scale[0];
+  double worst = 0;
+  for (std::size_t v = 0; v < pos.count; ++v)
+    for (int a = 0; a < 3; ++a) {
+      std::int16_t q;
+      std::memcpy(&q, &m.buffers[0].data[view.byteOffset + pos.byteOffset + 8 * v + 2 * a], 2);
+      const double back = node.translation[a] + scale * (q / 32767.0);
+      worst = std::max(worst, std::abs(back - vb.positions[3 * v + a]));
+    }
+  EXPECT_LE(worst, scale / 32767.0);
+  EXPECT_EQ(m.accessors[prim.attributes.at("NORMAL")].componentType, TINYGLTF_COMPONENT_TYPE_BYTE);
+  // The meshopt file names both extensions as required; tinygltf cannot decode it (three.js
+  // does, in the gallery's browser test).
+  const std::string json = meshopt_bytes.substr(20, meshopt_bytes.find("BIN") - 20);
+  EXPECT_NE(json.find("\"extensionsRequired\":[\"KHR_mesh_quantization\",\"EXT_meshopt_compression\"]"),
+            std::string::npos);
+}
+
 // Each material has its own PBR colour and roughness, the preview's mean colour.
 TEST(Export, EveryMaterialHasItsOwnPbrFactors) {
   std::vector<std::vector<double>> colours;

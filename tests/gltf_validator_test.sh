@@ -26,6 +26,10 @@ done
 "$rockgen" -q --seed 3 --lods true --collider hull -o "$dir/game-hull.glb"
 "$rockgen" -q --preset block --seed 3 --lods true --collider box --lod 1 -o "$dir/game-box.gltf"
 "$rockgen" -q --preset lumpy --seed 3 --collider hull --hull_vertices 255 -o "$dir/game-255.glb"
+for compress in quantize meshopt; do  # KHR_mesh_quantization, and EXT_meshopt_compression over it
+  "$rockgen" -q --seed 4 --compress $compress -o "$dir/compress-$compress.glb"
+  "$rockgen" -q --preset eroded --seed 4 --compress $compress --lods true --collider box -o "$dir/compress-game-$compress.gltf"
+done
 "$rockgen" -q --seed 8 --iterations 7 --size 1000 --roughness 0.25 -o "$dir/big.glb"          # 32-bit indices
 "$rockgen" -q --seed 9 --size 0.01 --movement half --smoothing false --growth 0,2 -o "$dir/tiny.gltf"
 for tess in subdivide earclip sharpest; do

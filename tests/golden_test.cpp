@@ -21,19 +21,20 @@ struct Golden {
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x7cfee93fa9e48d21ull},
+    {{{"seed", "42"}}, 0x5f5737a95c844365ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0xa5c5712cf36cc1d5ull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x3910e960249f7a81ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0xe560a1b233c3230bull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x50718bba8675337bull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x936cb2907cd2932bull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x77321f85f3b32d73ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x5ebbf7b7e688bcc3ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xe0d895fee07c1bf5ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x70d187279c2589a9ull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x3a0ae81cbd2ce38aull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x6e1500cd253c53aaull},
+     0xcd58276eaec4f50bull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xfdfa83318192c9a0ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xb97c4c0b2d0bd600ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xd0fc431ce68e0ca1ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x51f69b9817bb9e92ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xca4437b0ee0a6b37ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x60eaa0445a9e458bull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x7a1cf74392989969ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xdbcdc1a14bbf8bcfull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x23f15cba58af18fbull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x440b02d6cd834bacull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa41b7df661a8065bull},
 };
 
 std::string hex(std::uint64_t h) {

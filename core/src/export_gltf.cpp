@@ -1,10 +1,14 @@
 // glTF 2.0 export (Khronos glTF 2.0 specification, sections 3 and 4.4 "GLB File Format").
 //
-// The JSON is built with nlohmann::json and the binary data goes straight from the vertex
-// buffer into the one output string: a GLB is written with a single copy of the mesh data.
+// The JSON is built with nlohmann::json and the binary data is the vertex buffers' own bytes
+// (or their quantized and meshopt-compressed forms) appended to the one output string.
 // (tinygltf's writer copies the buffer four times on the way to a string, which made encoding
 // cost several memcpys of the output; tinygltf stays as the independent loader in the tests.)
 // Every output must pass the Khronos glTF Validator with no errors and no warnings.
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <ranges>
@@ -19,64 +23,164 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
+constexpr int kByte = 5120, kShort = 5122, kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
 std::size_t pad4(std::size_t n) { return (n + 3) & ~std::size_t{3}; }
 
-// Where each block of one mesh lives inside the binary buffer.
-struct Layout {
-  std::size_t attr_bytes;  // positions, then normals, each this long
-  std::size_t index_bytes;
-  bool short_indices;
-  std::size_t offset = 0;  // of this mesh's blocks in the buffer
-  std::size_t total() const { return pad4(2 * attr_bytes + index_bytes); }
-};
-
-Layout layout_of(const VertexBuffer& vb) {
-  // 65535 is the primitive-restart value of 16-bit indices; stay below it.
-  const bool short_indices = vb.vertex_count() < 65535;
-  return {vb.positions.size() * sizeof(float), vb.indices.size() * (short_indices ? 2 : 4), short_indices};
-}
-
-void write_binary(const VertexBuffer& vb, const Layout& l, char* out) {
-  std::memcpy(out, vb.positions.data(), l.attr_bytes);
-  std::memcpy(out + l.attr_bytes, vb.normals.data(), l.attr_bytes);
-  char* idx = out + 2 * l.attr_bytes;
-  if (l.short_indices) {
-    for (std::size_t i = 0; i < vb.indices.size(); ++i) {
-      const auto v = static_cast<std::uint16_t>(vb.indices[i]);
-      std::memcpy(idx + 2 * i, &v, 2);
-    }
-  } else {
-    std::memcpy(idx, vb.indices.data(), l.index_bytes);
-  }
-  std::memset(idx + l.index_bytes, 0, l.total() - 2 * l.attr_bytes - l.index_bytes);
-}
-
 json vec3(Vec3 v) { return json::array({v.x, v.y, v.z}); }
 
-// Every mesh of the file in buffer order: the rock, its further levels, its collider.
-std::vector<const VertexBuffer*> parts_of(const VertexBuffer& vb, const ExportInfo& info) {
-  std::vector<const VertexBuffer*> parts = {&vb};
-  for (const VertexBuffer& lod : info.lods) parts.push_back(&lod);
-  if (info.collider) parts.push_back(&*info.collider);
+// One bufferView's bytes, as the accessor reads them.
+struct Block {
+  std::string bytes;
+  std::size_t stride = 0;  // for vertex attributes
+  std::size_t count = 0;   // elements (vertices or indices)
+  bool indices = false;
+};
+
+// A mesh of the file in its stored form: positions and normals as floats, or (compress ≠ none)
+// as KHR_mesh_quantization's normalized shorts and bytes, padded to 4-byte strides, with the
+// node transform that maps them back to metres.
+struct Part {
+  Block positions, normals, indices;
+  int position_type = kFloat, normal_type = kFloat, index_type = kUnsignedInt;
+  bool quantized = false;
+  double min[3] = {0, 0, 0}, max[3] = {0, 0, 0};  // POSITION bounds, in the stored values
+  Vec3 translation;
+  double scale = 1;
+};
+
+Part encode_part(const VertexBuffer& vb, bool quantize) {
+  Part part;
+  const std::size_t n = vb.vertex_count();
+  for (Block* b : {&part.positions, &part.normals}) b->count = n;
+  if (!quantize) {
+    part.positions.bytes.assign(reinterpret_cast<const char*>(vb.positions.data()),
+                                vb.positions.size() * sizeof(float));
+    part.normals.bytes.assign(reinterpret_cast<const char*>(vb.normals.data()), vb.normals.size() * sizeof(float));
+    part.positions.stride = part.normals.stride = 12;
+    for (int a = 0; a < 3; ++a) {
+      part.min[a] = vb.min[a];
+      part.max[a] = vb.max[a];
+    }
+  } else {
+    // Positions: (p − centre) / half the longest side, as 16-bit normalized integers. One scale
+    // for all axes, so normals need no correction for the node's transform.
+    part.quantized = true;
+    part.position_type = kShort;
+    part.normal_type = kByte;
+    part.translation = {0.5 * (double(vb.min[0]) + vb.max[0]), 0.5 * (double(vb.min[1]) + vb.max[1]),
+                        0.5 * (double(vb.min[2]) + vb.max[2])};
+    const double centre[3] = {part.translation.x, part.translation.y, part.translation.z};
+    part.scale = 0;
+    for (int a = 0; a < 3; ++a) part.scale = std::max(part.scale, 0.5 * (double(vb.max[a]) - vb.min[a]));
+    if (part.scale <= 0) part.scale = 1;
+    part.positions.stride = 8;
+    part.normals.stride = 4;
+    part.positions.bytes.resize(8 * n);
+    part.normals.bytes.resize(4 * n);
+    for (int a = 0; a < 3; ++a) {
+      part.min[a] = 32767;
+      part.max[a] = -32767;
+    }
+    for (std::size_t v = 0; v < n; ++v) {
+      std::int16_t q[4] = {0, 0, 0, 0};
+      std::int8_t m[4] = {0, 0, 0, 0};
+      for (int a = 0; a < 3; ++a) {
+        const double x = (vb.positions[3 * v + a] - centre[a]) / part.scale * 32767;
+        q[a] = static_cast<std::int16_t>(std::clamp(std::llround(x), -32767LL, 32767LL));
+        part.min[a] = std::min(part.min[a], double(q[a]));
+        part.max[a] = std::max(part.max[a], double(q[a]));
+        m[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.normals[3 * v + a] * 127.0), -127LL, 127LL));
+      }
+      std::memcpy(&part.positions.bytes[8 * v], q, 8);
+      std::memcpy(&part.normals.bytes[4 * v], m, 4);
+    }
+  }
+  // 65535 is the primitive-restart value of 16-bit indices; stay below it.
+  const bool short_indices = n < 65535;
+  part.index_type = short_indices ? kUnsignedShort : kUnsignedInt;
+  part.indices.indices = true;
+  part.indices.count = vb.indices.size();
+  part.indices.stride = short_indices ? 2 : 4;
+  if (short_indices) {
+    part.indices.bytes.resize(2 * vb.indices.size());
+    for (std::size_t i = 0; i < vb.indices.size(); ++i) {
+      const auto v = static_cast<std::uint16_t>(vb.indices[i]);
+      std::memcpy(&part.indices.bytes[2 * i], &v, 2);
+    }
+  } else {
+    part.indices.bytes.assign(reinterpret_cast<const char*>(vb.indices.data()), vb.indices.size() * 4);
+  }
+  return part;
+}
+
+// Every mesh of the file in buffer order: the rock, its further levels, its collider. The
+// collider stays in floats: its containment of every vertex is exact only there.
+std::vector<Part> parts_of(const VertexBuffer& vb, const ExportInfo& info) {
+  const bool quantize = info.compress != Compress::none;
+  std::vector<Part> parts = {encode_part(vb, quantize)};
+  for (const VertexBuffer& lod : info.lods) parts.push_back(encode_part(lod, quantize));
+  if (info.collider) parts.push_back(encode_part(*info.collider, false));
   return parts;
 }
 
-std::vector<Layout> layouts_of(const std::vector<const VertexBuffer*>& parts) {
-  std::vector<Layout> out;
-  std::size_t offset = 0;
-  for (const VertexBuffer* vb : parts) {
-    out.push_back(layout_of(*vb));
-    out.back().offset = offset;
-    offset += out.back().total();
-  }
-  return out;
-}
+// The binary buffer and the bufferViews over it. With compress=meshopt each view's bytes are
+// meshoptimizer's codec (EXT_meshopt_compression) in buffer 0, and the views themselves point
+// into buffer 1, a fallback buffer with no data of its own that decoders fill in.
+struct Binary {
+  std::string bytes;
+  json views = json::array();
+  std::size_t fallback_bytes = 0;
+};
 
-std::size_t total_of(const std::vector<Layout>& layouts) {
-  return layouts.empty() ? 0 : layouts.back().offset + layouts.back().total();
+Binary binary_of(const std::vector<Part>& parts, Compress compress) {
+  Binary out;
+  const bool meshopt = compress == Compress::meshopt;
+  for (const Part& part : parts)
+    for (const Block* b : {&part.positions, &part.normals, &part.indices}) {
+      json view = {{"buffer", meshopt ? 1 : 0},
+                   {"byteLength", b->bytes.size()},
+                   {"target", b->indices ? kElementArrayBuffer : kArrayBuffer}};
+      if (part.quantized && !b->indices) view["byteStride"] = b->stride;
+      if (meshopt) {
+        view["byteOffset"] = out.fallback_bytes;
+        out.fallback_bytes = pad4(out.fallback_bytes + b->bytes.size());
+        std::string packed;
+        if (b->indices) {
+          std::vector<unsigned int> indices(b->count);
+          for (std::size_t i = 0; i < b->count; ++i) {
+            if (b->stride == 2) {
+              std::uint16_t v;
+              std::memcpy(&v, &b->bytes[2 * i], 2);
+              indices[i] = v;
+            } else {
+              std::memcpy(&indices[i], &b->bytes[4 * i], 4);
+            }
+          }
+          packed.resize(meshopt_encodeIndexBufferBound(b->count, b->count));
+          packed.resize(meshopt_encodeIndexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
+                                                  indices.data(), indices.size()));
+        } else {
+          packed.resize(meshopt_encodeVertexBufferBound(b->count, b->stride));
+          packed.resize(meshopt_encodeVertexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
+                                                   b->bytes.data(), b->count, b->stride));
+        }
+        view["extensions"]["EXT_meshopt_compression"] = {{"buffer", 0},
+                                                         {"byteOffset", out.bytes.size()},
+                                                         {"byteLength", packed.size()},
+                                                         {"byteStride", b->stride},
+                                                         {"count", b->count},
+                                                         {"mode", b->indices ? "TRIANGLES" : "ATTRIBUTES"}};
+        out.bytes += packed;
+      } else {
+        view["byteOffset"] = out.bytes.size();
+        out.bytes += b->bytes;
+      }
+      out.bytes.resize(pad4(out.bytes.size()), '\0');
+      out.views.push_back(std::move(view));
+    }
+  return out;
 }
 
 // The rock's node: its mesh, and as a dynamic rigid body when the physics is known.
@@ -104,38 +208,29 @@ json rock_node(const ExportInfo& info) {
   return node;
 }
 
-json document(const VertexBuffer& vb, const ExportInfo& info, json buffer) {
+json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& binary, json buffer) {
   json params = json::object();
   for (const auto& [name, value] : info.fields) params[name] = value;
   const MaterialLook look = material_look(info.material);
-  const std::vector<const VertexBuffer*> parts = parts_of(vb, info);
-  const std::vector<Layout> layouts = layouts_of(parts);
   const std::string name = "rock-" + info.key.hex();
-  json accessors = json::array(), views = json::array(), meshes = json::array();
+  json accessors = json::array(), meshes = json::array();
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    const VertexBuffer& part = *parts[i];
-    const Layout& l = layouts[i];
-    const std::size_t view = views.size(), accessor = accessors.size();
-    views.push_back({{"buffer", 0}, {"byteOffset", l.offset}, {"byteLength", l.attr_bytes}, {"target", kArrayBuffer}});
-    views.push_back({{"buffer", 0},
-                     {"byteOffset", l.offset + l.attr_bytes},
-                     {"byteLength", l.attr_bytes},
-                     {"target", kArrayBuffer}});
-    views.push_back({{"buffer", 0},
-                     {"byteOffset", l.offset + 2 * l.attr_bytes},
-                     {"byteLength", l.index_bytes},
-                     {"target", kElementArrayBuffer}});
-    accessors.push_back({{"bufferView", view},
-                         {"componentType", kFloat},
-                         {"count", part.vertex_count()},
-                         {"type", "VEC3"},
-                         {"min", {part.min[0], part.min[1], part.min[2]}},
-                         {"max", {part.max[0], part.max[1], part.max[2]}}});
-    accessors.push_back(
-        {{"bufferView", view + 1}, {"componentType", kFloat}, {"count", part.vertex_count()}, {"type", "VEC3"}});
+    const Part& part = parts[i];
+    const std::size_t view = 3 * i, accessor = accessors.size();
+    json position = {{"bufferView", view},
+                     {"componentType", part.position_type},
+                     {"count", part.positions.count},
+                     {"type", "VEC3"},
+                     {"min", part.min},
+                     {"max", part.max}};
+    json normal = {
+        {"bufferView", view + 1}, {"componentType", part.normal_type}, {"count", part.normals.count}, {"type", "VEC3"}};
+    if (part.quantized) position["normalized"] = normal["normalized"] = true;
+    accessors.push_back(std::move(position));
+    accessors.push_back(std::move(normal));
     accessors.push_back({{"bufferView", view + 2},
-                         {"componentType", l.short_indices ? kUnsignedShort : kUnsignedInt},
-                         {"count", part.indices.size()},
+                         {"componentType", part.index_type},
+                         {"count", part.indices.count},
                          {"type", "SCALAR"}});
     const bool collider = info.collider && i + 1 == parts.size();
     json primitive = {
@@ -146,8 +241,27 @@ json document(const VertexBuffer& vb, const ExportInfo& info, json buffer) {
                                         : "rock_LOD" + std::to_string(i)},
                       {"primitives", json::array({primitive})}});
   }
+  // A quantized mesh hangs from its own node with the transform back to metres, so that the
+  // rock's node, the rigid body, stays in metres.
+  auto mesh_node = [&](json node, std::size_t mesh) {
+    const Part& part = parts[mesh];
+    if (!part.quantized) {
+      node["mesh"] = mesh;
+      return node;
+    }
+    node["translation"] = vec3(part.translation);
+    node["scale"] = {part.scale, part.scale, part.scale};
+    node["mesh"] = mesh;
+    return node;
+  };
   json nodes = json::array({rock_node(info)});
+  if (parts[0].quantized) {
+    nodes[0].erase("mesh");
+    nodes[0]["children"] = json::array({1});
+    nodes.push_back(mesh_node({{"name", name + "-mesh"}}, 0));
+  }
   json used = info.body ? json::array({"OMI_physics_body"}) : json::array();
+  json required = json::array();
   json extensions = json::object();
   if (!info.lods.empty()) {
     // MSFT_lod: the rock's node lists the coarser nodes; each level is drawn while the rock covers
@@ -158,7 +272,7 @@ json document(const VertexBuffer& vb, const ExportInfo& info, json buffer) {
     for (std::size_t n = 1; n <= info.lods.size(); ++n, share /= 2) {
       ids.push_back(nodes.size());
       coverage.push_back(share);
-      nodes.push_back({{"name", name + "_LOD" + std::to_string(n)}, {"mesh", n}});
+      nodes.push_back(mesh_node({{"name", name + "_LOD" + std::to_string(n)}}, n));
     }
     coverage.push_back(0);
     nodes[0]["extensions"]["MSFT_lod"] = {{"ids", ids}};
@@ -167,15 +281,25 @@ json document(const VertexBuffer& vb, const ExportInfo& info, json buffer) {
   }
   if (info.collider) {
     // A child of the rock's body node, so engines take it as that body's shape.
-    const std::size_t node = nodes.size();
+    nodes[0]["children"].push_back(nodes.size());
     nodes.push_back({{"name", name + "-convcolonly"},
                      {"mesh", meshes.size() - 1},
                      {"extensions", {{"OMI_physics_body", {{"collider", {{"shape", 0}}}}}}}});
-    nodes[0]["children"] = json::array({node});
     extensions["OMI_physics_shape"]["shapes"] =
         json::array({{{"type", "convex"}, {"convex", {{"mesh", meshes.size() - 1}}}}});
     if (!info.body) used.push_back("OMI_physics_body");
     used.push_back("OMI_physics_shape");
+  }
+  if (info.compress != Compress::none) {
+    used.push_back("KHR_mesh_quantization");
+    required.push_back("KHR_mesh_quantization");
+  }
+  json buffers = json::array({std::move(buffer)});
+  if (info.compress == Compress::meshopt) {
+    used.push_back("EXT_meshopt_compression");
+    required.push_back("EXT_meshopt_compression");
+    buffers.push_back(
+        {{"byteLength", binary.fallback_bytes}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
   }
   json doc = json{
       {"asset",
@@ -193,10 +317,11 @@ json document(const VertexBuffer& vb, const ExportInfo& info, json buffer) {
                        {"metallicFactor", look.metallic},
                        {"roughnessFactor", look.roughness}}}}})},
       {"accessors", accessors},
-      {"bufferViews", views},
-      {"buffers", json::array({std::move(buffer)})},
+      {"bufferViews", std::move(binary.views)},
+      {"buffers", buffers},
   };
   if (!used.empty()) doc["extensionsUsed"] = used;
+  if (!required.empty()) doc["extensionsRequired"] = required;
   if (!extensions.empty()) doc["extensions"] = extensions;
   return doc;
 }
@@ -232,42 +357,37 @@ void append_base64(std::string& out, const char* data, std::size_t n) {
 }  // namespace
 
 ExportInfo export_info(const Params& params) {
-  return {canonical_key(params), canonical_fields(params), params.material, std::nullopt, {}, std::nullopt};
-}
-
-void write_parts(const VertexBuffer& vb, const ExportInfo& info, char* out) {
-  const std::vector<const VertexBuffer*> parts = parts_of(vb, info);
-  const std::vector<Layout> layouts = layouts_of(parts);
-  for (std::size_t i = 0; i < parts.size(); ++i) write_binary(*parts[i], layouts[i], out + layouts[i].offset);
+  return {canonical_key(params), canonical_fields(params), params.material, std::nullopt, {},
+          std::nullopt,          params.compress};
 }
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info) {
-  const std::size_t total = total_of(layouts_of(parts_of(vb, info)));
-  std::string text = document(vb, info, {{"byteLength", total}}).dump();
+  const std::vector<Part> parts = parts_of(vb, info);
+  Binary binary = binary_of(parts, info.compress);
+  const std::string bin = std::move(binary.bytes);
+  std::string text = document(parts, info, binary, {{"byteLength", bin.size()}}).dump();
   text.resize(pad4(text.size()), ' ');  // the JSON chunk is padded with spaces
   std::string out;
-  out.reserve(12 + 8 + text.size() + 8 + total);
+  out.reserve(12 + 8 + text.size() + 8 + bin.size());
   out.append("glTF", 4);
   append_u32(out, 2);
-  append_u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + total));
+  append_u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
   append_u32(out, static_cast<std::uint32_t>(text.size()));
   out.append("JSON", 4);
   out += text;
-  append_u32(out, static_cast<std::uint32_t>(total));
+  append_u32(out, static_cast<std::uint32_t>(bin.size()));
   out.append("BIN\0", 4);
-  const std::size_t at = out.size();
-  out.resize(at + total);
-  write_parts(vb, info, out.data() + at);
+  out += bin;
   return out;
 }
 
 std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info) {
-  const std::size_t total = total_of(layouts_of(parts_of(vb, info)));
-  std::string bin(total, '\0');
-  write_parts(vb, info, bin.data());
+  const std::vector<Part> parts = parts_of(vb, info);
+  Binary binary = binary_of(parts, info.compress);
   std::string uri = "data:application/octet-stream;base64,";
-  append_base64(uri, bin.data(), bin.size());
-  std::string out = document(vb, info, {{"byteLength", total}, {"uri", std::move(uri)}}).dump();
+  append_base64(uri, binary.bytes.data(), binary.bytes.size());
+  const std::size_t length = binary.bytes.size();
+  std::string out = document(parts, info, binary, {{"byteLength", length}, {"uri", std::move(uri)}}).dump();
   out += '\n';
   return out;
 }

@@ -22,6 +22,7 @@ constexpr std::string_view kNormals[] = {"smooth", "flat", "mix"};
 constexpr std::string_view kMaterials[] = {"granite", "basalt", "sandstone", "limestone", "gem"};
 constexpr std::string_view kShapes[] = {"any", "equant", "disc", "rod", "blade"};
 constexpr std::string_view kColliders[] = {"none", "hull", "box"};
+constexpr std::string_view kCompress[] = {"none", "quantize", "meshopt"};
 constexpr std::string_view kTessellations[] = {"delaunay", "subdivide", "earclip", "sharpest"};
 
 constexpr std::array kPresets = {
@@ -142,6 +143,9 @@ constexpr std::array kFields = {
     integer<&P::hull_vertices>("hull_vertices", 4, 255,
                                "most vertices of collider=hull (PhysX allows 255); it still contains every vertex")
         .when("collider", "hull"),
+    enumeration<&P::compress>("compress", kCompress,
+                              "glTF vertex data: floats, quantized (KHR_mesh_quantization), or quantized and "
+                              "meshopt-compressed (EXT_meshopt_compression)"),
     number<&P::density>("density", 500, 8000,
                         "kg/m³ for the rigid body's mass and inertia (granite 2,700; pumice 500, iron ore 5,000+)"),
     integer<&P::seed>("seed", 0, UINT64_MAX, "random seed; the same parameters give byte-identical output"),
@@ -303,6 +307,7 @@ std::string_view to_string(Tessellation t) { return name_of(kTessellations, t); 
 std::string_view to_string(Material m) { return name_of(kMaterials, m); }
 std::string_view to_string(Shape s) { return name_of(kShapes, s); }
 std::string_view to_string(ColliderKind c) { return name_of(kColliders, c); }
+std::string_view to_string(Compress c) { return name_of(kCompress, c); }
 std::string_view file_extension(Format f) { return to_string(f); }
 std::string_view mime_type(Format f) {
   switch (f) {

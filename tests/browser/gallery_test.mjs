@@ -81,12 +81,36 @@ try {
   if (columns !== 2) fail(`expected 2 columns at phone width, got ${columns}`);
   await phone.close();
 
+  // three.js loads every compression of the same rock with the same vertex count: quantized
+  // (KHR_mesh_quantization) and meshopt-compressed (EXT_meshopt_compression, MeshoptDecoder).
+  const counts = await page.evaluate(async () => {
+    const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const { MeshoptDecoder } = await import('three/addons/libs/meshopt_decoder.module.js');
+    const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
+    const out = {};
+    for (const compress of ['none', 'quantize', 'meshopt']) {
+      const gltf = await loader.loadAsync(`/rock?seed=11&lods=true&compress=${compress}`);
+      let vertices = 0, meshes = 0;
+      gltf.scene.traverse((o) => { if (o.isMesh) { meshes++; vertices += o.geometry.attributes.position.count; } });
+      const box = new (await import('three')).Box3().setFromObject(gltf.scene);
+      out[compress] = { vertices, meshes, size: box.max.x - box.min.x };
+    }
+    return out;
+  });
+  for (const c of ['quantize', 'meshopt']) {
+    if (counts[c].vertices !== counts.none.vertices || counts[c].meshes !== counts.none.meshes)
+      fail(`compress=${c} loads ${JSON.stringify(counts[c])} in three.js, compress=none ${JSON.stringify(counts.none)}`);
+    if (Math.abs(counts[c].size - counts.none.size) > 1e-3 * counts.none.size)
+      fail(`compress=${c} is ${counts[c].size} wide in three.js, compress=none ${counts.none.size}`);
+  }
+
   await page.click('main .tile:first-child button');
   await page.waitForFunction(() => window.rockdViewerLoaded, null, { timeout: 60000 });
   await page.waitForTimeout(500);
   await page.screenshot({ path: screenshot });
   if (errors.length) fail('console errors: ' + errors.join(' | '));
-  console.log(`gallery: 24 previews decoded twice, controls update images and URL, 3D view loaded ${links[0]}`);
+  console.log(`gallery: 24 previews decoded twice, controls update images and URL, 3D view loaded ${links[0]}; ` +
+              `three.js vertices none/quantize/meshopt ${counts.none.vertices}/${counts.quantize.vertices}/${counts.meshopt.vertices}`);
 } finally {
   await browser.close();
 }

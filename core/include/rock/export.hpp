@@ -29,6 +29,9 @@ struct ExportInfo {
   // A collision shape (collider=hull|box): a child node <name>-convcolonly (Godot's importer
   // convention) carrying OMI_physics_shape's convex shape through OMI_physics_body's collider.
   std::optional<VertexBuffer> collider;
+  // quantize: KHR_mesh_quantization (positions as 16-bit, normals as 8-bit normalized integers
+  // on a child node that scales them back); meshopt: that, and EXT_meshopt_compression.
+  Compress compress = Compress::none;
 };
 ExportInfo export_info(const Params& params);
 

@@ -28,12 +28,9 @@ enum class Movement { edge, half };
 enum class Format { glb, gltf, obj };
 enum class Normals { smooth, flat, mix };
 enum class Material { granite, basalt, sandstone, limestone, gem };
-enum class Shape { any, equant, disc, rod, blade };
-enum class ColliderKind {
-  none,
-  hull,
-  box
-};  // rock/collider.hpp                  // Zingg's classes (rock/shape.hpp); any: unsteered
+enum class Shape { any, equant, disc, rod, blade };                  // Zingg's classes (rock/shape.hpp); any: unsteered
+enum class ColliderKind { none, hull, box };                         // rock/collider.hpp
+enum class Compress { none, quantize, meshopt };                     // glTF vertex data (rock/export.hpp)
 enum class Tessellation { delaunay, subdivide, earclip, sharpest };  // method=chip face tessellation
 
 // Every parameter of a rock after the preset and the defaults are applied. The initialisers
@@ -62,6 +59,7 @@ struct Params {
   int lod = 0;            // level of detail: ½^lod of the triangles (rock/lod.hpp)
   bool lods = false;      // glTF: the coarser levels too, as MSFT_lod nodes
   ColliderKind collider = ColliderKind::none;
+  Compress compress = Compress::none;
   int hull_vertices = 64;
 
   // method=chip (thesis 3.3): a box of relative dimensions, segmented edges, corner chipping.
@@ -137,6 +135,7 @@ std::string_view to_string(Normals);
 std::string_view to_string(Material);
 std::string_view to_string(Shape);
 std::string_view to_string(ColliderKind);
+std::string_view to_string(Compress);
 std::string_view to_string(Tessellation);
 
 // File extension and MIME type of a body format.
