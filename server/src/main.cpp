@@ -80,6 +80,11 @@ int main(int argc, char** argv) {
       ->envname(env("MAX_TRIANGLES"))
       ->check(CLI::Range(1, 1 << 30))
       ->capture_default_str();
+  app.add_option("--max-lod-triangles", config.max_lod_triangles,
+                 "largest rock that gets levels of detail (lod, lods, /rock.json lods), in triangles of level 0")
+      ->envname(env("MAX_LOD_TRIANGLES"))
+      ->check(CLI::Range(0, 1 << 30))
+      ->capture_default_str();
   config.max_inflight = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("--max-inflight", config.max_inflight, "generations running at once")
       ->envname(env("MAX_INFLIGHT"))

@@ -183,7 +183,15 @@ std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawPa
   }
   const rock::Params& params = parsed.value();
   const auto tris = rock::triangle_count(params);
-  if (tris <= config_.max_triangles) return params;
+  if (tris <= config_.max_triangles) {
+    if ((params.lod == 0 && !params.lods) || tris <= config_.max_lod_triangles) return params;
+    send_problem(res, 400,
+                 std::string(params.lod > 0 ? "lod" : "lods") + " is for rocks of at most " +
+                     std::to_string(config_.max_lod_triangles) + " triangles on this server (--max-lod-triangles); " +
+                     "this one has " + std::to_string(tris),
+                 params.lod > 0 ? "lod" : "lods");
+    return std::nullopt;
+  }
   const std::string limit =
       " triangles; this server allows at most " + std::to_string(config_.max_triangles) + " (--max-triangles)";
   if (params.method == rock::Method::chip)
@@ -293,8 +301,10 @@ nlohmann::json physics_json(const rock::RigidBody& b) {
 nlohmann::json RockService::lods_json(const rock::Params& params, const std::string& host) {
   rock::Params full = params;
   full.lod = 0;
-  const auto mesh = mesh_for(full, rock::canonical_key(full).hex());
   nlohmann::json out = nlohmann::json::array();
+  // Over the LOD budget the levels are not made: the list is empty, as the links would be refused.
+  if (rock::triangle_count(full) > config_.max_lod_triangles) return out;
+  const auto mesh = mesh_for(full, rock::canonical_key(full).hex());
   if (!mesh) return out;
   const auto chain = rock::rock_lods(*mesh, full, rock::kMaxLod);
   for (std::size_t level = 0; level < chain.size(); ++level) {

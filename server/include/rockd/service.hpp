@@ -31,6 +31,9 @@ struct ServiceConfig {
   std::chrono::milliseconds render_wait{15000};  // longest wait for a preview
   std::string three_dir;                         // three.js package for the gallery's 3D view ("" = none)
   std::uint64_t max_triangles = 400'000;
+  // Levels of detail (lod > 0, lods=true, /rock.json "lods") cost about 200× generation and
+  // fail more often on big meshes: only for rocks up to this many triangles (icosa iterations 6).
+  std::uint64_t max_lod_triangles = 81'920;
   std::size_t max_inflight = 2;                  // generations at once
   std::size_t queue = 64;                        // requests waiting for a generation slot before 503
   std::chrono::milliseconds queue_wait{5000};    // longest wait for a slot
