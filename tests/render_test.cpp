@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "rock/generate.hpp"
+#include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/png.hpp"
@@ -228,6 +229,20 @@ TEST_F(Render, BumpMappingRaisesLocalContrastOnASmoothMesh) {
   const double flat = grain(draw(smooth, {{"width", "256"}, {"height", "256"}, {"bump", "0"}}));
   const double bumped = grain(draw(smooth, {{"width", "256"}, {"height", "256"}, {"bump", "1"}}));
   EXPECT_GT(bumped, 1.15 * flat) << "bump=1 " << bumped << " vs bump=0 " << flat;
+}
+
+// The occlusion a server keeps with the mesh gives the very image the renderer computes itself.
+TEST_F(Render, CachedOcclusionGivesTheSameImage) {
+  const Params p = parse_params(std::vector<RawParam>{{"preset", "lumpy"}, {"seed", "3"}}).value();
+  const Mesh mesh = generate(p);
+  PreviewParams view = parse_preview_params({}, p).value();
+  view.width = view.height = 96;
+  const std::vector<float> occlusion = vertex_occlusion(mesh);
+  const Image own = renderer_->render(mesh, view);
+  const Image given = renderer_->render(mesh, view, nullptr, nullptr, &occlusion);
+  EXPECT_EQ(own.rgba, given.rgba);
+  const std::vector<float> open(mesh.positions.size(), 1.f);  // and it is used: all open differs
+  EXPECT_NE(renderer_->render(mesh, view, nullptr, nullptr, &open).rgba, own.rgba);
 }
 
 // ground=true puts a soft shadow under the rock and nothing else: below the rock the image darkens.

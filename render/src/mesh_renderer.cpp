@@ -234,7 +234,8 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
 
 MeshRenderer::~MeshRenderer() = default;
 
-Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTiming* timing, std::string* gl_error) {
+Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTiming* timing, std::string* gl_error,
+                           const std::vector<float>* cached_occlusion) {
   Gl& g = *gl_;
   take_gl_errors();  // what an earlier frame left is not this frame's failure
   const auto t0 = Clock::now();
@@ -247,7 +248,11 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   // split along the mesh's creases, as a viewer shows the GLB), barycentric, occlusion.
   const CreasedVertices smooth = split_at_creases(mesh);
   const bool lit = p.drawn_material().has_value();
-  const std::vector<float> occlusion = lit ? vertex_occlusion(mesh) : std::vector<float>(mesh.positions.size(), 1.f);
+  const bool cached = cached_occlusion && cached_occlusion->size() == mesh.positions.size();
+  const std::vector<float> computed = cached ? std::vector<float>{}
+                                      : lit  ? vertex_occlusion(mesh)
+                                             : std::vector<float>(mesh.positions.size(), 1.f);
+  const std::vector<float>& occlusion = cached ? *cached_occlusion : computed;
   std::vector<float> data((mesh.triangles.size() * 3 + (p.ground ? 6 : 0)) * kVertexFloats);
   float* out = data.data();
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {

@@ -25,6 +25,7 @@ std::string_view to_string(RenderOutcome outcome) {
 
 struct RenderPool::Job {
   std::shared_ptr<const Mesh> mesh;
+  std::shared_ptr<const std::vector<float>> occlusion;
   PreviewParams params;
   std::promise<Result> promise;
   std::atomic<bool> abandoned{false};  // the waiter gave up: skip it if it has not started
@@ -82,7 +83,7 @@ void RenderPool::run(std::size_t) {
     Result result;
     try {
       std::string gl_error;
-      const Image image = renderer->render(*job->mesh, job->params, &result.timing, &gl_error);
+      const Image image = renderer->render(*job->mesh, job->params, &result.timing, &gl_error, job->occlusion.get());
       if (!gl_error.empty()) {
         result = {{}, RenderOutcome::failed, "the preview could not be rendered: " + gl_error, {}, 0};
       } else {
@@ -100,10 +101,12 @@ void RenderPool::run(std::size_t) {
 }
 
 RenderPool::Result RenderPool::render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params,
-                                      std::chrono::milliseconds deadline) {
+                                      std::chrono::milliseconds deadline,
+                                      std::shared_ptr<const std::vector<float>> occlusion) {
   if (!ready()) return {{}, RenderOutcome::unavailable, "the preview renderer is unavailable: " + failure_, {}, 0};
   auto job = std::make_shared<Job>();
   job->mesh = std::move(mesh);
+  job->occlusion = std::move(occlusion);
   job->params = params;
   auto future = job->promise.get_future();
   {

@@ -9,6 +9,7 @@
 #include "rock/collider.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/occlusion.hpp"
 #include "rock/physics.hpp"
 #include "rock/render/preview_params.hpp"
 #include "rock/shape.hpp"
@@ -136,6 +137,7 @@ RockService::RockService(ServiceConfig config, std::shared_ptr<rock::render::Ren
       cache_(config_.cache_mb << 20),
       previews_(config_.preview_cache_mb << 20),
       meshes_(config_.mesh_cache_mb << 20),
+      occlusions_((config_.mesh_cache_mb << 20) / 8),
       admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue),
       renderer_(std::move(renderer)) {}
 
@@ -152,6 +154,15 @@ RockService::Produced RockService::obtain(LruCache<Body>& cache, const std::stri
       config_.flight_wait);
   if (!outcome.value) return {nullptr, 503};
   return *outcome.value;
+}
+
+std::shared_ptr<const std::vector<float>> RockService::occlusion_for(const rock::Mesh& mesh, const std::string& key) {
+  if (auto hit = occlusions_.get(key)) return hit;
+  // Computed on the HTTP worker, not the render thread; two workers may race to the same key,
+  // which costs one computation twice and nothing else.
+  auto occlusion = std::make_shared<const std::vector<float>>(rock::vertex_occlusion(mesh));
+  occlusions_.put(key, occlusion);
+  return occlusion;
 }
 
 std::shared_ptr<const rock::Mesh> RockService::mesh_for(const rock::Params& params, const std::string& key) {
@@ -507,7 +518,8 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
   Produced got = obtain(previews_, cache_key, [&]() -> Produced {
     const auto mesh = mesh_for(params, key.hex());
     if (!mesh) return {nullptr, 503};
-    auto result = renderer_->render(mesh, preview.value(), config_.render_wait);
+    auto result = renderer_->render(mesh, preview.value(), config_.render_wait,
+                                    preview.value().drawn_material() ? occlusion_for(*mesh, key.hex()) : nullptr);
     if (result.outcome != rock::render::RenderOutcome::ok) {
       // Failures are logged once, by the request that rendered; every waiter answers the same.
       if (result.outcome == rock::render::RenderOutcome::failed)

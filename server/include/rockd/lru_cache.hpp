@@ -11,6 +11,7 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "rock/mesh.hpp"
 
@@ -31,6 +32,8 @@ inline std::size_t size_in_bytes(const Body& b) { return b.bytes.size() + b.etag
 inline std::size_t size_in_bytes(const rock::Mesh& m) {
   return m.positions.size() * sizeof(rock::Vec3) + m.triangles.size() * sizeof(rock::Triangle) + 64;
 }
+
+inline std::size_t size_in_bytes(const std::vector<float>& v) { return v.size() * sizeof(float) + 64; }
 
 struct CacheStats {
   std::size_t entries, bytes, capacity;

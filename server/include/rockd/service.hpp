@@ -99,6 +99,7 @@ class RockService {
   // The mesh of `params`: from the mesh cache, from a generation under way, or generated now
   // within the admission limits (nullptr when no slot was free in time).
   std::shared_ptr<const rock::Mesh> mesh_for(const rock::Params& params, const std::string& key);
+  std::shared_ptr<const std::vector<float>> occlusion_for(const rock::Mesh& mesh, const std::string& key);
   // /rock.json's "lods": every level's triangles, error (relative to the size) and link.
   nlohmann::json lods_json(const rock::Params& params, const std::string& host);
   // The rock's parameters, or nullopt after answering 400: malformed, out of range, or over
@@ -109,6 +110,9 @@ class RockService {
   ServiceConfig config_;
   LruCache<Body> cache_, previews_;
   LruCache<rock::Mesh> meshes_;
+  // Each previewed mesh's ambient occlusion, kept beside it (an eighth of the mesh cache's bytes:
+  // 4 bytes per vertex against the mesh's 36 or more), so another view of a rock reuses it.
+  LruCache<std::vector<float>> occlusions_;
   Admission admission_;
   SingleFlight<Produced> flights_;
   SingleFlight<std::shared_ptr<const rock::Mesh>> mesh_flights_;

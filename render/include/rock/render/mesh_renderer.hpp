@@ -33,8 +33,10 @@ class MeshRenderer {
   // Frames the mesh's bounding box from yaw/pitch and draws it. An empty mesh draws the background.
   // GL errors of the frame are checked after it: *gl_error names them ("GL_OUT_OF_MEMORY"), and
   // is empty when the image is good.
+  // `occlusion` (one value per vertex, vertex_occlusion()) may be given when the caller keeps it
+  // with the mesh; otherwise it is computed here.
   Image render(const Mesh& mesh, const PreviewParams& params, RenderTiming* timing = nullptr,
-               std::string* gl_error = nullptr);
+               std::string* gl_error = nullptr, const std::vector<float>* occlusion = nullptr);
 
   double noise_ms() const { return noise_ms_; }  // 3D texture precomputation (thesis 4.5: 610 ms at 64³)
   int noise_size() const { return noise_size_; }

@@ -57,7 +57,9 @@ class RenderPool {
   double noise_ms() const { return noise_ms_; }
   std::size_t threads() const { return ready_threads_; }
 
-  Result render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params, std::chrono::milliseconds deadline);
+  // `occlusion`: the mesh's per-vertex ambient occlusion if the caller caches it with the mesh.
+  Result render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params, std::chrono::milliseconds deadline,
+                std::shared_ptr<const std::vector<float>> occlusion = nullptr);
 
  private:
   struct Job;
