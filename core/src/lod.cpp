@@ -99,8 +99,9 @@ bool apart(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
 std::string check_no_self_intersections(const Mesh& m) {
   const std::size_t F = m.triangles.size();
   if (F == 0) return {};
-  // A uniform grid of cells about twice the mean edge long; each triangle in every cell its box
-  // touches; pairs that share a cell are tested, each once.
+  // A uniform grid of cells about twice the mean edge long, each triangle listed in every cell
+  // its box touches (counting sort, no hashing). A pair is tested only in the cell that holds
+  // the lowest corner of the overlap of their boxes, so each pair once, without a pair list.
   const MeshStats s = mesh_stats(m);
   double edges = 0;
   for (const Triangle& t : m.triangles) edges += length(m.positions[t[1]] - m.positions[t[0]]);
@@ -109,43 +110,56 @@ std::string check_no_self_intersections(const Mesh& m) {
   const int nx = static_cast<int>(extent.x / cell) + 1, ny = static_cast<int>(extent.y / cell) + 1,
             nz = static_cast<int>(extent.z / cell) + 1;
   auto index = [&](double v, double lo, int n) { return std::min(static_cast<int>((v - lo) / cell), n - 1); };
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> entries;  // (cell, triangle)
+  std::vector<Vec3> lo(F), hi(F);
+  std::vector<std::array<int, 6>> range(F);  // cell ranges x0, x1, y0, y1, z0, z1
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
   for (std::uint32_t f = 0; f < F; ++f) {
-    Vec3 lo = m.positions[m.triangles[f][0]], hi = lo;
+    Vec3 a = m.positions[m.triangles[f][0]], b = a;
     for (std::uint32_t v : m.triangles[f]) {
       const Vec3 p = m.positions[v];
-      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      a = {std::min(a.x, p.x), std::min(a.y, p.y), std::min(a.z, p.z)};
+      b = {std::max(b.x, p.x), std::max(b.y, p.y), std::max(b.z, p.z)};
     }
-    for (int z = index(lo.z, s.min.z, nz); z <= index(hi.z, s.min.z, nz); ++z)
-      for (int y = index(lo.y, s.min.y, ny); y <= index(hi.y, s.min.y, ny); ++y)
-        for (int x = index(lo.x, s.min.x, nx); x <= index(hi.x, s.min.x, nx); ++x)
-          entries.emplace_back((static_cast<std::uint64_t>(z) * ny + y) * nx + x, f);
+    lo[f] = a;
+    hi[f] = b;
+    range[f] = {index(a.x, s.min.x, nx), index(b.x, s.min.x, nx), index(a.y, s.min.y, ny),
+                index(b.y, s.min.y, ny), index(a.z, s.min.z, nz), index(b.z, s.min.z, nz)};
+    for (int z = range[f][4]; z <= range[f][5]; ++z)
+      for (int y = range[f][2]; y <= range[f][3]; ++y)
+        for (int x = range[f][0]; x <= range[f][1]; ++x) ++start[(static_cast<std::size_t>(z) * ny + y) * nx + x + 1];
   }
-  std::sort(entries.begin(), entries.end());
-  std::vector<std::uint64_t> pairs;
-  for (std::size_t i = 0; i < entries.size();) {
-    std::size_t j = i;
-    while (j < entries.size() && entries[j].first == entries[i].first) ++j;
-    for (std::size_t a = i; a < j; ++a)
-      for (std::size_t b = a + 1; b < j; ++b)
-        pairs.push_back((std::uint64_t{entries[a].second} << 32) | entries[b].second);
-    i = j;
-  }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  for (std::uint64_t pair : pairs) {
-    const Triangle& ta = m.triangles[pair >> 32];
-    const Triangle& tb = m.triangles[pair & 0xffffffffu];
-    bool shared = false;
-    for (std::uint32_t u : ta)
-      for (std::uint32_t v : tb) shared |= u == v;
-    if (shared) continue;  // neighbours touch by construction
-    const std::array<Vec3, 3> a = {m.positions[ta[0]], m.positions[ta[1]], m.positions[ta[2]]};
-    const std::array<Vec3, 3> b = {m.positions[tb[0]], m.positions[tb[1]], m.positions[tb[2]]};
-    if (!apart(a, b))
-      return "triangles " + std::to_string(pair >> 32) + " and " + std::to_string(pair & 0xffffffffu) + " intersect";
-  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::uint32_t> items(start.back()), fill(start.begin(), start.end() - 1);
+  for (std::uint32_t f = 0; f < F; ++f)
+    for (int z = range[f][4]; z <= range[f][5]; ++z)
+      for (int y = range[f][2]; y <= range[f][3]; ++y)
+        for (int x = range[f][0]; x <= range[f][1]; ++x)
+          items[fill[(static_cast<std::size_t>(z) * ny + y) * nx + x]++] = f;
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const std::size_t c = (static_cast<std::size_t>(z) * ny + y) * nx + x;
+        for (std::uint32_t i = start[c]; i < start[c + 1]; ++i)
+          for (std::uint32_t j = i + 1; j < start[c + 1]; ++j) {
+            const std::uint32_t fa = items[i], fb = items[j];
+            const Vec3 low{std::max(lo[fa].x, lo[fb].x), std::max(lo[fa].y, lo[fb].y), std::max(lo[fa].z, lo[fb].z)};
+            const Vec3 high{std::min(hi[fa].x, hi[fb].x), std::min(hi[fa].y, hi[fb].y), std::min(hi[fa].z, hi[fb].z)};
+            if (low.x > high.x || low.y > high.y || low.z > high.z) continue;  // boxes apart
+            if (index(low.x, s.min.x, nx) != x || index(low.y, s.min.y, ny) != y || index(low.z, s.min.z, nz) != z)
+              continue;  // tested in another cell
+            const Triangle& ta = m.triangles[fa];
+            const Triangle& tb = m.triangles[fb];
+            bool shared = false;
+            for (std::uint32_t u : ta)
+              for (std::uint32_t v : tb) shared |= u == v;
+            if (shared) continue;  // neighbours touch by construction
+            const std::array<Vec3, 3> a = {m.positions[ta[0]], m.positions[ta[1]], m.positions[ta[2]]};
+            const std::array<Vec3, 3> b = {m.positions[tb[0]], m.positions[tb[1]], m.positions[tb[2]]};
+            if (!apart(a, b))
+              return "triangles " + std::to_string(std::min(fa, fb)) + " and " + std::to_string(std::max(fa, fb)) +
+                     " intersect";
+          }
+      }
   return {};
 }
 
