@@ -109,15 +109,30 @@ class Triangulation {
     legalize({{t, 0}, {t1, 0}, {t2, 0}});
   }
 
-  // The triangle that contains q with a margin from its edges, or kNone.
-  std::int32_t locate(Point2 q) const {
-    for (std::size_t t = 0; t < tris.size(); ++t) {
-      const Point2 a = p(tris[t][0]), b = p(tris[t][1]), c = p(tris[t][2]);
-      const double area = orient(a, b, c);
-      const double margin = 1e-6 * area;
-      if (orient(a, b, q) > margin && orient(b, c, q) > margin && orient(c, a, q) > margin)
-        return static_cast<std::int32_t>(t);
+  // Whether triangle t contains q with a margin from its edges.
+  bool holds(std::size_t t, Point2 q) const {
+    const Point2 a = p(tris[t][0]), b = p(tris[t][1]), c = p(tris[t][2]);
+    const double margin = 1e-6 * orient(a, b, c);
+    return orient(a, b, q) > margin && orient(b, c, q) > margin && orient(c, a, q) > margin;
+  }
+
+  // The triangle that contains q with a margin from its edges, or kNone. A visibility walk from
+  // `start` (a circumcentre lies near its triangle): cross an edge that q is beyond until none
+  // is, which terminates in a Delaunay triangulation of a convex polygon (Devillers, Pion and
+  // Teillaud 2002); leaving through the boundary means q is outside. Only a triangle that holds
+  // q with the margin is returned, and at most one does, so the answer is the linear scan's.
+  std::int32_t locate(Point2 q, std::int32_t start) const {
+    std::int32_t t = start;
+    for (std::size_t steps = 0; steps <= tris.size(); ++steps) {
+      int beyond = -1;
+      for (int i = 0; i < 3 && beyond < 0; ++i)
+        if (orient(p(tris[t][i]), p(tris[t][(i + 1) % 3]), q) < 0) beyond = i;
+      if (beyond < 0) return holds(static_cast<std::size_t>(t), q) ? t : kNone;
+      t = nbr[t][beyond];
+      if (t == kNone) return kNone;
     }
+    for (std::size_t u = 0; u < tris.size(); ++u)  // never reached in practice; the scan is the answer
+      if (holds(u, q)) return static_cast<std::int32_t>(u);
     return kNone;
   }
 };
@@ -159,13 +174,16 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
     }
     return B;
   };
-  std::vector<char> rejected;
+  // A triangle whose circumcentre was refused stays refused until the next insertion changes the
+  // mesh: an epoch per insertion instead of clearing a flag per triangle each time.
+  std::vector<std::uint32_t> rejected;
+  std::uint32_t epoch = 1;
   const std::size_t max_points = B + 40 + static_cast<std::size_t>(8 * (hi.x - lo.x) * (hi.y - lo.y) / (unit * unit));
   for (bool changed = true; changed && T.pts.size() < max_points;) {
     changed = false;
-    rejected.resize(T.tris.size(), 0);
     for (std::size_t t = 0; t < T.tris.size() && T.pts.size() < max_points; ++t) {
-      if (rejected[t]) continue;
+      rejected.resize(T.tris.size(), 0);
+      if (rejected[t] == epoch) continue;
       const Point2 a = T.p(T.tris[t][0]), b = T.p(T.tris[t][1]), cc = T.p(T.tris[t][2]);
       const double d = 2 * orient(a, b, cc);
       const double a2 = a.x * a.x + a.y * a.y, b2 = b.x * b.x + b.y * b.y, c2 = cc.x * cc.x + cc.y * cc.y;
@@ -175,15 +193,15 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
       const bool sharp = min_angle_cos_max(a, b, cc) > cos_min_angle;
       if (radius2 <= max_radius * max_radius && !sharp) continue;
       const std::size_t segment = encroaches(centre_t);
-      const std::int32_t where = segment < B ? kNone : T.locate(centre_t);
+      const std::int32_t where = segment < B ? kNone : T.locate(centre_t, static_cast<std::int32_t>(t));
       if (where == kNone) {
         // Only sharp triangles ask for the boundary to be split; large ones stay as they are.
         if (sharp && segment < B && encroached) encroached->push_back(segment);
-        rejected[t] = 1;
+        rejected[t] = epoch;
         continue;
       }
       T.insert_in(where, centre_t);
-      rejected.assign(T.tris.size(), 0);
+      ++epoch;
       changed = true;
     }
   }
