@@ -148,6 +148,45 @@ paths:
         '304': {$ref: '#/components/responses/NotModified'}
         '400': {$ref: '#/components/responses/BadRequest'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /rock/collider.json:
+    get:
+      summary: The rock's collider alone, as plain arrays for a server-side physics engine.
+      description: collider=hull (also when the query leaves collider at none; at most hull_vertices vertices, containing every render vertex) or collider=box (the oriented box along the principal axes). Triangles are outward, indices into vertices.
+      operationId: getCollider
+      parameters: *rockJsonParams
+      responses:
+        '200':
+          description: The collider.
+          headers: *bodyHeaders
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [key, type, vertices, triangles, volume]
+                properties:
+                  key: {type: string}
+                  type: {type: string, enum: [hull, box]}
+                  vertices: {type: array, items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}}
+                  triangles: {type: array, items: {type: array, items: {type: integer}, minItems: 3, maxItems: 3}}
+                  volume: {type: number, description: m³}
+        '304': {$ref: '#/components/responses/NotModified'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /rock/collider.obj:
+    get:
+      summary: The rock's collider alone, as OBJ (v and f lines, 1-based).
+      operationId: getColliderObj
+      parameters: *rockJsonParams
+      responses:
+        '200':
+          description: The collider.
+          headers: *bodyHeaders
+          content:
+            model/obj:
+              schema: {type: string}
+        '304': {$ref: '#/components/responses/NotModified'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /rock/preview.png:
     get:
       summary: A PNG preview rendered headless (EGL, OpenGL 3.3) with the thesis shaders.
