@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <initializer_list>
 
 namespace rock {
 namespace {
@@ -41,8 +42,9 @@ class Triangulation {
  public:
   std::vector<Point2> pts;
   std::vector<Tri> tris;
-  std::vector<std::array<std::int32_t, 3>> nbr;  // across edge i = (tri[i], tri[i+1])
-  double scale2 = 1;                             // squared size of the polygon, for tolerances
+  std::vector<std::array<std::int32_t, 3>> nbr;   // across edge i = (tri[i], tri[i+1])
+  double scale2 = 1;                              // squared size of the polygon, for tolerances
+  std::deque<std::pair<std::int32_t, int>> work;  // edges to check, for legalize()
 
   Point2 p(std::uint32_t i) const { return pts[i]; }
 
@@ -75,8 +77,14 @@ class Triangulation {
     return true;
   }
 
-  // Restores the Delaunay property with flips, starting from the given edges.
-  void legalize(std::deque<std::pair<std::int32_t, int>> edges) {
+  // Restores the Delaunay property with flips, starting from the given edges. The queue is the
+  // member `work`, reused across insertions (one deque per insertion was a tenth of the time).
+  void legalize(std::initializer_list<std::pair<std::int32_t, int>> start) {
+    work.assign(start.begin(), start.end());
+    legalize_work();
+  }
+  void legalize_work() {
+    auto& edges = work;
     std::size_t guard = 0;
     while (!edges.empty() && guard++ < 200000) {
       auto [t, i] = edges.front();
@@ -156,10 +164,10 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
     T.tris.push_back({c, k, next});
     T.nbr.push_back({static_cast<std::int32_t>((k + B - 1) % B), kNone, static_cast<std::int32_t>(next)});
   }
-  std::deque<std::pair<std::int32_t, int>> all;
+  T.work.clear();
   for (std::size_t t = 0; t < T.tris.size(); ++t)
-    for (int i = 0; i < 3; ++i) all.emplace_back(static_cast<std::int32_t>(t), i);
-  T.legalize(all);
+    for (int i = 0; i < 3; ++i) T.work.emplace_back(static_cast<std::int32_t>(t), i);
+  T.legalize_work();
 
   // Refinement. A circumcentre within the diametral circle of a boundary segment is not used:
   // it would call for splitting the segment, which belongs to the neighbour face too.
