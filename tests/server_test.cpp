@@ -463,6 +463,8 @@ TEST(Server, HostileQueriesGetProblemJsonAndTheServerStaysHealthy) {
   EXPECT_EQ(status_of("OPTIONS /rock HTTP/1.1\r\nHost: x\r\nOrigin: http://a\r\n\r\n"), 204);
   EXPECT_EQ(status_of("BREW /rock HTTP/1.1\r\n\r\n") / 100, 4);
   EXPECT_EQ(status_of("\x16\x03\x01garbage\r\n\r\n") / 100, 4);  // a TLS hello on plain HTTP
+  EXPECT_EQ(status_of("GARBAGE\r\n\r\n"), 400);                  // not a request line: 400, not 431
+  EXPECT_EQ(status_of("GET /rock\r\n\r\n"), 400);
   // A client that stops mid-request is dropped after the read timeout, not held forever.
   const auto start = std::chrono::steady_clock::now();
   status_of("GET /rock HTTP/1.1\r\nHost: x\r\n");

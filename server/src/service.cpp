@@ -622,8 +622,10 @@ void RockService::install(httplib::Server& server) {
   server.set_error_handler([](const httplib::Request& q, httplib::Response& r) {
     if (!r.body.empty() || r.status == 304) return;
     // httplib answers an over-long header line (8 KiB) with a bare 400 before routing; a request
-    // whose request line parsed but never reached routing failed in its headers.
-    if (r.status == 400 && !t_routed && !q.method.empty()) r.status = 431;
+    // whose request line parsed whole (method, target, HTTP/1.x) but never reached routing failed
+    // in its headers. A request line that did not parse ("GARBAGE") stays a 400, as nginx says.
+    if (r.status == 400 && !t_routed && !q.method.empty() && !q.target.empty() && q.version.starts_with("HTTP/1."))
+      r.status = 431;
     switch (r.status) {
       case 404:
         return send_problem(r, 404, "no route " + q.path.substr(0, 200));
