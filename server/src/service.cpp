@@ -51,6 +51,8 @@ constexpr Route kRoutes[] = {
     {"/params.json", &RockService::handle_params},
 };
 
+constexpr std::size_t kMaxHeaders = 100, kMaxHeaderBytes = 32 * 1024;
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // When the current worker's request was routed; the logger runs on the same thread afterwards.
@@ -604,6 +606,17 @@ void RockService::install(httplib::Server& server) {
     }
     r.set_header("Access-Control-Allow-Origin", "*");
     r.set_header("Access-Control-Expose-Headers", "ETag, X-Cache, X-Rock-Key, Content-Disposition");
+    // httplib bounds each header line (8 KiB) but neither their number nor their total: rockd
+    // does, as nginx's large_client_header_buffers would (here 100 headers, 32 KiB in all).
+    std::size_t header_bytes = 0;
+    for (const auto& [name, value] : q.headers) header_bytes += name.size() + value.size() + 4;
+    if (q.headers.size() > kMaxHeaders || header_bytes > kMaxHeaderBytes) {
+      send_problem(r, 431,
+                   "the request has " + std::to_string(q.headers.size()) + " headers in " +
+                       std::to_string(header_bytes) + " bytes; at most " + std::to_string(kMaxHeaders) +
+                       " headers and " + std::to_string(kMaxHeaderBytes) + " bytes");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     // GET and HEAD take no body: a request that sends one is malformed, not ignored.
     const bool has_body = !q.body.empty() || q.has_header("Transfer-Encoding") ||
                           (q.has_header("Content-Length") && q.get_header_value("Content-Length") != "0");
