@@ -30,12 +30,24 @@ std::size_t pad4(std::size_t n) { return (n + 3) & ~std::size_t{3}; }
 
 json vec3(Vec3 v) { return json::array({v.x, v.y, v.z}); }
 
-// One bufferView's bytes, as the accessor reads them.
+// One bufferView's bytes, as the accessor reads them: a view of the vertex buffer's own floats,
+// or of `owned` where they had to be converted (quantized, 16-bit indices). No copy of float
+// data: on a one-shot run every fresh buffer is page faults, which cost more than the copy.
 struct Block {
-  std::string bytes;
+  std::vector<char> owned;  // a vector keeps its storage when moved, so `bytes` stays valid
+  std::string_view bytes;
   std::size_t stride = 0;  // for vertex attributes
   std::size_t count = 0;   // elements (vertices or indices)
   bool indices = false;
+  void own(std::size_t size) {
+    owned.resize(size);
+    bytes = {owned.data(), owned.size()};
+  }
+  Block() = default;
+  Block(Block&&) = default;  // a copy would view the original's storage
+  Block& operator=(Block&&) = default;
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
 };
 
 // A mesh of the file in its stored form: positions and normals as floats, or (compress ≠ none)
@@ -55,9 +67,8 @@ Part encode_part(const VertexBuffer& vb, bool quantize) {
   const std::size_t n = vb.vertex_count();
   for (Block* b : {&part.positions, &part.normals}) b->count = n;
   if (!quantize) {
-    part.positions.bytes.assign(reinterpret_cast<const char*>(vb.positions.data()),
-                                vb.positions.size() * sizeof(float));
-    part.normals.bytes.assign(reinterpret_cast<const char*>(vb.normals.data()), vb.normals.size() * sizeof(float));
+    part.positions.bytes = {reinterpret_cast<const char*>(vb.positions.data()), vb.positions.size() * sizeof(float)};
+    part.normals.bytes = {reinterpret_cast<const char*>(vb.normals.data()), vb.normals.size() * sizeof(float)};
     part.positions.stride = part.normals.stride = 12;
     for (int a = 0; a < 3; ++a) {
       part.min[a] = vb.min[a];
@@ -77,8 +88,8 @@ Part encode_part(const VertexBuffer& vb, bool quantize) {
     if (part.scale <= 0) part.scale = 1;
     part.positions.stride = 8;
     part.normals.stride = 4;
-    part.positions.bytes.resize(8 * n);
-    part.normals.bytes.resize(4 * n);
+    part.positions.own(8 * n);
+    part.normals.own(4 * n);
     for (int a = 0; a < 3; ++a) {
       part.min[a] = 32767;
       part.max[a] = -32767;
@@ -93,8 +104,8 @@ Part encode_part(const VertexBuffer& vb, bool quantize) {
         part.max[a] = std::max(part.max[a], double(q[a]));
         m[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.normals[3 * v + a] * 127.0), -127LL, 127LL));
       }
-      std::memcpy(&part.positions.bytes[8 * v], q, 8);
-      std::memcpy(&part.normals.bytes[4 * v], m, 4);
+      std::memcpy(&part.positions.owned[8 * v], q, 8);
+      std::memcpy(&part.normals.owned[4 * v], m, 4);
     }
   }
   // 65535 is the primitive-restart value of 16-bit indices; stay below it.
@@ -104,13 +115,13 @@ Part encode_part(const VertexBuffer& vb, bool quantize) {
   part.indices.count = vb.indices.size();
   part.indices.stride = short_indices ? 2 : 4;
   if (short_indices) {
-    part.indices.bytes.resize(2 * vb.indices.size());
+    part.indices.own(2 * vb.indices.size());
     for (std::size_t i = 0; i < vb.indices.size(); ++i) {
       const auto v = static_cast<std::uint16_t>(vb.indices[i]);
-      std::memcpy(&part.indices.bytes[2 * i], &v, 2);
+      std::memcpy(&part.indices.owned[2 * i], &v, 2);
     }
   } else {
-    part.indices.bytes.assign(reinterpret_cast<const char*>(vb.indices.data()), vb.indices.size() * 4);
+    part.indices.bytes = {reinterpret_cast<const char*>(vb.indices.data()), vb.indices.size() * 4};
   }
   return part;
 }
@@ -119,7 +130,8 @@ Part encode_part(const VertexBuffer& vb, bool quantize) {
 // collider stays in floats: its containment of every vertex is exact only there.
 std::vector<Part> parts_of(const VertexBuffer& vb, const ExportInfo& info) {
   const bool quantize = info.compress != Compress::none;
-  std::vector<Part> parts = {encode_part(vb, quantize)};
+  std::vector<Part> parts;
+  parts.push_back(encode_part(vb, quantize));
   for (const VertexBuffer& lod : info.lods) parts.push_back(encode_part(lod, quantize));
   if (info.collider) parts.push_back(encode_part(*info.collider, false));
   return parts;
@@ -137,6 +149,10 @@ struct Binary {
 Binary binary_of(const std::vector<Part>& parts, Compress compress) {
   Binary out;
   const bool meshopt = compress == Compress::meshopt;
+  std::size_t total = 0;
+  for (const Part& part : parts)
+    for (const Block* b : {&part.positions, &part.normals, &part.indices}) total += pad4(b->bytes.size());
+  if (!meshopt) out.bytes.reserve(total);
   for (const Part& part : parts)
     for (const Block* b : {&part.positions, &part.normals, &part.indices}) {
       json view = {{"buffer", meshopt ? 1 : 0},
