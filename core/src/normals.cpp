@@ -176,7 +176,7 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh) {
 VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
   VertexBuffer vb;
   // Flat normals need no vertex normals at all.
-  const CreasedVertices smooth = mode == Normals::flat ? CreasedVertices{} : split_at_creases(mesh);
+  CreasedVertices smooth = mode == Normals::flat ? CreasedVertices{} : split_at_creases(mesh);
   auto put = [](float* out, Vec3 v) {
     out[0] = static_cast<float>(v.x);
     out[1] = static_cast<float>(v.y);
@@ -190,7 +190,7 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
       put(&vb.positions[3 * v], mesh.positions[smooth.source[v]]);
       put(&vb.normals[3 * v], smooth.normals[v]);
     }
-    vb.indices = smooth.corner_vertex;
+    vb.indices = std::move(smooth.corner_vertex);  // not needed after this
   } else {
     const double w = mode == Normals::mix ? mix : 0.0;
     const std::size_t n = 3 * mesh.triangles.size();
