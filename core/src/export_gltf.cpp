@@ -141,17 +141,42 @@ std::vector<Part> parts_of(const VertexBuffer& vb, const ExportInfo& info) {
 // meshoptimizer's codec (EXT_meshopt_compression) in buffer 0, and the views themselves point
 // into buffer 1, a fallback buffer with no data of its own that decoders fill in.
 struct Binary {
-  std::string bytes;
+  std::string bytes;     // empty when the caller writes the blocks itself (with_data = false)
+  std::size_t size = 0;  // of the binary buffer
   json views = json::array();
   std::size_t fallback_bytes = 0;
 };
 
-Binary binary_of(const std::vector<Part>& parts, Compress compress) {
+// Every block in buffer order, each padded to 4 bytes: what a GLB's BIN chunk holds.
+void append_blocks(const std::vector<Part>& parts, std::string& out) {
+  for (const Part& part : parts)
+    for (const Block* b : {&part.positions, &part.normals, &part.indices}) {
+      out += b->bytes;
+      out.resize(pad4(out.size()), '\0');
+    }
+}
+
+// The views and, with `with_data` or under meshopt (whose sizes are known only once packed),
+// the bytes. Without, a GLB writes the blocks straight into its output: one copy fewer.
+Binary binary_of(const std::vector<Part>& parts, Compress compress, bool with_data = true) {
   Binary out;
   const bool meshopt = compress == Compress::meshopt;
   std::size_t total = 0;
   for (const Part& part : parts)
     for (const Block* b : {&part.positions, &part.normals, &part.indices}) total += pad4(b->bytes.size());
+  if (!meshopt && !with_data) {
+    for (const Part& part : parts)
+      for (const Block* b : {&part.positions, &part.normals, &part.indices}) {
+        json view = {{"buffer", 0},
+                     {"byteOffset", out.size},
+                     {"byteLength", b->bytes.size()},
+                     {"target", b->indices ? kElementArrayBuffer : kArrayBuffer}};
+        if (part.quantized && !b->indices) view["byteStride"] = b->stride;
+        out.size = pad4(out.size + b->bytes.size());
+        out.views.push_back(std::move(view));
+      }
+    return out;
+  }
   if (!meshopt) out.bytes.reserve(total);
   for (const Part& part : parts)
     for (const Block* b : {&part.positions, &part.normals, &part.indices}) {
@@ -196,6 +221,7 @@ Binary binary_of(const std::vector<Part>& parts, Compress compress) {
       out.bytes.resize(pad4(out.bytes.size()), '\0');
       out.views.push_back(std::move(view));
     }
+  out.size = out.bytes.size();
   return out;
 }
 
@@ -379,21 +405,25 @@ ExportInfo export_info(const Params& params) {
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info) {
   const std::vector<Part> parts = parts_of(vb, info);
-  Binary binary = binary_of(parts, info.compress);
-  const std::string bin = std::move(binary.bytes);
-  std::string text = document(parts, info, binary, {{"byteLength", bin.size()}}).dump();
+  Binary binary = binary_of(parts, info.compress, false);
+  const std::size_t bin = binary.size;
+  const std::string packed = std::move(binary.bytes);  // empty unless meshopt
+  std::string text = document(parts, info, binary, {{"byteLength", bin}}).dump();
   text.resize(pad4(text.size()), ' ');  // the JSON chunk is padded with spaces
   std::string out;
-  out.reserve(12 + 8 + text.size() + 8 + bin.size());
+  out.reserve(12 + 8 + text.size() + 8 + bin);
   out.append("glTF", 4);
   append_u32(out, 2);
-  append_u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+  append_u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin));
   append_u32(out, static_cast<std::uint32_t>(text.size()));
   out.append("JSON", 4);
   out += text;
-  append_u32(out, static_cast<std::uint32_t>(bin.size()));
+  append_u32(out, static_cast<std::uint32_t>(bin));
   out.append("BIN\0", 4);
-  out += bin;
+  if (info.compress == Compress::meshopt)
+    out += packed;
+  else
+    append_blocks(parts, out);
   return out;
 }
 
