@@ -452,8 +452,8 @@ std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info
 
 std::string encode_rock(const Mesh& mesh, const Params& params) {
   ExportInfo info = export_info(params);
-  info.body = rigid_body(mesh, params.density);
-  if (params.format != Format::obj) {
+  if (params.format != Format::obj) {  // OBJ carries neither physics, levels nor colliders
+    info.body = rigid_body(mesh, params.density);
     if (params.lods)
       for (const LodLevel& level : rock_lods(mesh, params, kMaxLod - params.lod) | std::views::drop(1))
         info.lods.push_back(make_vertex_buffer(level.mesh, params.normals, params.mix));

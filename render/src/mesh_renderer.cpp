@@ -335,12 +335,14 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
     glUniform1f(program.roughness, static_cast<float>(look.roughness));
     glUniform1f(program.grain, static_cast<float>(p.grain));
     glUniform1f(program.bump, static_cast<float>(p.bump));
-    // Bedding parallel to the rock's broad faces (a sedimentary stone splits along it): the
-    // shortest principal axis, tilted up to about 14° by the seed, which also picks the variant.
+    // Bedding parallel to the rock's broad faces (a sedimentary stone splits along it): the axis
+    // of least spread of the solid, tilted up to about 14° by the seed, which also picks the
+    // variant. Only sandstone has beds, so only it pays for the moments.
     Rng rng(p.seed, 0x626564ull /* "bed" */);
-    const ShapeStats shape = shape_stats(mesh);
     const Vec3 tilt{rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25)};
-    const Vec3 bedding = normalize(shape.axes[2] + tilt);
+    const Vec3 flat =
+        *material == Material::sandstone ? symmetric_eigen(solid_moments(mesh).covariance).axes[2] : Vec3{0, 1, 0};
+    const Vec3 bedding = normalize(flat + tilt);
     glUniform3f(program.bedding, float(bedding.x), float(bedding.y), float(bedding.z));
     glUniform1f(program.variant, static_cast<float>(rng.next_unit()));
     glActiveTexture(GL_TEXTURE0);
