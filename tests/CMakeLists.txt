@@ -10,7 +10,7 @@ add_executable(rock_tests
   collider_test.cpp
 )
 target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)
-add_executable(rockd_tests server_test.cpp preview_server_test.cpp handler_fuzz_test.cpp)
+add_executable(rockd_tests server_test.cpp gate_test.cpp memory_budget_test.cpp preview_server_test.cpp handler_fuzz_test.cpp)
 target_link_libraries(rockd_tests PRIVATE rockd_service GTest::gtest_main nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(rockd_tests PRIVATE ROCKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -32,6 +32,9 @@ add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_
 
 # The rockd binary itself: environment flags, byte equality with rockgen, SIGTERM drain.
 add_test(NAME rockd_e2e COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rockd_e2e_test.sh $<TARGET_FILE:rockd> $<TARGET_FILE:rockgen>)
+# The memory budget holds under a flood of distinct work (README: Running in production).
+add_test(NAME rockd_memory_budget COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_flood_test.sh $<TARGET_FILE:rockd>)
+set_tests_properties(rockd_memory_budget PROPERTIES RUN_SERIAL TRUE)
 
 # The gallery in Debian's chromium through playwright-core, against the rockd binary.
 add_test(NAME gallery_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:rockd> ${CMAKE_BINARY_DIR}/gallery.png)

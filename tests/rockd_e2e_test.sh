@@ -14,11 +14,11 @@ help=$("$rockd" --help)
 grep -q -- "--max-triangles" <<< "$help" || fail "--help lacks --max-triangles"
 
 # Port 0 picks a free port; the start-up line says which. Flags come from ROCKD_* as well.
-ROCKD_PORT=0 ROCKD_CACHE_MB=16 ROCKD_LOG_FORMAT=json "$rockd" --host 127.0.0.1 --max-triangles 2000000 > "$dir/log" 2>&1 &
+ROCKD_PORT=0 ROCKD_CACHE_MB=16 ROCKD_MEMORY_MB=2048 ROCKD_LOG_FORMAT=json "$rockd" --host 127.0.0.1 --max-triangles 2000000 > "$dir/log" 2>&1 &
 pid=$!
 for _ in $(seq 600); do grep -q "listening on" "$dir/log" && break; sleep 0.05; done
 port=$(grep -o 'listening on http://127.0.0.1:[0-9]*' "$dir/log" | grep -o '[0-9]*$') || fail "no start-up line"
-grep -q '"cache 16 MiB\|cache 16 MiB' "$dir/log" || fail "ROCKD_CACHE_MB not applied"
+grep -q 'bodies 16, ' "$dir/log" || fail "ROCKD_CACHE_MB not applied"
 base="http://127.0.0.1:$port"
 
 for fmt in glb gltf obj; do

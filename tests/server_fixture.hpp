@@ -19,18 +19,21 @@ class RunningServer {
  public:
   explicit RunningServer(ServiceConfig config = {}, std::shared_ptr<rock::render::RenderPool> renderer = nullptr) {
     config.access_log = false;
+    server_ = std::make_unique<GatedServer>(gate_config(config));
     service_ = std::make_unique<RockService>(config, std::move(renderer));
-    service_->install(server_);
-    port_ = server_.bind_to_any_port("127.0.0.1");
-    thread_ = std::thread([this] { server_.listen_after_bind(); });
-    while (!server_.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    service_->install(*server_);
+    port_ = server_->bind_to_any_port("127.0.0.1");
+    server_->widen_listen_backlog();
+    thread_ = std::thread([this] { server_->listen_after_bind(); });
+    while (!server_->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ~RunningServer() {
-    server_.stop();
+    server_->stop();
     thread_.join();
   }
   int port() const { return port_; }
   RockService& service() { return *service_; }
+  GatedServer& server() { return *server_; }
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
     c.set_read_timeout(30, 0);
@@ -75,8 +78,8 @@ class RunningServer {
   }
 
  private:
-  httplib::Server server_;
   std::unique_ptr<RockService> service_;
+  std::unique_ptr<GatedServer> server_;  // after the service: its workers stop before it goes
   std::thread thread_;
   int port_ = 0;
 };

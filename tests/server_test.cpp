@@ -500,7 +500,7 @@ TEST(Server, ConcurrentIdenticalMissesGenerateOnce) {
 
 TEST(Server, CacheStaysWithinItsBudgetUnderAFloodOfSeeds) {
   ServiceConfig config;
-  config.cache_mb = 1;
+  config.memory.bodies = std::size_t{1} << 20;
   RunningServer s(config);
   auto c = s.client();
   for (int seed = 0; seed < 60; ++seed) {

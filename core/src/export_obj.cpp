@@ -65,6 +65,7 @@ std::string encode_obj(const VertexBuffer& vb, const ExportInfo& info) {
     *p++ = '\n';
   }
   out.resize(static_cast<std::size_t>(p - out.data()));
+  out.shrink_to_fit();  // the buffer was sized for the longest numbers; callers keep bodies
   return out;
 }
 

@@ -18,6 +18,7 @@ std::string gzip(std::string_view data, int level) {
   z.avail_out = static_cast<uInt>(out.size());
   const int rc = deflate(&z, Z_FINISH);
   out.resize(z.total_out);
+  out.shrink_to_fit();  // deflateBound is about the input's size; a cached body keeps only its bytes
   deflateEnd(&z);
   if (rc != Z_STREAM_END) throw std::runtime_error("deflate");
   return out;

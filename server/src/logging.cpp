@@ -30,11 +30,16 @@ bool setup_logging(const std::string& level, LogFormat format) {
   return true;
 }
 
-void log_event(const std::string& message) {
+void log_event(const std::string& message, LogLevel level) {
+  const auto spd = level == LogLevel::critical ? spdlog::level::critical
+                   : level == LogLevel::error  ? spdlog::level::err
+                   : level == LogLevel::warn   ? spdlog::level::warn
+                                               : spdlog::level::info;
   if (g_format == LogFormat::json)
-    spdlog::info("\"msg\":{}", nlohmann::json(message).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    spdlog::log(spd, "\"msg\":{}",
+                nlohmann::json(message).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   else
-    spdlog::info("{}", message);
+    spdlog::log(spd, "{}", message);
 }
 
 void log_access(const httplib::Request& req, const httplib::Response& res, double seconds) {

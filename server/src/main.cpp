@@ -1,14 +1,14 @@
 // rockd — the procedural rock service. `rockd --help` lists every flag; each flag can also be
 // set from the environment as ROCKD_<FLAG> (ROCKD_PORT=9000, ROCKD_CACHE_MB=512).
-#include <arpa/inet.h>
 #include <httplib.h>
 #include <malloc.h>
-#include <netinet/in.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <filesystem>
 #include <thread>
 
@@ -17,30 +17,6 @@
 #include "rockd/logging.hpp"
 #include "rockd/schema_json.hpp"
 #include "rockd/service.hpp"
-
-namespace {
-
-// Debian's cpp-httplib is built with a listen backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG): when more
-// clients connect at once the kernel drops their SYNs and they retry a second later, which showed
-// up as 1.1 s p99 latencies under wrk. The library does not expose its socket, so find it — the
-// one listening socket of this process on our port — and listen() again: Linux then takes the
-// larger backlog (capped by net.core.somaxconn).
-void widen_listen_backlog(int port) {
-  for (int fd = 3; fd < 1024; ++fd) {
-    int listening = 0;
-    socklen_t len = sizeof listening;
-    if (getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &len) != 0 || !listening) continue;
-    sockaddr_storage addr{};
-    socklen_t alen = sizeof addr;
-    if (getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &alen) != 0) continue;
-    const int p = addr.ss_family == AF_INET    ? ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port)
-                  : addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
-                                               : -1;
-    if (p == port) listen(fd, 1024);
-  }
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   // SIGINT and SIGTERM go to one thread that drains the requests in flight (new ones get 503),
@@ -67,14 +43,25 @@ int main(int argc, char** argv) {
       ->envname(env("PORT"))
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
-  app.add_option("--threads", config.threads, "HTTP worker threads")
+  app.add_option("--threads", config.threads, "HTTP worker threads (requests served at once; idle clients take none)")
       ->envname(env("THREADS"))
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
-  app.add_option("--cache-mb", config.cache_mb, "mesh cache size in MiB")
-      ->envname(env("CACHE_MB"))
-      ->check(CLI::Range(0, 1 << 20))
+  app.add_option("--max-connections", config.max_connections,
+                 "open connections at once; more get 503 (also capped by the file descriptor limit)")
+      ->envname(env("MAX_CONNECTIONS"))
+      ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
+  std::size_t memory_mb = 512, bodies_mb = 0, meshes_mb = 0, previews_mb = 0;
+  app.add_option("--memory-mb", memory_mb,
+                 "memory budget in MiB: renderer, caches and work in flight together (README: Running in production)")
+      ->envname(env("MEMORY_MB"))
+      ->check(CLI::Range(16, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--cache-mb", bodies_mb,
+                 "body cache (GLB, glTF, OBJ, JSON) in MiB, instead of its share of the budget")
+      ->envname(env("CACHE_MB"))
+      ->check(CLI::Range(0, 1 << 20));
   app.add_option("--max-triangles", config.max_triangles,
                  "largest rock served, in triangles (larger is 400 naming iterations)")
       ->envname(env("MAX_TRIANGLES"))
@@ -128,14 +115,12 @@ int main(int argc, char** argv) {
       ->envname(env("RENDER_QUEUE"))
       ->check(CLI::Range(0, 10000))
       ->capture_default_str();
-  app.add_option("--preview-cache-mb", config.preview_cache_mb, "preview cache size in MiB")
+  app.add_option("--preview-cache-mb", previews_mb, "preview cache in MiB, instead of its share of the budget")
       ->envname(env("PREVIEW_CACHE_MB"))
-      ->check(CLI::Range(0, 1 << 20))
-      ->capture_default_str();
-  app.add_option("--mesh-cache-mb", config.mesh_cache_mb, "generated-mesh cache size in MiB")
+      ->check(CLI::Range(0, 1 << 20));
+  app.add_option("--mesh-cache-mb", meshes_mb, "generated-mesh cache in MiB, instead of its share of the budget")
       ->envname(env("MESH_CACHE_MB"))
-      ->check(CLI::Range(0, 1 << 20))
-      ->capture_default_str();
+      ->check(CLI::Range(0, 1 << 20));
   config.three_dir = ROCKD_DEFAULT_THREE_DIR;
   app.add_option("--three-dir", config.three_dir,
                  "the three npm package, served at /vendor/three for the gallery's 3D view")
@@ -159,9 +144,28 @@ int main(int argc, char** argv) {
 
   // Keep freed buffers in the heap rather than unmapping them: rocks are made and freed all day,
   // and on these VMs re-faulting fresh pages costs more than generating the triangles in them.
+  // What the heap keeps is bounded by the budget instead: see keep_memory_in_budget below.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  // Few arenas: each keeps its own freed memory, and 64 workers would otherwise make 16 of them.
+  mallopt(M_ARENA_MAX, 2);
 
+  // Every open connection is a file descriptor: take the hard limit, and keep the connection cap
+  // below it with room for caches, logs and the renderer.
+  if (rlimit files{}; getrlimit(RLIMIT_NOFILE, &files) == 0) {
+    files.rlim_cur = files.rlim_max;
+    setrlimit(RLIMIT_NOFILE, &files);
+    getrlimit(RLIMIT_NOFILE, &files);
+    const auto room = files.rlim_cur > 128 ? files.rlim_cur - 128 : 1;
+    if (config.max_connections > room) {
+      rockd::log_event("--max-connections " + std::to_string(config.max_connections) + " lowered to " +
+                       std::to_string(room) + " (file descriptor limit " + std::to_string(files.rlim_cur) + ")");
+      config.max_connections = room;
+    }
+  }
+
+  const std::size_t resident_before_renderer = rockd::resident_bytes();
+  const std::size_t anonymous_before_renderer = rockd::anonymous_resident_bytes();
   std::shared_ptr<rock::render::RenderPool> pool;
   if (no_renderer) {
     rockd::log_event("preview renderer disabled (--no-renderer); previews answer 503");
@@ -175,44 +179,84 @@ int main(int argc, char** argv) {
     else
       rockd::log_event("preview renderer unavailable, serving meshes only: " + pool->failure());
   }
+  rockd::MemoryRequest memory;
+  memory.budget_mb = memory_mb;
+  if (pool) {  // measured: Mesa's llvmpipe and the noise volumes are most of the fixed cost
+    memory.renderer_bytes = rockd::resident_bytes() - std::min(rockd::resident_bytes(), resident_before_renderer);
+    memory.renderer_anonymous_bytes =
+        rockd::anonymous_resident_bytes() - std::min(rockd::anonymous_resident_bytes(), anonymous_before_renderer);
+  }
+  if (app.count("--cache-mb")) memory.bodies_mb = bodies_mb;
+  if (app.count("--mesh-cache-mb")) memory.meshes_mb = meshes_mb;
+  if (app.count("--preview-cache-mb")) memory.previews_mb = previews_mb;
+  // The largest single piece of work: an OBJ or a preview of the largest rock allowed.
+  memory.largest_work_bytes = std::max(rockd::work_estimate(config.max_triangles, rockd::Work::obj),
+                                       rockd::work_estimate(config.max_triangles, rockd::Work::preview));
+  std::string memory_error;
+  const auto shares = rockd::share_memory(memory, memory_error);
+  if (!shares) {
+    rockd::log_event(memory_error, rockd::LogLevel::critical);
+    return 2;
+  }
+  config.memory = *shares;
+  config.memory_budget_bytes = memory_mb << 20;
+  const auto mib = [](std::size_t bytes) { return std::to_string(bytes >> 20); };
+  rockd::log_event("memory budget " + std::to_string(memory_mb) + " MiB: renderer " + mib(shares->renderer) +
+                   ", bodies " + mib(shares->bodies) + ", meshes " + mib(shares->meshes) + " (+" +
+                   mib(shares->occlusions) + " occlusion), previews " + mib(shares->previews) + ", work " +
+                   mib(shares->work) + " MiB");
+
   if (!std::filesystem::exists(config.three_dir + "/build/three.module.js")) {
     rockd::log_event("three.js not found at " + config.three_dir + "; the gallery's 3D view is off (--three-dir)");
     config.three_dir.clear();
   }
 
-  httplib::Server server;
   config.public_host = host + ":" + std::to_string(port);
   rockd::RockService service(config, pool);
+  // Declared after the service, so its gate (and every worker still answering) stops first.
+  rockd::GatedServer server(rockd::gate_config(config));
   service.install(server);
 
   const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);
   if (bound < 0) {
-    spdlog::critical("cannot listen on {}:{}", host, port);
+    rockd::log_event("cannot listen on " + host + ":" + std::to_string(port), rockd::LogLevel::critical);
     return 1;
   }
-  widen_listen_backlog(bound);
+  server.widen_listen_backlog();
   std::thread stopper([&] {
     int sig = 0;
     sigwait(&signals, &sig);
     if (!server.is_running()) return;  // woken by main after listen returned on its own
     rockd::log_event(std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
                      ", draining requests in flight");
-    service.begin_drain();
+    service.begin_drain();  // also the gate: idle keep-alive connections close
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(config.write_timeout_s + 5);
     while (service.active_requests() > 0 && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     server.stop();
   });
+  // Housekeeping: freed heap memory goes back to the kernel whenever the process holds more than
+  // its caches, the renderer and the work reserve.
+  std::atomic<bool> housekeeping{true};
+  std::thread keeper([&] {
+    while (housekeeping) {
+      service.keep_memory_in_budget();
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
+  });
   rockd::log_event("rockd " + std::string(rock::kRockdVersion) + " listening on http://" + host + ":" +
-                   std::to_string(bound) + " (threads " + std::to_string(config.threads) + ", cache " +
-                   std::to_string(config.cache_mb) + " MiB, max-inflight " + std::to_string(config.max_inflight) +
-                   ", queue " + std::to_string(config.queue) + ")");
+                   std::to_string(bound) + " (threads " + std::to_string(config.threads) + ", max-connections " +
+                   std::to_string(config.max_connections) + ", memory " + std::to_string(memory_mb) +
+                   " MiB, max-inflight " + std::to_string(config.max_inflight) + ", queue " +
+                   std::to_string(config.queue) + ")");
   const bool ok = server.listen_after_bind();
   // listen returned on its own (not through a signal): wake the stopper so it can be joined.
   if (stopper.joinable()) {
     pthread_kill(stopper.native_handle(), SIGTERM);
     stopper.join();
   }
+  housekeeping = false;
+  keeper.join();
   rockd::log_event("rockd stopped");
   spdlog::shutdown();
   return ok ? 0 : 1;

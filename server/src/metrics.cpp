@@ -84,6 +84,26 @@ std::string Metrics::prometheus_text(const Snapshot& s) const {
   cache("cache_", "Body (GLB, glTF, OBJ, JSON)", s.bodies);
   cache("preview_cache_", "Preview (PNG)", s.previews);
   cache("mesh_cache_", "Generated-mesh", s.meshes);
+  cache("occlusion_cache_", "Ambient-occlusion", s.occlusions);
+  metric("rockd_resident_memory_bytes", "gauge", "Resident memory of the process (/proc/self/statm).",
+         std::to_string(s.resident_bytes));
+  metric("rockd_anonymous_memory_bytes", "gauge", "Anonymous resident memory (heap, stacks; no library code).",
+         std::to_string(s.anonymous_bytes));
+  metric("rockd_memory_budget_bytes", "gauge", "--memory-mb in bytes.", std::to_string(s.budget_bytes));
+  metric("rockd_malloc_trims_total", "counter", "Times freed heap memory was handed back to keep within budget.",
+         std::to_string(trims_.load()));
+  if (s.gate) {
+    metric("rockd_connections_open", "gauge", "Client connections open.", std::to_string(s.gate->open));
+    metric("rockd_connections_waiting", "gauge", "Connections waiting in the gate for a complete request head.",
+           std::to_string(s.gate->waiting));
+    metric("rockd_connections_accepted_total", "counter", "Connections accepted.", std::to_string(s.gate->accepted));
+    metric("rockd_connections_refused_total", "counter", "Connections refused with 503 at --max-connections.",
+           std::to_string(s.gate->refused));
+    metric("rockd_head_timeouts_total", "counter", "Request heads that did not arrive in time (408).",
+           std::to_string(s.gate->head_timeouts));
+    metric("rockd_oversize_heads_total", "counter", "Request heads over the size limit (431).",
+           std::to_string(s.gate->oversize_heads));
+  }
   metric("rockd_inflight_generations", "gauge", "Generations running now.", std::to_string(s.inflight));
   metric("rockd_queued_generations", "gauge", "Requests waiting for a generation slot.", std::to_string(s.queued));
   metric("rockd_uptime_seconds", "gauge", "Seconds since start.", number(s.uptime_seconds));

@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 
 namespace rockd {
-namespace {
-const char* title_of(int status) {
+
+const char* problem_title(int status) {
   switch (status) {
     case 400:
       return "Bad Request";
@@ -14,6 +14,8 @@ const char* title_of(int status) {
       return "Method Not Allowed";
     case 406:
       return "Not Acceptable";
+    case 408:
+      return "Request Timeout";
     case 413:
       return "Content Too Large";
     case 414:
@@ -28,15 +30,18 @@ const char* title_of(int status) {
       return status < 500 ? "Client Error" : "Server Error";
   }
 }
-}  // namespace
+
+std::string problem_json(int status, const std::string& detail, const std::string& param) {
+  nlohmann::json body = {
+      {"type", "about:blank"}, {"title", problem_title(status)}, {"status", status}, {"detail", detail}};
+  if (!param.empty()) body["param"] = param;
+  // error_handler_t::replace: the detail may echo user bytes that are not valid UTF-8.
+  return body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
 
 void send_problem(httplib::Response& res, int status, const std::string& detail, const std::string& param) {
-  nlohmann::json body = {{"type", "about:blank"}, {"title", title_of(status)}, {"status", status}, {"detail", detail}};
-  if (!param.empty()) body["param"] = param;
   res.status = status;
-  // error_handler_t::replace: the detail may echo user bytes that are not valid UTF-8.
-  res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
-                  "application/problem+json");
+  res.set_content(problem_json(status, detail, param), "application/problem+json");
   res.set_header("Cache-Control", "no-store");
 }
 

@@ -136,12 +136,35 @@ std::string route_of(const std::string& path) {
 
 RockService::RockService(ServiceConfig config, std::shared_ptr<rock::render::RenderPool> renderer)
     : config_(std::move(config)),
-      cache_(config_.cache_mb << 20),
-      previews_(config_.preview_cache_mb << 20),
-      meshes_(config_.mesh_cache_mb << 20),
-      occlusions_((config_.mesh_cache_mb << 20) / 8),
-      admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue),
+      cache_(config_.memory.bodies),
+      previews_(config_.memory.previews),
+      meshes_(config_.memory.meshes),
+      occlusions_(config_.memory.occlusions),
+      admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue, config_.memory.work),
       renderer_(std::move(renderer)) {}
+
+MemoryShares default_memory() {
+  std::string error;
+  return *share_memory({}, error);
+}
+
+std::size_t RockService::cached_bytes() const {
+  return cache_.stats().bytes + previews_.stats().bytes + meshes_.stats().bytes + occlusions_.stats().bytes;
+}
+
+bool RockService::keep_memory_in_budget() {
+  // The heap holds the caches, the renderer's state and whatever work is in flight; more than
+  // 16 MiB beyond the first two is either work or freed buffers the allocator kept, and
+  // malloc_trim returns the latter (a few milliseconds, at most four times a second).
+  const bool trimmed = trim_if_above(cached_bytes() + config_.memory.renderer_anonymous, std::size_t{16} << 20);
+  if (trimmed) metrics_.count_trim();
+  return trimmed;
+}
+
+RockService::Produced RockService::overloaded() {
+  metrics_.count_rejected();
+  return {nullptr, 503};
+}
 
 RockService::Produced RockService::obtain(LruCache<Body>& cache, const std::string& cache_key,
                                           const std::function<Produced()>& produce) {
@@ -172,9 +195,10 @@ std::shared_ptr<const rock::Mesh> RockService::mesh_for(const rock::Params& para
   auto outcome = mesh_flights_.run(
       key,
       [&]() -> std::shared_ptr<const rock::Mesh> {
-        Admission::Slot slot = admission_.acquire(config_.queue_wait);
+        Admission::Slot slot =
+            admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::mesh));
         if (!slot) {
-          metrics_.count_rejected();
+          overloaded();
           return nullptr;
         }
         const auto start = Clock::now();
@@ -255,6 +279,12 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   }
 
   auto generate_identity = [&]() -> Produced {
+    const Work work = params.format == rock::Format::obj    ? Work::obj
+                      : params.format == rock::Format::gltf ? Work::gltf
+                                                            : Work::glb;
+    const Admission::Slot slot =
+        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), work));
+    if (!slot) return overloaded();
     const auto mesh = mesh_for(params, key.hex());
     if (!mesh) return {nullptr, 503};
     auto body = std::make_shared<Body>();
@@ -343,6 +373,9 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
   res.set_header("X-Rock-Key", key.hex());
 
   Produced got = obtain(cache_, cache_key, [&]() -> Produced {
+    const Admission::Slot slot =
+        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::json));
+    if (!slot) return overloaded();
     const auto generated = mesh_for(params, key.hex());
     if (!generated) return {nullptr, 503};
     const rock::Mesh& mesh = *generated;
@@ -398,6 +431,9 @@ void RockService::handle_collider(const httplib::Request& req, httplib::Response
                            (obj ? ".obj" : ".json");
   res.set_header("X-Rock-Key", key.hex());
   Produced got = obtain(cache_, key.hex() + name, [&]() -> Produced {
+    const Admission::Slot slot =
+        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::collider));
+    if (!slot) return overloaded();
     const auto mesh = mesh_for(params, key.hex());
     if (!mesh) return {nullptr, 503};
     const rock::Collider c = rock::make_collider(*mesh, kind, params.hull_vertices);
@@ -460,17 +496,54 @@ void RockService::handle_healthz(const httplib::Request&, httplib::Response& res
        {{"inflight", admission_.inflight()}, {"queued", admission_.queued()}, {"total", metrics_.generations()}}},
       {"renderer", renderer_state()},
       {"previews", {{"entries", pc.entries}, {"bytes", pc.bytes}, {"capacity", pc.capacity}}},
+      {"memory", memory_json()},
+      {"connections", connections_json()},
   };
   res.set_header("Cache-Control", "no-store");
   res.set_content(j.dump(2) + "\n", "application/json");
 }
 
+nlohmann::json RockService::memory_json() const {
+  const auto& m = config_.memory;
+  return {{"budget", config_.memory_budget_bytes},
+          {"resident", resident_bytes()},
+          {"anonymous", anonymous_resident_bytes()},
+          {"renderer", m.renderer},
+          {"work_reserve", m.work},
+          {"caches",
+           {{"bodies", {{"bytes", cache_.stats().bytes}, {"capacity", m.bodies}}},
+            {"meshes", {{"bytes", meshes_.stats().bytes}, {"capacity", m.meshes}}},
+            {"occlusions", {{"bytes", occlusions_.stats().bytes}, {"capacity", m.occlusions}}},
+            {"previews", {{"bytes", previews_.stats().bytes}, {"capacity", m.previews}}}}}};
+}
+
+nlohmann::json RockService::connections_json() const {
+  if (gate_ == nullptr) return nullptr;
+  const GateStats g = gate_->gate_stats();
+  return {{"open", g.open},
+          {"waiting", g.waiting},
+          {"accepted", g.accepted},
+          {"refused", g.refused},
+          {"head_timeouts", g.head_timeouts},
+          {"oversize_heads", g.oversize_heads},
+          {"limit", gate_->gate_config().max_connections}};
+}
+
 void RockService::handle_metrics(const httplib::Request&, httplib::Response& res) {
-  const auto c = cache_.stats();
+  Metrics::Snapshot s{};
+  s.bodies = cache_.stats();
+  s.previews = previews_.stats();
+  s.meshes = meshes_.stats();
+  s.occlusions = occlusions_.stats();
+  s.inflight = admission_.inflight();
+  s.queued = admission_.queued();
+  s.uptime_seconds = seconds_since(started_);
+  s.resident_bytes = resident_bytes();
+  s.anonymous_bytes = anonymous_resident_bytes();
+  s.budget_bytes = config_.memory_budget_bytes;
+  if (gate_ != nullptr) s.gate = gate_->gate_stats();
   res.set_header("Cache-Control", "no-store");
-  res.set_content(metrics_.prometheus_text({c, previews_.stats(), meshes_.stats(), admission_.inflight(),
-                                            admission_.queued(), seconds_since(started_)}),
-                  "text/plain; version=0.0.4; charset=utf-8");
+  res.set_content(metrics_.prometheus_text(s), "text/plain; version=0.0.4; charset=utf-8");
 }
 
 void RockService::handle_openapi(const httplib::Request&, httplib::Response& res) {
@@ -518,6 +591,9 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
                                   : "the preview renderer is disabled (--no-renderer); meshes are still served");
   }
   Produced got = obtain(previews_, cache_key, [&]() -> Produced {
+    const Admission::Slot slot =
+        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::preview));
+    if (!slot) return overloaded();
     const auto mesh = mesh_for(params, key.hex());
     if (!mesh) return {nullptr, 503};
     auto result = renderer_->render(mesh, preview.value(), config_.render_wait,
@@ -525,7 +601,7 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
     if (result.outcome != rock::render::RenderOutcome::ok) {
       // Failures are logged once, by the request that rendered; every waiter answers the same.
       if (result.outcome == rock::render::RenderOutcome::failed)
-        spdlog::error("preview {}: {}", cache_key, result.detail);
+        log_event("preview " + cache_key + ": " + result.detail, LogLevel::error);
       return {nullptr, status_of(result.outcome), false, result.detail};
     }
     auto body = std::make_shared<Body>();
@@ -552,15 +628,20 @@ void RockService::record(const httplib::Request& req, const httplib::Response& r
   metrics_.count_request(route_of(req.path), res.status, seconds);
 }
 
-void RockService::install(httplib::Server& server) {
-  const std::size_t threads = std::max<std::size_t>(1, config_.threads);
-  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  server.set_read_timeout(config_.read_timeout_s, 0);
-  server.set_write_timeout(config_.write_timeout_s, 0);
-  server.set_keep_alive_max_count(config_.keep_alive_max);
-  server.set_keep_alive_timeout(config_.keep_alive_timeout_s);
-  server.set_payload_max_length(64 * 1024);  // bodies are refused anyway; bound what is read first
-  server.set_tcp_nodelay(true);
+GateConfig gate_config(const ServiceConfig& config) {
+  GateConfig gate;
+  gate.workers = std::max<std::size_t>(1, config.threads);
+  gate.max_connections = config.max_connections;
+  gate.head_timeout = std::chrono::seconds(config.read_timeout_s);
+  gate.read_timeout = std::chrono::seconds(config.read_timeout_s);
+  gate.write_timeout = std::chrono::seconds(config.write_timeout_s);
+  gate.keep_alive_timeout = std::chrono::seconds(config.keep_alive_timeout_s);
+  gate.keep_alive_max = config.keep_alive_max;
+  return gate;
+}
+
+void RockService::install(GatedServer& server) {
+  gate_ = &server;
   server.set_logger([this](const httplib::Request& q, const httplib::Response& r) {
     const double seconds = t_routed ? seconds_since(t_request_start) : 0.0;
     if (t_routed) --active_;
@@ -608,13 +689,18 @@ void RockService::install(httplib::Server& server) {
     r.set_header("Access-Control-Expose-Headers", "ETag, X-Cache, X-Rock-Key, Content-Disposition");
     // httplib bounds each header line (8 KiB) but neither their number nor their total: rockd
     // does, as nginx's large_client_header_buffers would (here 100 headers, 32 KiB in all).
-    std::size_t header_bytes = 0;
-    for (const auto& [name, value] : q.headers) header_bytes += name.size() + value.size() + 4;
-    if (q.headers.size() > kMaxHeaders || header_bytes > kMaxHeaderBytes) {
+    // httplib adds REMOTE_ADDR, REMOTE_PORT, LOCAL_ADDR and LOCAL_PORT: the client sent the rest.
+    std::size_t header_bytes = 0, headers = 0;
+    for (const auto& [name, value] : q.headers) {
+      if (name == "REMOTE_ADDR" || name == "REMOTE_PORT" || name == "LOCAL_ADDR" || name == "LOCAL_PORT") continue;
+      header_bytes += name.size() + value.size() + 4;
+      ++headers;
+    }
+    if (headers > kMaxHeaders || header_bytes > kMaxHeaderBytes) {
       send_problem(r, 431,
-                   "the request has " + std::to_string(q.headers.size()) + " headers in " +
-                       std::to_string(header_bytes) + " bytes; at most " + std::to_string(kMaxHeaders) +
-                       " headers and " + std::to_string(kMaxHeaderBytes) + " bytes");
+                   "the request has " + std::to_string(headers) + " headers in " + std::to_string(header_bytes) +
+                       " bytes; at most " + std::to_string(kMaxHeaders) + " headers and " +
+                       std::to_string(kMaxHeaderBytes) + " bytes");
       return httplib::Server::HandlerResponse::Handled;
     }
     // GET and HEAD take no body: a request that sends one is malformed, not ignored.
@@ -634,11 +720,8 @@ void RockService::install(httplib::Server& server) {
   });
   server.set_error_handler([](const httplib::Request& q, httplib::Response& r) {
     if (!r.body.empty() || r.status == 304) return;
-    // httplib answers an over-long header line (8 KiB) with a bare 400 before routing; a request
-    // whose request line parsed whole (method, target, HTTP/1.x) but never reached routing failed
-    // in its headers. A request line that did not parse ("GARBAGE") stays a 400, as nginx says.
-    if (r.status == 400 && !t_routed && !q.method.empty() && !q.target.empty() && q.version.starts_with("HTTP/1."))
-      r.status = 431;
+    // httplib's bare 400s are malformed requests: over-long header lines never reach it (the
+    // gate answers them 431), so a 400 here is a 400, as nginx would say.
     switch (r.status) {
       case 404:
         return send_problem(r, 404, "no route " + q.path.substr(0, 200));
@@ -646,8 +729,6 @@ void RockService::install(httplib::Server& server) {
         return send_problem(r, 413, "rockd accepts no request bodies");
       case 414:
         return send_problem(r, 414, "the request target is too long");
-      case 431:
-        return send_problem(r, 431, "the request headers are too large (at most 8 KiB per header line)");
       default:
         return send_problem(r, r.status, "the request could not be served");
     }
@@ -660,7 +741,7 @@ void RockService::install(httplib::Server& server) {
       what = e.what();
     } catch (...) {
     }
-    spdlog::error("unhandled exception on {} {}: {}", q.method, q.path, what);
+    log_event("unhandled exception on " + q.method + " " + q.path + ": " + what, LogLevel::error);
     send_problem(r, 500, "internal error; it has been logged");
   });
 }

@@ -1,51 +1,74 @@
 // rockd/admission.hpp — bounds the work in progress: at most `max_inflight` generations run at
-// once, at most `max_queue` wait for a slot, and nobody waits past a deadline. The caller that
-// gets no slot answers 503 with Retry-After; cached responses never pass through here.
+// once, their estimated transient memory together within `work_bytes` (the memory budget's work
+// reserve; one piece of work larger than that runs only alone), at most `max_queue` wait for a
+// slot, and nobody waits past a deadline. The caller that gets no slot answers 503 with
+// Retry-After; cached responses never pass through here.
+//
+// A slot covers everything its holder does: a thread that holds one and asks again (an encoder
+// that needs the mesh generated first) gets a nested slot at once, so work never waits on itself.
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <mutex>
 
 namespace rockd {
 
 class Admission {
  public:
-  Admission(std::size_t max_inflight, std::size_t max_queue) : max_inflight_(max_inflight), max_queue_(max_queue) {}
+  Admission(std::size_t max_inflight, std::size_t max_queue, std::size_t work_bytes = SIZE_MAX)
+      : max_inflight_(max_inflight), max_queue_(max_queue), work_bytes_(work_bytes) {}
 
-  // A held slot; releases on destruction.
+  // A held slot (or a nested one); releases on destruction.
   class Slot {
    public:
     Slot() = default;
-    explicit Slot(Admission* a) : a_(a) {}
-    Slot(Slot&& o) noexcept : a_(o.a_) { o.a_ = nullptr; }
+    Slot(Admission* a, std::size_t bytes, bool nested) : a_(a), bytes_(bytes), nested_(nested) {
+      if (a_) ++t_depth;
+    }
+    Slot(Slot&& o) noexcept : a_(o.a_), bytes_(o.bytes_), nested_(o.nested_) {
+      o.a_ = nullptr;
+      o.nested_ = false;
+    }
     Slot& operator=(Slot&& o) noexcept {
       std::swap(a_, o.a_);
+      std::swap(bytes_, o.bytes_);
+      std::swap(nested_, o.nested_);
       return *this;
     }
     ~Slot() {
-      if (a_) a_->release();
+      if (a_) {
+        --t_depth;
+        a_->release(bytes_);
+      }
     }
-    explicit operator bool() const { return a_ != nullptr; }
+    explicit operator bool() const { return a_ != nullptr || nested_; }
 
    private:
     Admission* a_ = nullptr;
+    std::size_t bytes_ = 0;
+    bool nested_ = false;
   };
 
-  Slot acquire(std::chrono::milliseconds deadline) {
+  // A slot for work that needs about `bytes` of transient memory.
+  Slot acquire(std::chrono::milliseconds deadline, std::size_t bytes = 0) {
+    if (t_depth > 0) return Slot(nullptr, 0, true);
     std::unique_lock lock(mutex_);
-    if (inflight_ < max_inflight_) {
-      ++inflight_;
-      return Slot(this);
+    const auto fits = [&] {
+      return inflight_ < max_inflight_ && (inflight_ == 0 || bytes_in_use_ + bytes <= work_bytes_);
+    };
+    if (!fits()) {
+      if (queued_ >= max_queue_) return {};
+      ++queued_;
+      const bool got = cv_.wait_for(lock, deadline, fits);
+      --queued_;
+      if (!got) return {};
     }
-    if (queued_ >= max_queue_) return {};
-    ++queued_;
-    const bool got = cv_.wait_for(lock, deadline, [&] { return inflight_ < max_inflight_; });
-    --queued_;
-    if (!got) return {};
     ++inflight_;
-    return Slot(this);
+    bytes_in_use_ += bytes;
+    return Slot(this, bytes, false);
   }
 
   std::size_t inflight() const {
@@ -58,17 +81,19 @@ class Admission {
   }
 
  private:
-  void release() {
+  void release(std::size_t bytes) {
     {
       std::lock_guard lock(mutex_);
       --inflight_;
+      bytes_in_use_ -= bytes;
     }
-    cv_.notify_one();
+    cv_.notify_all();  // a large release may let several small ones in
   }
+  static inline thread_local int t_depth = 0;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::size_t max_inflight_, max_queue_;
-  std::size_t inflight_ = 0, queued_ = 0;
+  std::size_t max_inflight_, max_queue_, work_bytes_;
+  std::size_t inflight_ = 0, queued_ = 0, bytes_in_use_ = 0;
 };
 
 }  // namespace rockd

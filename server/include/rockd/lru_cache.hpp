@@ -28,12 +28,18 @@ struct Body {
 };
 using BodyPtr = std::shared_ptr<const Body>;
 
-inline std::size_t size_in_bytes(const Body& b) { return b.bytes.size() + b.etag.size() + b.filename.size() + 128; }
+// What an entry holds in memory: capacities, not sizes (an encoder's buffer may be larger than its
+// bytes), so that the caches' byte counts add up to what the process really keeps.
+inline std::size_t size_in_bytes(const Body& b) {
+  return sizeof(Body) + b.bytes.capacity() + b.content_type.capacity() + b.etag.capacity() + b.encoding.capacity() +
+         b.key.capacity() + b.filename.capacity() + 64;
+}
 inline std::size_t size_in_bytes(const rock::Mesh& m) {
-  return m.positions.size() * sizeof(rock::Vec3) + m.triangles.size() * sizeof(rock::Triangle) + 64;
+  return sizeof(rock::Mesh) + m.positions.capacity() * sizeof(rock::Vec3) +
+         m.triangles.capacity() * sizeof(rock::Triangle) + m.creases.capacity() * sizeof(rock::Edge) + 64;
 }
 
-inline std::size_t size_in_bytes(const std::vector<float>& v) { return v.size() * sizeof(float) + 64; }
+inline std::size_t size_in_bytes(const std::vector<float>& v) { return v.capacity() * sizeof(float) + 64; }
 
 struct CacheStats {
   std::size_t entries, bytes, capacity;

@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 
+#include "rockd/gated_server.hpp"
 #include "rockd/lru_cache.hpp"
 
 namespace rockd {
@@ -36,13 +38,16 @@ class Metrics {
     generation_seconds_.observe(seconds);
   }
   void count_rejected() { rejected_.fetch_add(1); }
+  void count_trim() { trims_.fetch_add(1); }
   std::uint64_t generations() const { return generations_.load(); }
 
   // Gauges and cache figures come from their owners at scrape time.
   struct Snapshot {
-    CacheStats bodies, previews, meshes;
+    CacheStats bodies, previews, meshes, occlusions;
     std::size_t inflight, queued;
     double uptime_seconds;
+    std::size_t resident_bytes = 0, anonymous_bytes = 0, budget_bytes = 0;
+    std::optional<GateStats> gate;
   };
   std::string prometheus_text(const Snapshot& s) const;
 
@@ -50,7 +55,7 @@ class Metrics {
   mutable std::mutex mutex_;
   std::map<std::pair<std::string, int>, std::uint64_t> requests_;
   std::map<std::string, Histogram> latency_;
-  std::atomic<std::uint64_t> generations_{0}, rejected_{0};
+  std::atomic<std::uint64_t> generations_{0}, rejected_{0}, trims_{0};
   Histogram generation_seconds_;
 };
 

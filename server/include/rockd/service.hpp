@@ -18,16 +18,21 @@
 #include "rock/params.hpp"
 #include "rock/render/render_pool.hpp"
 #include "rockd/admission.hpp"
+#include "rockd/gated_server.hpp"
 #include "rockd/lru_cache.hpp"
+#include "rockd/memory_budget.hpp"
 #include "rockd/metrics.hpp"
 #include "rockd/single_flight.hpp"
 
 namespace rockd {
 
+// The shares of the default budget (512 MiB, no renderer counted).
+MemoryShares default_memory();
+
 struct ServiceConfig {
-  std::size_t cache_mb = 256;                    // mesh bodies (GLB, glTF, OBJ, JSON)
-  std::size_t preview_cache_mb = 64;             // PNG previews
-  std::size_t mesh_cache_mb = 64;                // generated meshes, reused by previews and other formats
+  // The caches' sizes: by default share_memory() of a 512 MiB budget (rockd/memory_budget.hpp).
+  MemoryShares memory = default_memory();
+  std::size_t memory_budget_bytes = std::size_t{512} << 20;
   std::chrono::milliseconds render_wait{15000};  // longest wait for a preview
   std::string three_dir;                         // three.js package for the gallery's 3D view ("" = none)
   std::uint64_t max_triangles = 400'000;
@@ -41,10 +46,12 @@ struct ServiceConfig {
   std::string public_host = "127.0.0.1:8080";    // for absolute links when Host is unusable
 
   // Connection limits, set explicitly instead of the library's compile-time defaults.
-  // HTTP worker threads. httplib serves a keep-alive connection on one thread until it closes,
-  // so this is also the number of clients served at once; idle threads cost only memory.
-  std::size_t threads = 128;
-  int read_timeout_s = 10;  // a slow client cannot hold a worker longer
+  // HTTP worker threads. They only ever see requests whose head has arrived (GatedServer):
+  // idle, slow and keep-alive connections wait in the gate, so this bounds requests being
+  // served at once (including those waiting for a generation or a preview), not clients.
+  std::size_t threads = 64;
+  std::size_t max_connections = 10000;  // open at once, beyond which a connection gets 503
+  int read_timeout_s = 10;              // the whole request head within this, and each read of a body
   int write_timeout_s = 10;
   std::size_t keep_alive_max = 1000;  // requests per connection (each reconnect may wait for a free worker)
   int keep_alive_timeout_s = 5;
@@ -58,7 +65,8 @@ class RockService {
   explicit RockService(ServiceConfig config, std::shared_ptr<rock::render::RenderPool> renderer = nullptr);
 
   // Routes, error and exception handlers, CORS preflight, 405s, limits and the access log.
-  void install(httplib::Server& server);
+  // The server's gate figures appear in /metrics and /healthz.
+  void install(GatedServer& server);
 
   void handle_rock(const httplib::Request& req, httplib::Response& res);
   void handle_rock_json(const httplib::Request& req, httplib::Response& res);
@@ -78,10 +86,18 @@ class RockService {
   // Graceful shutdown: from now on new requests get 503 with Connection: close, and the caller
   // waits for active_requests() to reach zero before stopping the server (httplib's stop()
   // would cut off bodies that are still being written).
-  void begin_drain() { draining_ = true; }
+  void begin_drain() {
+    draining_ = true;
+    if (gate_ != nullptr) gate_->begin_drain();
+  }
   std::size_t active_requests() const { return active_.load(); }
   CacheStats cache_stats() const { return cache_.stats(); }
   CacheStats preview_cache_stats() const { return previews_.stats(); }
+  // Bytes held by every cache together.
+  std::size_t cached_bytes() const;
+  // Called about four times a second by rockd's housekeeping: gives freed heap memory back to
+  // the kernel when the process holds more than its caches, the renderer and the work reserve.
+  bool keep_memory_in_budget();
 
  private:
   struct Produced {
@@ -95,6 +111,8 @@ class RockService {
   };
   // The body under `cache_key`: from the cache, from a generation already running, or made now
   // by `produce` (which must not throw on bad input: that is checked before).
+  // No slot for the work in time: counted, answered 503 by the caller.
+  Produced overloaded();
   Produced obtain(LruCache<Body>& cache, const std::string& cache_key, const std::function<Produced()>& produce);
   // The mesh of `params`: from the mesh cache, from a generation under way, or generated now
   // within the admission limits (nullptr when no slot was free in time).
@@ -106,8 +124,11 @@ class RockService {
   // --max-triangles (naming iterations, or unit for method=chip).
   std::optional<rock::Params> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;
   nlohmann::json renderer_state() const;
+  nlohmann::json memory_json() const;
+  nlohmann::json connections_json() const;
 
   ServiceConfig config_;
+  GatedServer* gate_ = nullptr;
   LruCache<Body> cache_, previews_;
   LruCache<rock::Mesh> meshes_;
   // Each previewed mesh's ambient occlusion, kept beside it (an eighth of the mesh cache's bytes:
@@ -122,6 +143,9 @@ class RockService {
   std::atomic<bool> draining_{false};
   std::atomic<std::size_t> active_{0};
 };
+
+// The gate settings that match the service's connection limits.
+GateConfig gate_config(const ServiceConfig& config);
 
 // The route label of a path for metrics: one of the known routes, or "other".
 std::string route_of(const std::string& path);

@@ -1,0 +1,78 @@
+// rockd/gated_server.hpp — an httplib::Server whose worker threads only ever see a request whose
+// head has fully arrived.
+//
+// httplib serves each connection on one worker thread from accept to close: a client that sends
+// half a request head, or nothing, holds that thread for the read timeout, and a few hundred such
+// clients stop the service. Here accepted sockets are parked in one epoll thread (the gate)
+// instead. The gate reads what arrives into the connection's own buffer and hands the connection
+// to a worker only when the buffer holds a complete head ("\r\n\r\n"); the worker runs httplib's
+// own request processing (routing, handlers, the logger) over that buffer and, after the answer,
+// gives a keep-alive connection back to the gate. So idle and slow connections cost a file
+// descriptor and a small buffer, never a thread. The gate also enforces:
+//   - a head deadline: the whole head within `head_timeout` of the connection (or of the first
+//     byte after a keep-alive wait), else 408 and close; idle keep-alive connections close after
+//     `keep_alive_timeout`;
+//   - a head size limit: more than `max_head_bytes` without an end is answered 431;
+//   - a connection cap: beyond `max_connections` open, a new connection gets 503 and is closed.
+// Answers are written from one buffer per response (head and body in one send where they fit),
+// and a client that half-closes after a complete request still gets its answer.
+#pragma once
+
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+
+namespace rockd {
+
+struct GateConfig {
+  std::size_t workers = 32;                        // threads that process complete requests
+  std::size_t max_connections = 10000;             // open at once; more are refused with 503
+  std::chrono::milliseconds head_timeout{10000};   // from accept (or first byte) to a complete head
+  std::chrono::milliseconds read_timeout{10000};   // per read of a request body, once routed
+  std::chrono::milliseconds write_timeout{10000};  // per stalled write of a response
+  std::chrono::milliseconds keep_alive_timeout{5000};
+  std::size_t keep_alive_max = 1000;       // requests per connection
+  std::size_t max_head_bytes = 48 * 1024;  // request line + headers (httplib: 8 KiB a line)
+};
+
+struct GateStats {
+  std::size_t open = 0;        // connections now open (waiting in the gate or being served)
+  std::size_t waiting = 0;     // of those, parked in the gate (idle, slow or keep-alive)
+  std::uint64_t accepted = 0;  // since start
+  std::uint64_t refused = 0;   // turned away at max_connections
+  std::uint64_t head_timeouts = 0;
+  std::uint64_t oversize_heads = 0;
+};
+
+class GatedServer : public httplib::Server {
+ public:
+  explicit GatedServer(GateConfig config = {});
+  ~GatedServer() override;
+  GatedServer(const GatedServer&) = delete;
+  GatedServer& operator=(const GatedServer&) = delete;
+
+  const GateConfig& gate_config() const { return config_; }
+  // After bind_to_port: Debian's cpp-httplib listens with a backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG),
+  // so when more clients connect at once the kernel drops their SYNs and they retry a second
+  // later (1.1 s p99 latencies under wrk). Listening again on the same socket takes a larger one
+  // (capped by net.core.somaxconn).
+  void widen_listen_backlog(int backlog = 4096);
+  GateStats gate_stats() const;
+  // From now on every answer closes its connection, and connections waiting in the gate close.
+  void begin_drain();
+
+ private:
+  // Called by httplib's accept loop (through an inline task queue) for each accepted socket:
+  // parks it in the gate and returns at once.
+  bool process_and_close_socket(socket_t sock) override;
+
+  class Gate;
+  friend class Gate;
+  GateConfig config_;
+  std::unique_ptr<Gate> gate_;
+};
+
+}  // namespace rockd

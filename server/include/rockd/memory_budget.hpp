@@ -1,0 +1,53 @@
+// rockd/memory_budget.hpp — one memory budget for the whole process, shared out among the caches.
+//
+// The rule (README "Running in production"): from --memory-mb, first take what the preview
+// renderer holds once started (its noise volumes, compiled shaders and Mesa's own state, measured
+// at start-up); of the rest, a quarter is kept for work in flight (generations, encodings,
+// renders: transient buffers) and three quarters go to the caches: half to bodies, a quarter to
+// generated meshes (an eighth of that to their ambient occlusion), a quarter to previews. A cache
+// size given explicitly (--cache-mb, --mesh-cache-mb, --preview-cache-mb) is taken as it is and
+// the others share what is left in the same proportions.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace rockd {
+
+// What one piece of work needs in transient memory, per triangle of its rock, rounded up from the
+// peaks measured at iterations 7 (README: Running in production): generation and GLB, glTF's
+// base64 text, OBJ's text, /rock.json (shape, physics and the LOD chain), a preview (occlusion,
+// Mesa's copies of the vertex buffers, the framebuffer).
+enum class Work { mesh, glb, gltf, obj, json, collider, preview };
+std::size_t work_estimate(std::uint64_t triangles, Work what);
+
+struct MemoryShares {
+  std::size_t bodies = 0, meshes = 0, occlusions = 0, previews = 0;  // bytes
+  std::size_t work = 0;                                              // kept free for work in flight
+  std::size_t renderer = 0;            // what the renderer took at start-up (resident, library code included)
+  std::size_t renderer_anonymous = 0;  // the heap part of that
+  std::size_t caches() const { return bodies + meshes + occlusions + previews; }
+};
+
+struct MemoryRequest {
+  std::size_t budget_mb = 512;
+  std::size_t renderer_bytes = 0, renderer_anonymous_bytes = 0;
+  std::optional<std::size_t> bodies_mb, meshes_mb, previews_mb;  // explicit overrides
+  std::size_t largest_work_bytes = 0;  // the largest single piece of work allowed (--max-triangles)
+};
+
+// The shares, or nullopt with `error` naming the flags when the budget cannot hold them.
+std::optional<MemoryShares> share_memory(const MemoryRequest& request, std::string& error);
+
+// This process's resident memory in bytes (/proc/self/statm), and the anonymous part of it
+// (heap and stacks, without mapped library code) from /proc/self/status; 0 where unreadable.
+std::size_t resident_bytes();
+std::size_t anonymous_resident_bytes();
+
+// Hands freed heap memory back to the kernel (malloc_trim) when the resident memory that the
+// caches do not account for exceeds `slack`; returns whether it trimmed. Cheap when it does not.
+bool trim_if_above(std::size_t cached_bytes, std::size_t slack);
+
+}  // namespace rockd

@@ -1,0 +1,302 @@
+// The connection gate, through a real rockd on loopback: idle and slow clients hold no worker,
+// heads have a deadline and a size limit, the connection cap refuses clearly, a half-closed or
+// pipelined request is answered, and mutated raw requests always get a well-formed answer.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "rock/random.hpp"
+#include "server_fixture.hpp"
+
+namespace rockd {
+namespace {
+
+using test::RunningServer;
+using Clock = std::chrono::steady_clock;
+
+// A client socket on loopback, closed on destruction.
+class Socket {
+ public:
+  explicit Socket(int port, int timeout_s = 10) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+    timeval tv{timeout_s, 0};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  }
+  ~Socket() {
+    if (fd_ >= 0) close(fd_);
+  }
+  Socket(Socket&& o) noexcept : fd_(o.fd_), connected_(o.connected_) { o.fd_ = -1; }
+  bool connected() const { return connected_; }
+  bool send_all(const std::string& bytes) {
+    std::size_t sent = 0;
+    while (sent < bytes.size()) {
+      const ssize_t n = ::send(fd_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) return false;
+      sent += static_cast<std::size_t>(n);
+    }
+    return true;
+  }
+  void half_close() { shutdown(fd_, SHUT_WR); }
+  // Everything until the server closes (or the timeout).
+  std::string read_all() {
+    std::string out;
+    char buf[65536];
+    ssize_t n;
+    while ((n = recv(fd_, buf, sizeof buf, 0)) > 0) out.append(buf, static_cast<std::size_t>(n));
+    return out;
+  }
+  // One response: the head, then Content-Length bytes.
+  std::string read_response() {
+    std::string out;
+    char buf[65536];
+    for (;;) {
+      const auto head_end = out.find("\r\n\r\n");
+      if (head_end != std::string::npos) {
+        std::size_t length = 0;
+        if (const auto cl = out.find("Content-Length: "); cl != std::string::npos && cl < head_end)
+          length = std::stoul(out.substr(cl + 16));
+        if (out.size() >= head_end + 4 + length) return out;
+      }
+      const ssize_t n = recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) return out;
+      out.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+
+ private:
+  int fd_;
+  bool connected_ = false;
+};
+
+int status_of(const std::string& response) {
+  return response.size() >= 12 && response.starts_with("HTTP/1.1 ") ? std::stoi(response.substr(9, 3)) : 0;
+}
+
+std::string get(const std::string& target) { return "GET " + target + " HTTP/1.1\r\nHost: x\r\n\r\n"; }
+
+// Milliseconds to a complete answer from a fresh connection.
+double answer_ms(int port, const std::string& target, int* status) {
+  const auto start = Clock::now();
+  Socket s(port);
+  s.send_all(get(target));
+  *status = status_of(s.read_response());
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+void raise_file_limit() {
+  rlimit files{};
+  getrlimit(RLIMIT_NOFILE, &files);
+  files.rlim_cur = files.rlim_max;
+  setrlimit(RLIMIT_NOFILE, &files);
+}
+
+TEST(Gate, TwoThousandIdleOrSlowConnectionsHoldNoWorker) {
+  raise_file_limit();
+  rlimit files{};
+  getrlimit(RLIMIT_NOFILE, &files);
+  if (files.rlim_cur < 4300)
+    GTEST_SKIP() << "needs 4,300 file descriptors (client and server side), have " << files.rlim_cur;
+  ServiceConfig config;
+  config.threads = 4;  // fewer workers than clients by far
+  config.read_timeout_s = 60;
+  RunningServer s(config);
+  int status = 0;
+  answer_ms(s.port(), "/rock?seed=7&iterations=3", &status);  // cached from now on
+  ASSERT_EQ(status, 200);
+
+  std::vector<Socket> clients;
+  for (int i = 0; i < 2000; ++i) {
+    Socket c(s.port());
+    ASSERT_TRUE(c.connected()) << i;
+    if (i % 2 == 1) c.send_all("GET /rock?seed=" + std::to_string(i) + " HTTP/1.1\r\nHo");  // half a head
+    clients.push_back(std::move(c));
+  }
+  for (int i = 0; i < 1000 && s.server().gate_stats().open < 2000; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // A few of them trickle a byte each.
+  for (int round = 0; round < 3; ++round)
+    for (int i = 1; i < 200; i += 2) clients[static_cast<std::size_t>(i)].send_all("s");
+
+  // Generous bounds: the figure (a few milliseconds) is the benchmark's; this only shows the
+  // workers are free, where httplib alone would make these wait out the read timeout.
+  EXPECT_LT(answer_ms(s.port(), "/healthz", &status), 1000.0);
+  EXPECT_EQ(status, 200);
+  EXPECT_LT(answer_ms(s.port(), "/rock?seed=7&iterations=3", &status), 1000.0);
+  EXPECT_EQ(status, 200);
+  const GateStats g = s.server().gate_stats();
+  EXPECT_GE(g.waiting, 2000u);
+  EXPECT_GE(g.open, 2000u);
+}
+
+TEST(Gate, AnswersAHalfClosedRequest) {
+  RunningServer s;
+  Socket c(s.port());
+  c.send_all(get("/rock?seed=3&iterations=2"));
+  c.half_close();  // HTTP/1.0 tools and some proxies do this after the request
+  const std::string out = c.read_all();
+  EXPECT_EQ(status_of(out), 200);
+  EXPECT_NE(out.find("model/gltf-binary"), std::string::npos);
+  EXPECT_NE(out.find("glTF"), std::string::npos);  // the body came too
+}
+
+TEST(Gate, AnswersPipelinedRequestsInOrderOnOneConnection) {
+  RunningServer s;
+  Socket c(s.port());
+  c.send_all(get("/healthz") + get("/rock.json?seed=1&iterations=1") + get("/nowhere"));
+  EXPECT_EQ(status_of(c.read_response()), 200);
+  const std::string json = c.read_response();
+  EXPECT_EQ(status_of(json), 200);
+  EXPECT_NE(json.find("\"triangles\""), std::string::npos);
+  EXPECT_EQ(status_of(c.read_response()), 404);
+}
+
+TEST(Gate, KeepsAConnectionAliveBetweenRequests) {
+  RunningServer s;
+  Socket c(s.port());
+  for (int i = 0; i < 5; ++i) {
+    c.send_all(get("/healthz"));
+    EXPECT_EQ(status_of(c.read_response()), 200) << i;
+  }
+  EXPECT_EQ(s.server().gate_stats().accepted, 1u);
+}
+
+TEST(Gate, AnIncompleteHeadGets408AtTheDeadline) {
+  ServiceConfig config;
+  config.read_timeout_s = 1;
+  RunningServer s(config);
+  Socket c(s.port());
+  const auto start = Clock::now();
+  c.send_all("GET /rock HTTP/1.1\r\nHost: x\r\n");
+  const std::string out = c.read_all();
+  const auto waited = Clock::now() - start;
+  EXPECT_EQ(status_of(out), 408);
+  EXPECT_NE(out.find("application/problem+json"), std::string::npos);
+  EXPECT_GE(waited, std::chrono::milliseconds(900));
+  EXPECT_LT(waited, std::chrono::seconds(3));
+  EXPECT_EQ(s.server().gate_stats().head_timeouts, 1u);
+  // A connection that sends nothing is closed quietly at the same deadline.
+  Socket idle(s.port());
+  EXPECT_EQ(idle.read_all(), "");
+}
+
+TEST(Gate, HeaderLimitsAnswer431BeyondThemAndOnlyThen) {
+  RunningServer s;
+  auto status = [&](const std::string& headers) {
+    Socket c(s.port());
+    c.send_all("GET /healthz HTTP/1.1\r\nHost: x\r\n" + headers + "\r\n");
+    return status_of(c.read_response());
+  };
+  auto lines = [](int n, std::size_t value_bytes) {
+    std::string out;
+    for (int i = 0; i < n; ++i) out += "X-H" + std::to_string(i) + ": " + std::string(value_bytes, 'v') + "\r\n";
+    return out;
+  };
+  // Count: Host + 99 = 100 headers pass, one more is 431.
+  EXPECT_EQ(status(lines(99, 4)), 200);
+  EXPECT_EQ(status(lines(100, 4)), 431);
+  // One line: 8,192 bytes with its CRLF pass (httplib's limit), one more is 431, not 400.
+  EXPECT_EQ(status("X-B: " + std::string(8192 - 7, 'a') + "\r\n"), 200);
+  EXPECT_EQ(status("X-B: " + std::string(8193 - 7, 'a') + "\r\n"), 431);
+  // Total: 31 KiB passes, 33 KiB is 431 (rockd's limit), 60 KiB never reaches a worker (the gate's).
+  EXPECT_EQ(status(lines(31, 1000)), 200);
+  EXPECT_EQ(status(lines(33, 1000)), 431);
+  EXPECT_EQ(status(lines(60, 1000)), 431);
+  // Malformed is 400, not 431: only size makes a 431.
+  Socket bad(s.port());
+  bad.send_all("GARBAGE\r\n\r\n");
+  EXPECT_EQ(status_of(bad.read_response()), 400);
+}
+
+TEST(Gate, RefusesConnectionsBeyondTheCapWith503) {
+  ServiceConfig config;
+  config.max_connections = 8;
+  RunningServer s(config);
+  {
+    std::vector<Socket> idle;
+    for (int i = 0; i < 8; ++i) idle.emplace_back(s.port());
+    for (int i = 0; i < 200 && s.server().gate_stats().open < 8; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    Socket extra(s.port());
+    const std::string out = extra.read_all();
+    EXPECT_EQ(status_of(out), 503);
+    EXPECT_NE(out.find("Retry-After: 1"), std::string::npos);
+    EXPECT_NE(out.find("at most 8"), std::string::npos);
+    EXPECT_EQ(s.server().gate_stats().refused, 1u);
+  }
+  // Once they close, new clients are served again.
+  for (int i = 0; i < 200 && s.server().gate_stats().open > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  int status = 0;
+  answer_ms(s.port(), "/healthz", &status);
+  EXPECT_EQ(status, 200);
+}
+
+TEST(Gate, MutatedRawRequestsGetAWellFormedAnswerFromAKnownSet) {
+  ServiceConfig config;
+  config.read_timeout_s = 1;  // a mutation may leave the head unfinished: 408 after a second
+  RunningServer s(config);
+  const std::vector<std::string> seeds = {
+      get("/rock?seed=1&iterations=2"),
+      "GET /rock.json?preset=pebble HTTP/1.1\r\nHost: x\r\nAccept: */*\r\nIf-None-Match: \"abc\"\r\n\r\n",
+      "HEAD /rock?format=obj&iterations=1 HTTP/1.0\r\nAccept-Encoding: gzip\r\n\r\n",
+      "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
+      "OPTIONS /rock HTTP/1.1\r\nHost: x\r\nOrigin: http://a\r\n\r\n",
+  };
+  const std::set<int> allowed = {200, 204, 304, 400, 404, 405, 408, 414, 431, 503};
+  const char alphabet[] = " \r\n:/?=&%\t\x7f\x80\xffGHTP1.0aZ";
+  rock::Rng rng(20261213);
+  std::map<int, int> seen;
+  for (int i = 0; i < 240; ++i) {
+    std::string r = seeds[rng.below(static_cast<std::uint32_t>(seeds.size()))];
+    const int edits = 1 + static_cast<int>(rng.below(3));
+    for (int e = 0; e < edits; ++e) {
+      // Mutate before the blank line that ends the head, so most heads still end.
+      const std::size_t at = rng.below(static_cast<std::uint32_t>(r.size() - 4));
+      const char ch = alphabet[rng.below(sizeof alphabet - 1)];
+      switch (rng.below(3)) {
+        case 0:
+          r[at] = ch;
+          break;
+        case 1:
+          r.insert(at, 1, ch);
+          break;
+        default:
+          r.erase(at, 1);
+          break;
+      }
+    }
+    Socket c(s.port(), 5);
+    c.send_all(r);
+    const std::string out = c.read_response();
+    const int status = status_of(out);
+    ++seen[status];
+    if (status == 0) {
+      // No answer is allowed only where nothing could be answered: the connection closed on a
+      // request that never became one (e.g. a mutated method with a body framing error).
+      continue;
+    }
+    EXPECT_TRUE(allowed.count(status)) << status << " for " << ::testing::PrintToString(r);
+    EXPECT_NE(status, 431) << "431 for a head of " << r.size() << " bytes: " << ::testing::PrintToString(r);
+  }
+  EXPECT_LT(seen[0], 24) << "more than a tenth unanswered";
+  // Still serving.
+  int status = 0;
+  answer_ms(s.port(), "/healthz", &status);
+  EXPECT_EQ(status, 200);
+}
+
+}  // namespace
+}  // namespace rockd

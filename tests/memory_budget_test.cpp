@@ -1,0 +1,139 @@
+// The memory budget's rule (rockd/memory_budget.hpp) and the admission of work by its memory.
+#include "rockd/memory_budget.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "rockd/admission.hpp"
+
+namespace rockd {
+namespace {
+
+constexpr std::size_t MiB = std::size_t{1} << 20;
+
+MemoryShares shares_of(const MemoryRequest& r) {
+  std::string error;
+  const auto s = share_memory(r, error);
+  EXPECT_TRUE(s) << error;
+  return s.value_or(MemoryShares{});
+}
+
+TEST(MemoryBudget, SharesAddUpToTheBudget) {
+  for (std::size_t budget : {64, 512, 4096}) {
+    MemoryRequest r;
+    r.budget_mb = budget;
+    const MemoryShares s = shares_of(r);
+    EXPECT_LE(s.caches() + s.work + s.renderer, budget * MiB);
+    EXPECT_GE(s.caches() + s.work + s.renderer, budget * MiB - 16);  // rounding only
+    // Bodies 2 : meshes (with their occlusion) 1 : previews 1, and a quarter kept for work.
+    EXPECT_EQ(s.work, budget * MiB / 4);
+    EXPECT_NEAR(static_cast<double>(s.bodies), 2.0 * static_cast<double>(s.previews), 4.0);
+    EXPECT_NEAR(static_cast<double>(s.meshes + s.occlusions), static_cast<double>(s.previews), 4.0);
+    EXPECT_EQ(s.occlusions, (s.meshes + s.occlusions) / 8);
+  }
+}
+
+TEST(MemoryBudget, TheRendererComesOutOfTheBudgetFirst) {
+  MemoryRequest r;
+  r.renderer_bytes = 112 * MiB;
+  const MemoryShares s = shares_of(r);
+  EXPECT_EQ(s.renderer, 112 * MiB);
+  EXPECT_EQ(s.work, (512 - 112) * MiB / 4);
+  EXPECT_LE(s.caches() + s.work + s.renderer, 512 * MiB);
+}
+
+TEST(MemoryBudget, TheWorkReserveHoldsTheLargestSinglePieceOfWork) {
+  MemoryRequest r;
+  r.largest_work_bytes = work_estimate(400'000, Work::preview);
+  const MemoryShares s = shares_of(r);
+  EXPECT_EQ(s.work, r.largest_work_bytes);
+  EXPECT_LE(s.caches() + s.work, 512 * MiB);
+  // When it cannot, the error names the flags to change.
+  r.budget_mb = 128;
+  std::string error;
+  EXPECT_FALSE(share_memory(r, error));
+  EXPECT_NE(error.find("--memory-mb 128"), std::string::npos) << error;
+  EXPECT_NE(error.find("--max-triangles"), std::string::npos) << error;
+}
+
+TEST(MemoryBudget, ExplicitCacheSizesOverrideTheirShareAndTheRestSplitTheRemainder) {
+  MemoryRequest r;
+  r.bodies_mb = 100;
+  const MemoryShares s = shares_of(r);
+  EXPECT_EQ(s.bodies, 100 * MiB);
+  const std::size_t rest = 512 * MiB - s.work - 100 * MiB;
+  EXPECT_NEAR(static_cast<double>(s.meshes + s.occlusions), rest / 2.0, 4.0);
+  EXPECT_NEAR(static_cast<double>(s.previews), rest / 2.0, 4.0);
+  // Overrides beyond the caches' part are refused, naming the flags.
+  r.previews_mb = 400;
+  std::string error;
+  EXPECT_FALSE(share_memory(r, error));
+  EXPECT_NE(error.find("--cache-mb + --mesh-cache-mb + --preview-cache-mb"), std::string::npos) << error;
+}
+
+TEST(MemoryBudget, ABudgetBelowTheRendererIsRefused) {
+  MemoryRequest r;
+  r.budget_mb = 100;
+  r.renderer_bytes = 112 * MiB;
+  std::string error;
+  EXPECT_FALSE(share_memory(r, error));
+  EXPECT_NE(error.find("--no-renderer"), std::string::npos) << error;
+}
+
+TEST(MemoryBudget, ResidentMemoryIsReadFromProc) {
+  EXPECT_GT(resident_bytes(), MiB);
+  EXPECT_GT(anonymous_resident_bytes(), 0u);
+  EXPECT_LE(anonymous_resident_bytes(), resident_bytes());
+}
+
+TEST(Admission, WorkWaitsUntilItsMemoryFitsBesideTheRest) {
+  Admission a(4, 8, 100);  // four slots, 100 bytes of work
+  auto first = a.acquire(std::chrono::milliseconds(0), 60);
+  ASSERT_TRUE(first);
+  // Other threads: 60 + 60 > 100, so that one waits and gives up at its deadline; 60 + 40 fits.
+  std::atomic<bool> got{true};
+  std::thread t([&] { got = static_cast<bool>(a.acquire(std::chrono::milliseconds(20), 60)); });
+  t.join();
+  EXPECT_FALSE(got);
+  std::thread fits([&] { got = static_cast<bool>(a.acquire(std::chrono::milliseconds(0), 40)); });
+  fits.join();
+  EXPECT_TRUE(got);
+  // Released memory lets the waiter in.
+  std::thread waiter([&] { got = static_cast<bool>(a.acquire(std::chrono::seconds(5), 60)); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  first = Admission::Slot{};
+  waiter.join();
+  EXPECT_TRUE(got);
+}
+
+TEST(Admission, WorkLargerThanTheReserveRunsAlone) {
+  Admission a(4, 8, 100);
+  {
+    auto big = a.acquire(std::chrono::milliseconds(0), 500);
+    ASSERT_TRUE(big);
+    std::atomic<bool> got{true};
+    std::thread t([&] { got = static_cast<bool>(a.acquire(std::chrono::milliseconds(20), 1)); });
+    t.join();
+    EXPECT_FALSE(got);
+  }
+  EXPECT_EQ(a.inflight(), 0u);
+}
+
+TEST(Admission, ASlotHolderAskingAgainGetsANestedSlotAtOnce) {
+  Admission a(1, 0, 100);  // one slot, no queue
+  auto outer = a.acquire(std::chrono::milliseconds(0), 80);
+  ASSERT_TRUE(outer);
+  auto inner = a.acquire(std::chrono::milliseconds(0), 80);  // the encoder's generation
+  EXPECT_TRUE(inner);
+  EXPECT_EQ(a.inflight(), 1u);
+  // Another thread finds the slot taken.
+  std::atomic<bool> got{true};
+  std::thread t([&] { got = static_cast<bool>(a.acquire(std::chrono::milliseconds(0), 1)); });
+  t.join();
+  EXPECT_FALSE(got);
+}
+
+}  // namespace
+}  // namespace rockd

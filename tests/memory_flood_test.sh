@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# rockd under a memory budget: a flood of distinct rocks, OBJ and glTF bodies, previews and
+# /rock.json, eight at a time, stays within --memory-mb + 64 MiB of resident memory.
+set -euo pipefail
+rockd=$1
+dir=$(mktemp -d)
+trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "$dir"' EXIT
+fail() { echo "FAIL: $*"; cat "$dir/log"; exit 1; }
+budget=224
+"$rockd" --port 0 --memory-mb "$budget" --max-triangles 100000 --log-level warn > "$dir/log" 2>&1 &
+pid=$!
+# --log-level warn hides the start-up line: find the port from the socket table instead.
+for _ in $(seq 200); do
+  port=$(ss -Hltnp 2>/dev/null | grep "pid=$pid," | grep -o '127.0.0.1:[0-9]*' | head -1 | cut -d: -f2) || true
+  [ -n "$port" ] && break
+  sleep 0.05
+done
+[ -n "$port" ] || fail "rockd did not start"
+node "$(dirname "$0")/tools/memory_flood.mjs" "http://127.0.0.1:$port" "$pid" "$budget" 64 || fail "over budget or a bad answer"

@@ -1,0 +1,42 @@
+// Floods a running rockd with distinct rocks, OBJ bodies, previews and /rock.json at once, and
+// samples its resident memory (/proc/PID/statm) throughout. Prints one JSON line; exits 1 when the
+// peak passes budget + overhead or an answer is neither 200 nor 503 (503 is the overload answer).
+//   node memory_flood.mjs URL PID BUDGET_MB OVERHEAD_MB
+import { readFileSync } from "node:fs";
+
+const [url, pid, budgetMb, overheadMb] = process.argv.slice(2);
+const pageBytes = 4096;
+const rss = () => Number(readFileSync(`/proc/${pid}/statm`, "utf8").split(" ")[1]) * pageBytes;
+
+const jobs = [];
+for (let i = 0; i < 300; ++i) jobs.push(`/rock?iterations=5&seed=${i}`);
+for (let i = 0; i < 40; ++i) jobs.push(`/rock?iterations=6&format=obj&seed=${1000 + i}`);
+for (let i = 0; i < 30; ++i) jobs.push(`/rock/preview.png?iterations=5&width=256&height=256&seed=${2000 + i}`);
+for (let i = 0; i < 20; ++i) jobs.push(`/rock.json?iterations=4&seed=${3000 + i}`);
+for (let i = 0; i < 20; ++i) jobs.push(`/rock?iterations=6&format=gltf&seed=${4000 + i}`);
+// Interleave the kinds, deterministically.
+jobs.sort((a, b) => (a.length * 7919 + a.charCodeAt(a.length - 1)) % 97 - (b.length * 7919 + b.charCodeAt(b.length - 1)) % 97);
+
+let peak = rss();
+const start = peak;
+const sampler = setInterval(() => { peak = Math.max(peak, rss()); }, 5);
+const statuses = {};
+let next = 0;
+async function worker() {
+  while (next < jobs.length) {
+    const path = jobs[next++];
+    const res = await fetch(url + path, { headers: { "Accept-Encoding": "gzip" } });
+    await res.arrayBuffer();
+    statuses[res.status] = (statuses[res.status] || 0) + 1;
+  }
+}
+await Promise.all(Array.from({ length: 8 }, worker));
+clearInterval(sampler);
+peak = Math.max(peak, rss());
+const limit = (Number(budgetMb) + Number(overheadMb)) * 2 ** 20;
+const health = await (await fetch(url + "/healthz")).json();
+const report = { requests: jobs.length, statuses, start_mib: start / 2 ** 20, peak_mib: +(peak / 2 ** 20).toFixed(1),
+                 limit_mib: limit / 2 ** 20, end_mib: +(rss() / 2 ** 20).toFixed(1), memory: health.memory };
+console.log(JSON.stringify(report));
+const bad = Object.keys(statuses).filter((s) => s !== "200" && s !== "503");
+if (peak > limit || bad.length || !health.memory || !(health.memory.resident > 0)) process.exit(1);
