@@ -21,6 +21,4 @@ target_include_directories(rockd_service PUBLIC include)
 target_link_libraries(rockd_service PUBLIC rock_core rock_render PkgConfig::HTTPLIB spdlog::spdlog nlohmann_json::nlohmann_json PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 add_executable(rockd src/main.cpp)
-# Where rockd finds three.js for the gallery unless --three-dir says otherwise.
-target_compile_definitions(rockd PRIVATE ROCKD_DEFAULT_THREE_DIR="${PROJECT_SOURCE_DIR}/tools/node_modules/three")
 target_link_libraries(rockd PRIVATE rockd_service CLI11::CLI11)

@@ -35,6 +35,8 @@ add_test(NAME rockd_e2e COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rockd_e2e_test.sh $<
 # The memory budget holds under a flood of distinct work (README: Running in production).
 add_test(NAME rockd_memory_budget COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_flood_test.sh $<TARGET_FILE:rockd>)
 set_tests_properties(rockd_memory_budget PROPERTIES RUN_SERIAL TRUE)
+# Replicas behind nginx on loopback: scripts/cluster with deploy/nginx.conf.template.
+add_test(NAME rockd_cluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_test.sh $<TARGET_FILE:rockd>)
 
 # The gallery in Debian's chromium through playwright-core, against the rockd binary.
 add_test(NAME gallery_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:rockd> ${CMAKE_BINARY_DIR}/gallery.png)

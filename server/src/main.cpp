@@ -18,6 +18,23 @@
 #include "rockd/schema_json.hpp"
 #include "rockd/service.hpp"
 
+namespace {
+
+// three.js for the gallery, found relative to the binary, never at a path compiled in: beside an
+// installed rockd (bin/../share/rockd/three, as in the Docker image), or in the checkout a built
+// rockd runs from (build/bin/../../tools/node_modules/three). "" when neither has it.
+std::string find_three_dir() {
+  std::error_code ec;
+  const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+  if (ec) return "";
+  for (const auto& candidate : {bin / "../share/rockd/three", bin / "../../tools/node_modules/three"})
+    if (std::filesystem::exists(candidate / "build/three.module.js", ec))
+      return std::filesystem::weakly_canonical(candidate, ec).string();
+  return "";
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   // SIGINT and SIGTERM go to one thread that drains the requests in flight (new ones get 503),
   // then stops the server. They are blocked before any thread starts (spdlog starts one), so
@@ -121,11 +138,10 @@ int main(int argc, char** argv) {
   app.add_option("--mesh-cache-mb", meshes_mb, "generated-mesh cache in MiB, instead of its share of the budget")
       ->envname(env("MESH_CACHE_MB"))
       ->check(CLI::Range(0, 1 << 20));
-  config.three_dir = ROCKD_DEFAULT_THREE_DIR;
   app.add_option("--three-dir", config.three_dir,
-                 "the three npm package, served at /vendor/three for the gallery's 3D view")
-      ->envname(env("THREE_DIR"))
-      ->capture_default_str();
+                 "the three npm package, served at /vendor/three for the gallery's 3D view "
+                 "(default: share/rockd/three beside the binary, or the checkout's tools/node_modules/three)")
+      ->envname(env("THREE_DIR"));
   bool print_params = false;
   app.add_flag("--print-params", print_params, "print GET /params.json (the parameter schema) and exit");
   try {
@@ -190,8 +206,9 @@ int main(int argc, char** argv) {
   if (app.count("--mesh-cache-mb")) memory.meshes_mb = meshes_mb;
   if (app.count("--preview-cache-mb")) memory.previews_mb = previews_mb;
   // The largest single piece of work: an OBJ or a preview of the largest rock allowed.
-  memory.largest_work_bytes = std::max(rockd::work_estimate(config.max_triangles, rockd::Work::obj),
-                                       rockd::work_estimate(config.max_triangles, rockd::Work::preview));
+  memory.largest_work_bytes =
+      std::max(rockd::work_estimate(config.max_triangles, rockd::Work::obj),
+               pool ? rockd::work_estimate(config.max_triangles, rockd::Work::preview) : std::size_t{0});
   std::string memory_error;
   const auto shares = rockd::share_memory(memory, memory_error);
   if (!shares) {
@@ -206,6 +223,7 @@ int main(int argc, char** argv) {
                    mib(shares->occlusions) + " occlusion), previews " + mib(shares->previews) + ", work " +
                    mib(shares->work) + " MiB");
 
+  if (config.three_dir.empty()) config.three_dir = find_three_dir();
   if (!std::filesystem::exists(config.three_dir + "/build/three.module.js")) {
     rockd::log_event("three.js not found at " + config.three_dir + "; the gallery's 3D view is off (--three-dir)");
     config.three_dir.clear();

@@ -1,0 +1,4 @@
+# kubectl apply -k deploy/k8s
+resources:
+  - rockd.yaml
+  - nginx.yaml
