@@ -37,6 +37,9 @@ add_test(NAME rockd_memory_budget COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_flo
 set_tests_properties(rockd_memory_budget PROPERTIES RUN_SERIAL TRUE)
 # Replicas behind nginx on loopback: scripts/cluster with deploy/nginx.conf.template.
 add_test(NAME rockd_cluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_test.sh $<TARGET_FILE:rockd>)
+# libFuzzer over the query parser, parameter parsing and small generations, for a short fixed
+# time (scripts/fuzz SECONDS runs longer; it builds build-fuzz with clang first).
+add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
 
 # The gallery in Debian's chromium through playwright-core, against the rockd binary.
 add_test(NAME gallery_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:rockd> ${CMAKE_BINARY_DIR}/gallery.png)

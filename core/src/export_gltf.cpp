@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
-#include <ranges>
 
 #include "rock/collider.hpp"
 #include "rock/export.hpp"
@@ -454,9 +453,12 @@ std::string encode_rock(const Mesh& mesh, const Params& params) {
   ExportInfo info = export_info(params);
   if (params.format != Format::obj) {  // OBJ carries neither physics, levels nor colliders
     info.body = rigid_body(mesh, params.density);
-    if (params.lods)
-      for (const LodLevel& level : rock_lods(mesh, params, kMaxLod - params.lod) | std::views::drop(1))
-        info.lods.push_back(make_vertex_buffer(level.mesh, params.normals, params.mix));
+    if (params.lods) {
+      // Level 0 is `mesh` itself; the file carries the coarser ones beside it.
+      const std::vector<LodLevel> chain = rock_lods(mesh, params, kMaxLod - params.lod);
+      for (std::size_t i = 1; i < chain.size(); ++i)
+        info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix));
+    }
     if (params.collider != ColliderKind::none)
       info.collider =
           make_vertex_buffer(make_collider(mesh, params.collider, params.hull_vertices).mesh, Normals::flat, 0);
