@@ -83,6 +83,7 @@ paths:
         '304': {$ref: '#/components/responses/NotModified'}
         '400': {$ref: '#/components/responses/BadRequest'}
         '406': {$ref: '#/components/responses/NotAcceptable'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
         '414': {$ref: '#/components/responses/UriTooLong'}
         '431': {$ref: '#/components/responses/HeadersTooLarge'}
         '503': {$ref: '#/components/responses/Overloaded'}
@@ -311,13 +312,41 @@ paths:
                       renderer: {type: string, description: 'GL_RENDERER, e.g. llvmpipe (LLVM 15.0.6, 256 bits)'}
                       threads: {type: integer}
                       noise_ms: {type: number, description: Time to precompute the granite noise texture.}
+                  memory:
+                    type: object
+                    description: The memory budget (--memory-mb) and what holds it, in bytes.
+                    properties:
+                      budget: {type: integer}
+                      resident: {type: integer, description: Resident memory of the process.}
+                      anonymous: {type: integer, description: Its heap and stacks, without mapped library code.}
+                      renderer: {type: integer, description: What the preview renderer took at start-up.}
+                      work_reserve: {type: integer, description: Kept for work in flight (generations, encodings, renders).}
+                      caches:
+                        type: object
+                        description: bodies, meshes, occlusions, previews, each {bytes, capacity}.
+                        additionalProperties:
+                          type: object
+                          properties:
+                            bytes: {type: integer}
+                            capacity: {type: integer}
+                  connections:
+                    type: object
+                    description: The connection gate.
+                    properties:
+                      open: {type: integer}
+                      waiting: {type: integer, description: Parked in the gate without a complete request head.}
+                      accepted: {type: integer}
+                      refused: {type: integer, description: Turned away with 503 at --max-connections.}
+                      head_timeouts: {type: integer, description: Heads that did not arrive within --read-timeout (408).}
+                      oversize_heads: {type: integer, description: Heads over the size limits (431 from the gate).}
+                      limit: {type: integer}
   /metrics:
     get:
       summary: Prometheus metrics (text format 0.0.4).
       operationId: getMetrics
       responses:
         '200':
-          description: rockd_requests_total, rockd_request_duration_seconds, rockd_generation_duration_seconds, rockd_generations_total, rockd_cache_*, rockd_inflight_generations, rockd_queued_generations, rockd_rejected_total.
+          description: rockd_requests_total, rockd_request_duration_seconds, rockd_generation_duration_seconds, rockd_generations_total, rockd_cache_*, rockd_inflight_generations, rockd_queued_generations, rockd_rejected_total, rockd_resident_memory_bytes, rockd_anonymous_memory_bytes, rockd_memory_budget_bytes, rockd_malloc_trims_total, rockd_occlusion_cache_*, rockd_connections_open, rockd_connections_waiting, rockd_connections_accepted_total, rockd_connections_refused_total, rockd_head_timeouts_total, rockd_oversize_heads_total.
           content:
             text/plain: {schema: {type: string}}
   /params.json:
@@ -742,12 +771,16 @@ components:
       description: The request target is longer than 8 KiB.
       content:
         application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}
+    RequestTimeout:
+      description: The request head did not arrive within --read-timeout of the connection (or of its first byte after a keep-alive wait); the connection closes. A connection that sent nothing closes without an answer.
+      content:
+        application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}
     HeadersTooLarge:
-      description: A header line is longer than 8 KiB.
+      description: The request head is too large, and only then (a malformed head is a 400) — a header line over 8,192 bytes, more than 100 headers, more than 32 KiB of headers, or a head over 48 KiB (answered by the connection gate before any worker sees it).
       content:
         application/problem+json: {schema: {$ref: '#/components/schemas/Problem'}}
     Overloaded:
-      description: Every generation slot is busy and the queue is full, the render queue is full or its deadline passed, the renderer is unavailable or disabled, or rockd is shutting down; cached rocks are still served.
+      description: Every generation slot is busy (or the memory budget's work reserve is in use) and the queue is full, the render queue is full or its deadline passed, the renderer is unavailable or disabled, rockd is shutting down, or more than --max-connections connections are open (that one is answered by the gate and the connection closed); cached rocks are still served.
       headers:
         Retry-After: {$ref: '#/components/headers/RetryAfter'}
       content:

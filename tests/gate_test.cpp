@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rock/random.hpp"
@@ -38,7 +39,7 @@ class Socket {
   ~Socket() {
     if (fd_ >= 0) close(fd_);
   }
-  Socket(Socket&& o) noexcept : fd_(o.fd_), connected_(o.connected_) { o.fd_ = -1; }
+  Socket(Socket&& o) noexcept : fd_(o.fd_), connected_(o.connected_), pending_(std::move(o.pending_)) { o.fd_ = -1; }
   bool connected() const { return connected_; }
   bool send_all(const std::string& bytes) {
     std::size_t sent = 0;
@@ -58,9 +59,10 @@ class Socket {
     while ((n = recv(fd_, buf, sizeof buf, 0)) > 0) out.append(buf, static_cast<std::size_t>(n));
     return out;
   }
-  // One response: the head, then Content-Length bytes.
+  // One response: the head, then Content-Length bytes. Bytes of the next response that came in
+  // the same read (pipelined answers may share a segment) wait for the next call.
   std::string read_response() {
-    std::string out;
+    std::string& out = pending_;
     char buf[65536];
     for (;;) {
       const auto head_end = out.find("\r\n\r\n");
@@ -68,10 +70,14 @@ class Socket {
         std::size_t length = 0;
         if (const auto cl = out.find("Content-Length: "); cl != std::string::npos && cl < head_end)
           length = std::stoul(out.substr(cl + 16));
-        if (out.size() >= head_end + 4 + length) return out;
+        if (out.size() >= head_end + 4 + length) {
+          std::string one = out.substr(0, head_end + 4 + length);
+          out.erase(0, one.size());
+          return one;
+        }
       }
       const ssize_t n = recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) return out;
+      if (n <= 0) return std::exchange(out, {});
       out.append(buf, static_cast<std::size_t>(n));
     }
   }
@@ -79,6 +85,7 @@ class Socket {
  private:
   int fd_;
   bool connected_ = false;
+  std::string pending_;
 };
 
 int status_of(const std::string& response) {

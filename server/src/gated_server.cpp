@@ -33,8 +33,9 @@ using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kLinger{2000};
 // Deadlines are checked this often; they are coarse on purpose (seconds matter, not milliseconds).
 constexpr int kSweepMs = 50;
-// Writes up to this size wait in the response buffer, so a head and a small body leave together.
-constexpr std::size_t kCoalesceBytes = 64 * 1024;
+// Writes up to kSmallWrite wait in the response buffer (at most kCoalesceBytes), so that a head
+// leaves together with its body.
+constexpr std::size_t kSmallWrite = 4096, kCoalesceBytes = 64 * 1024;
 // httplib's longest header line (CPPHTTPLIB_HEADER_MAX_LENGTH, with its CRLF).
 constexpr std::size_t kHeaderLineBytes = 8192;
 
@@ -186,7 +187,9 @@ class GateStream final : public httplib::Stream {
 
   ssize_t write(const char* ptr, size_t size) override {
     if (broken_) return -1;
-    if (out_.size() + size <= kCoalesceBytes) {
+    // Small writes (the head, chunk framing) gather; a body goes out from its own buffer, after
+    // whatever gathered, in the same sendmsg: no copy of the body, one call for head and body.
+    if (size <= kSmallWrite && out_.size() + size <= kCoalesceBytes) {
       out_.append(ptr, size);
       return static_cast<ssize_t>(size);
     }
