@@ -44,6 +44,10 @@ for n in 1 2 3; do
     cmp -s "$dir/edge.glb" "$dir/rock.glb" || fail "the edge's bytes differ from rockgen's"
     curl -fsS -o "$dir/static.glb" "http://127.0.0.1:$static_port/rock.glb"
     cmp -s "$dir/static.glb" "$dir/rock.glb" || fail "the static nginx's bytes differ from rockgen's"
+    # A first wrk run against a fresh nginx has a p99 of ~400 ms (its workers warming up, seen
+    # on the first run only): one second of warm-up for both sides, not measured.
+    wrk -t2 -c64 -d1s "$edge/rock?$query" > /dev/null
+    wrk -t2 -c64 -d1s "http://127.0.0.1:$static_port/rock.glb" > /dev/null
     read -r h_rps h_p50 h_p99 _ _ < <(run edge-hits "$edge/rock?$query") || exit 1
     read -r s_rps s_p50 s_p99 _ _ < <(run static "http://127.0.0.1:$static_port/rock.glb") || exit 1
     # Fail-over: kill the second replica after 100 of 400 cold answers.
