@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
@@ -290,15 +291,13 @@ TEST(Gate, MutatedRawRequestsGetAWellFormedAnswerFromAKnownSet) {
     const std::string out = c.read_response();
     const int status = status_of(out);
     ++seen[status];
-    if (status == 0) {
-      // No answer is allowed only where nothing could be answered: the connection closed on a
-      // request that never became one (e.g. a mutated method with a body framing error).
-      continue;
-    }
+    EXPECT_NE(status, 0) << "no answer to " << ::testing::PrintToString(r);
     EXPECT_TRUE(allowed.count(status)) << status << " for " << ::testing::PrintToString(r);
     EXPECT_NE(status, 431) << "431 for a head of " << r.size() << " bytes: " << ::testing::PrintToString(r);
   }
-  EXPECT_LT(seen[0], 24) << "more than a tenth unanswered";
+  std::string summary;
+  for (const auto& [status, n] : seen) summary += " " + std::to_string(status) + ":" + std::to_string(n);
+  std::printf("answers by status (0 = none):%s\n", summary.c_str());
   // Still serving.
   int status = 0;
   answer_ms(s.port(), "/healthz", &status);
