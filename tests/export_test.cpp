@@ -197,6 +197,21 @@ TEST(Export, GemPresetGetsAGlossyMaterial) {
   EXPECT_GT(load(encode_rock(generate(granite), granite), true).materials[0].pbrMetallicRoughness.roughnessFactor, 0.8);
 }
 
+// Six decimals, rounded half away from zero (llround's rule) at exact halves: 1/128 m is
+// 7812.5 µm. And large, negative and tiny numbers, and indices written twice per corner.
+TEST(Export, ObjNumbersHaveSixDecimalsRoundedHalfAwayFromZero) {
+  VertexBuffer vb;
+  vb.positions = {1.0f / 128, -1.0f / 128, 3.0f / 128, 1234.5f, -0.0f, 4e-7f, -6e-7f, 0.999999f, 1e-6f};
+  vb.normals = {0, 0, 1, 0, 1, 0, 1, 0, 0};
+  vb.indices = {0, 1, 2};
+  const std::string obj = encode_obj(vb, export_info(params({{"format", "obj"}})));
+  EXPECT_NE(obj.find("\nv 0.007813 -0.007813 0.023438\n"), std::string::npos) << obj;
+  EXPECT_NE(obj.find("\nv 1234.500000 0.000000 0.000000\n"), std::string::npos) << obj;
+  EXPECT_NE(obj.find("\nv -0.000001 0.999999 0.000001\n"), std::string::npos) << obj;
+  EXPECT_NE(obj.find("\nvn 0.000000 0.000000 1.000000\n"), std::string::npos) << obj;
+  EXPECT_NE(obj.find("\nf 1//1 2//2 3//3\n"), std::string::npos) << obj;
+}
+
 TEST(Export, ObjHasHeaderVerticesNormalsAndFaces) {
   const Params p = params({{"seed", "3"}, {"iterations", "2"}, {"format", "obj"}});
   const Mesh mesh = generate(p);
