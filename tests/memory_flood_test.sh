@@ -4,8 +4,16 @@
 set -euo pipefail
 rockd=$1
 dir=$(mktemp -d)
+pid=""
 trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; cat "$dir/log"; exit 1; }
+# A budget that cannot hold the largest rock the server allows is refused at start, naming the flags.
+rc=0
+"$rockd" --port 0 --memory-mb 64 --no-renderer > "$dir/small.log" 2>&1 || rc=$?
+[ "$rc" = 2 ] || { cat "$dir/small.log"; echo "FAIL: --memory-mb 64 with --max-triangles 400000 started (rc $rc)"; exit 1; }
+grep -q -- "--memory-mb 64" "$dir/small.log" && grep -q -- "--max-triangles" "$dir/small.log" ||
+  { cat "$dir/small.log"; echo "FAIL: the refusal does not name --memory-mb and --max-triangles"; exit 1; }
+
 budget=224
 "$rockd" --port 0 --memory-mb "$budget" --max-triangles 100000 --log-level warn > "$dir/log" 2>&1 &
 pid=$!
