@@ -186,12 +186,18 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
   // mesh: an epoch per insertion instead of clearing a flag per triangle each time.
   std::vector<std::uint32_t> rejected;
   std::uint32_t epoch = 1;
+  // A triangle found good enough keeps that verdict while it has the same corners: every pass
+  // re-reads the whole list, and most of it is already fine (the verdict is a function of the
+  // corners alone, so skipping it changes nothing).
+  std::vector<Tri> good;
   const std::size_t max_points = B + 40 + static_cast<std::size_t>(8 * (hi.x - lo.x) * (hi.y - lo.y) / (unit * unit));
   for (bool changed = true; changed && T.pts.size() < max_points;) {
     changed = false;
     for (std::size_t t = 0; t < T.tris.size() && T.pts.size() < max_points; ++t) {
       rejected.resize(T.tris.size(), 0);
+      good.resize(T.tris.size(), {UINT32_MAX, UINT32_MAX, UINT32_MAX});
       if (rejected[t] == epoch) continue;
+      if (good[t] == T.tris[t]) continue;
       const Point2 a = T.p(T.tris[t][0]), b = T.p(T.tris[t][1]), cc = T.p(T.tris[t][2]);
       const double d = 2 * orient(a, b, cc);
       const double a2 = a.x * a.x + a.y * a.y, b2 = b.x * b.x + b.y * b.y, c2 = cc.x * cc.x + cc.y * cc.y;
@@ -199,7 +205,10 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
                             (a2 * (cc.x - b.x) + b2 * (a.x - cc.x) + c2 * (b.x - a.x)) / d};
       const double radius2 = dist2(centre_t, a);
       const bool sharp = min_angle_cos_max(a, b, cc) > cos_min_angle;
-      if (radius2 <= max_radius * max_radius && !sharp) continue;
+      if (radius2 <= max_radius * max_radius && !sharp) {
+        good[t] = T.tris[t];
+        continue;
+      }
       const std::size_t segment = encroaches(centre_t);
       const std::int32_t where = segment < B ? kNone : T.locate(centre_t, static_cast<std::int32_t>(t));
       if (where == kNone) {
