@@ -270,6 +270,11 @@ class GatedServer::Gate {
           true);
       [[maybe_unused]] const ssize_t n = send(fd, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
       shutdown(fd, SHUT_WR);
+      // Drop what the client already sent: closing with unread bytes would reset the connection
+      // and could destroy the answer before the client reads it.
+      char sink[4096];
+      for (int i = 0; i < 16 && recv(fd, sink, sizeof sink, MSG_DONTWAIT) > 0; ++i) {
+      }
       close(fd);
       return;
     }
