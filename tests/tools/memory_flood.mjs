@@ -8,10 +8,13 @@ const [url, pid, budgetMb, overheadMb] = process.argv.slice(2);
 const pageBytes = 4096;
 const rss = () => Number(readFileSync(`/proc/${pid}/statm`, "utf8").split(" ")[1]) * pageBytes;
 
+// BIG=7 makes the OBJ bodies and previews iterations 7 (327,680 triangles; the default server
+// allows them): the heaviest work rockd admits, for the README's default-budget figure.
+const big = process.env.BIG || "6";
 const jobs = [];
 for (let i = 0; i < 300; ++i) jobs.push(`/rock?iterations=5&seed=${i}`);
-for (let i = 0; i < 40; ++i) jobs.push(`/rock?iterations=6&format=obj&seed=${1000 + i}`);
-for (let i = 0; i < 30; ++i) jobs.push(`/rock/preview.png?iterations=5&width=256&height=256&seed=${2000 + i}`);
+for (let i = 0; i < 40; ++i) jobs.push(`/rock?iterations=${big}&format=obj&seed=${1000 + i}`);
+for (let i = 0; i < 30; ++i) jobs.push(`/rock/preview.png?iterations=${big === "6" ? 5 : big}&width=256&height=256&seed=${2000 + i}`);
 for (let i = 0; i < 20; ++i) jobs.push(`/rock.json?iterations=4&seed=${3000 + i}`);
 for (let i = 0; i < 20; ++i) jobs.push(`/rock?iterations=6&format=gltf&seed=${4000 + i}`);
 // Interleave the kinds, deterministically.
