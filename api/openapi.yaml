@@ -335,8 +335,9 @@ paths:
                     properties:
                       open: {type: integer}
                       waiting: {type: integer, description: Parked in the gate without a complete request head.}
+                      waiting_bytes: {type: integer, description: What their unfinished heads hold (at most 32 MiB; beyond it the connection whose bytes arrive gets 503).}
                       accepted: {type: integer}
-                      refused: {type: integer, description: Turned away with 503 at --max-connections.}
+                      refused: {type: integer, description: Turned away with 503 at --max-connections or at the head-bytes limit.}
                       head_timeouts: {type: integer, description: Heads that did not arrive within --read-timeout (408).}
                       oversize_heads: {type: integer, description: Heads over the size limits (431 from the gate).}
                       limit: {type: integer}

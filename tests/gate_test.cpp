@@ -252,6 +252,33 @@ TEST(Gate, RefusesConnectionsBeyondTheCapWith503) {
   EXPECT_EQ(status, 200);
 }
 
+TEST(Gate, UnfinishedHeadsTogetherStayWithinTheirByteLimit) {
+  ServiceConfig config;
+  config.max_waiting_head_bytes = 256 * 1024;
+  RunningServer s(config);
+  // Connections that each send 40 KiB of a head (under the 48 KiB per head) and stop.
+  std::vector<Socket> slow;
+  const std::string part = "GET /rock HTTP/1.1\r\nHost: x\r\nX-Pad: " + std::string(40 * 1024, 'p');
+  int refused = 0;
+  for (int i = 0; i < 12; ++i) {
+    slow.emplace_back(s.port());
+    slow.back().send_all(part);
+    for (int k = 0; k < 100 && s.server().gate_stats().waiting < static_cast<std::size_t>(i + 1 - refused); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (s.server().gate_stats().refused > static_cast<std::uint64_t>(refused)) ++refused;
+  }
+  EXPECT_GT(refused, 0);
+  EXPECT_LE(s.server().gate_stats().waiting_bytes, config.max_waiting_head_bytes + 64 * 1024);
+  // The refused ones were told why.
+  const std::string answer = slow.back().read_all();
+  EXPECT_EQ(status_of(answer), 503) << answer.substr(0, 200);
+  EXPECT_NE(answer.find("unfinished request heads"), std::string::npos);
+  // A complete request still goes through at once: it never waits in the gate.
+  int status = 0;
+  answer_ms(s.port(), "/healthz", &status);
+  EXPECT_EQ(status, 200);
+}
+
 TEST(Gate, MutatedRawRequestsGetAWellFormedAnswerFromAKnownSet) {
   ServiceConfig config;
   config.read_timeout_s = 1;  // a mutation may leave the head unfinished: 408 after a second

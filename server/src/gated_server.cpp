@@ -298,6 +298,7 @@ class GatedServer::Gate {
     GateStats s;
     s.open = open_.load();
     s.waiting = waiting_.load();
+    s.waiting_bytes = waiting_bytes_.load();
     s.accepted = accepted_.load();
     s.refused = refused_.load();
     s.head_timeouts = head_timeouts_.load();
@@ -371,6 +372,7 @@ class GatedServer::Gate {
     for (auto it = parked_.begin(); it != parked_.end();) {
       if (it->first->idle && !it->first->lingering) {
         unpark(it->first);
+        parked_bytes_ -= it->first->in.capacity();
         finish(std::move(it->second));
         it = parked_.erase(it);
       } else {
@@ -378,6 +380,7 @@ class GatedServer::Gate {
       }
     }
     waiting_ = parked_.size();
+    waiting_bytes_ = parked_bytes_;
   }
 
   void park(std::unique_ptr<Connection> c) {
@@ -387,8 +390,10 @@ class GatedServer::Gate {
     ev.data.ptr = c.get();
     if (epoll_ctl(epoll_, EPOLL_CTL_ADD, c->fd, &ev) != 0) return finish(std::move(c));
     Connection* raw = c.get();
+    parked_bytes_ += raw->in.capacity();
     parked_.emplace(raw, std::move(c));
     waiting_ = parked_.size();
+    waiting_bytes_ = parked_bytes_;
   }
 
   void unpark(Connection* c) { epoll_ctl(epoll_, EPOLL_CTL_DEL, c->fd, nullptr); }
@@ -398,13 +403,16 @@ class GatedServer::Gate {
     auto it = parked_.find(c);
     auto owned = std::move(it->second);
     parked_.erase(it);
+    parked_bytes_ -= owned->in.capacity();
     waiting_ = parked_.size();
+    waiting_bytes_ = parked_bytes_;
     return owned;
   }
 
   void on_readable(Connection* c) {
     char buf[16384];
     bool eof = false;
+    const std::size_t capacity_before = c->in.capacity();
     for (;;) {
       const ssize_t n = recv(c->fd, buf, sizeof buf, MSG_DONTWAIT);
       if (n > 0) {
@@ -420,6 +428,8 @@ class GatedServer::Gate {
         eof = true;
       break;
     }
+    parked_bytes_ += c->in.capacity() - capacity_before;
+    waiting_bytes_ = parked_bytes_;
     if (c->lingering) {
       if (eof) finish(take_parked(c));
       return;
@@ -439,7 +449,11 @@ class GatedServer::Gate {
           canned_answer(
               431, "the request head is larger than " + std::to_string(config_.max_head_bytes / 1024) + " KiB", false));
     }
-    if (eof) finish(take_parked(c));  // gone before finishing its request
+    if (eof) return finish(take_parked(c));  // gone before finishing its request
+    if (parked_bytes_ > config_.max_waiting_bytes) {
+      ++refused_;
+      return answer_and_linger(c, canned_answer(503, "rockd holds too many unfinished request heads; retry", true));
+    }
   }
 
   // A connection with a complete head: to a worker, unless a header line is over httplib's limit.
@@ -460,8 +474,11 @@ class GatedServer::Gate {
     [[maybe_unused]] const ssize_t n = send(c->fd, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     shutdown(c->fd, SHUT_WR);
     c->lingering = true;
-    c->in.clear();
+    parked_bytes_ -= c->in.capacity();
+    std::string().swap(c->in);  // its memory goes back now, not when the linger ends
+    waiting_bytes_ = parked_bytes_;
     c->pos = 0;
+    c->scanned = 0;
     c->deadline = Clock::now() + kLinger;
   }
 
@@ -516,6 +533,7 @@ class GatedServer::Gate {
     if (!ok || !sent || closed || last || stopping_) return finish(std::move(c));
     if (c->peer_done && !(c->buffered() > 0 && c->head_complete())) return finish(std::move(c));
     c->idle = c->buffered() == 0;
+    if (c->idle) std::string().swap(c->in);  // an idle connection waits with no buffer at all
     c->deadline = Clock::now() + (c->idle ? config_.keep_alive_timeout : config_.head_timeout);
     hand_to_gate(std::move(c));
   }
@@ -528,6 +546,8 @@ class GatedServer::Gate {
   std::atomic<std::uint64_t> accepted_{0}, refused_{0}, head_timeouts_{0}, oversize_{0};
 
   std::unordered_map<Connection*, std::unique_ptr<Connection>> parked_;  // gate thread only
+  std::size_t parked_bytes_ = 0;               // gate thread only: capacity of the parked connections' buffers
+  std::atomic<std::size_t> waiting_bytes_{0};  // the same, for stats
   std::mutex handoff_mutex_;
   std::vector<std::unique_ptr<Connection>> handoff_;  // to the gate: new and kept-alive connections
 

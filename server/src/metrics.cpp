@@ -96,6 +96,8 @@ std::string Metrics::prometheus_text(const Snapshot& s) const {
     metric("rockd_connections_open", "gauge", "Client connections open.", std::to_string(s.gate->open));
     metric("rockd_connections_waiting", "gauge", "Connections waiting in the gate for a complete request head.",
            std::to_string(s.gate->waiting));
+    metric("rockd_connections_waiting_bytes", "gauge", "Bytes of unfinished request heads held by the gate.",
+           std::to_string(s.gate->waiting_bytes));
     metric("rockd_connections_accepted_total", "counter", "Connections accepted.", std::to_string(s.gate->accepted));
     metric("rockd_connections_refused_total", "counter", "Connections refused with 503 at --max-connections.",
            std::to_string(s.gate->refused));

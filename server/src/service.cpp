@@ -520,7 +520,8 @@ nlohmann::json RockService::memory_json() const {
 nlohmann::json RockService::connections_json() const {
   if (gate_ == nullptr) return nullptr;
   const GateStats g = gate_->gate_stats();
-  return {{"open", g.open},
+  return {{"waiting_bytes", g.waiting_bytes},
+          {"open", g.open},
           {"waiting", g.waiting},
           {"accepted", g.accepted},
           {"refused", g.refused},
@@ -632,6 +633,7 @@ GateConfig gate_config(const ServiceConfig& config) {
   GateConfig gate;
   gate.workers = std::max<std::size_t>(1, config.threads);
   gate.max_connections = config.max_connections;
+  gate.max_waiting_bytes = config.max_waiting_head_bytes;
   gate.head_timeout = std::chrono::seconds(config.read_timeout_s);
   gate.read_timeout = std::chrono::seconds(config.read_timeout_s);
   gate.write_timeout = std::chrono::seconds(config.write_timeout_s);

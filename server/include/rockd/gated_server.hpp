@@ -36,13 +36,18 @@ struct GateConfig {
   std::chrono::milliseconds keep_alive_timeout{5000};
   std::size_t keep_alive_max = 1000;       // requests per connection
   std::size_t max_head_bytes = 48 * 1024;  // request line + headers (httplib: 8 KiB a line)
+  // Bytes of unfinished heads the gate holds over all connections (each up to max_head_bytes):
+  // past this, the connection whose bytes arrive is answered 503, so 10,000 connections that
+  // each send 47 KiB and stop cannot take 470 MB.
+  std::size_t max_waiting_bytes = 32u << 20;
 };
 
 struct GateStats {
-  std::size_t open = 0;        // connections now open (waiting in the gate or being served)
-  std::size_t waiting = 0;     // of those, parked in the gate (idle, slow or keep-alive)
-  std::uint64_t accepted = 0;  // since start
-  std::uint64_t refused = 0;   // turned away at max_connections
+  std::size_t open = 0;           // connections now open (waiting in the gate or being served)
+  std::size_t waiting = 0;        // of those, parked in the gate (idle, slow or keep-alive)
+  std::uint64_t accepted = 0;     // since start
+  std::size_t waiting_bytes = 0;  // buffered by the waiting connections (capacity)
+  std::uint64_t refused = 0;      // turned away at max_connections or max_waiting_bytes
   std::uint64_t head_timeouts = 0;
   std::uint64_t oversize_heads = 0;
 };

@@ -50,8 +50,9 @@ struct ServiceConfig {
   // idle, slow and keep-alive connections wait in the gate, so this bounds requests being
   // served at once (including those waiting for a generation or a preview), not clients.
   std::size_t threads = 64;
-  std::size_t max_connections = 10000;  // open at once, beyond which a connection gets 503
-  int read_timeout_s = 10;              // the whole request head within this, and each read of a body
+  std::size_t max_connections = 10000;             // open at once, beyond which a connection gets 503
+  std::size_t max_waiting_head_bytes = 32u << 20;  // unfinished heads held by the gate, in all
+  int read_timeout_s = 10;                         // the whole request head within this, and each read of a body
   int write_timeout_s = 10;
   std::size_t keep_alive_max = 1000;  // requests per connection (each reconnect may wait for a free worker)
   int keep_alive_timeout_s = 5;
