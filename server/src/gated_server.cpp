@@ -43,7 +43,10 @@ constexpr std::size_t kHeaderLineBytes = 8192;
 std::string canned_answer(int status, const std::string& detail, bool retry) {
   const std::string body = problem_json(status, detail);
   std::string out = "HTTP/1.1 " + std::to_string(status) + " " + problem_title(status) + "\r\n";
-  out += "Content-Type: application/problem+json\r\nCache-Control: no-store\r\nConnection: close\r\n";
+  // The same CORS header as every rockd answer, so that a gallery in another origin can read it.
+  out +=
+      "Content-Type: application/problem+json\r\nCache-Control: no-store\r\nConnection: close\r\n"
+      "Access-Control-Allow-Origin: *\r\n";
   if (retry) out += "Retry-After: 1\r\n";
   out += "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
   return out;
