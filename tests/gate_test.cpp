@@ -1,19 +1,14 @@
 // The connection gate, through a real rockd on loopback: idle and slow clients hold no worker,
 // heads have a deadline and a size limit, the connection cap refuses clearly, a half-closed or
 // pipelined request is answered, and mutated raw requests always get a well-formed answer.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <sys/resource.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <set>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "rock/random.hpp"
@@ -23,71 +18,8 @@ namespace rockd {
 namespace {
 
 using test::RunningServer;
+using test::Socket;
 using Clock = std::chrono::steady_clock;
-
-// A client socket on loopback, closed on destruction.
-class Socket {
- public:
-  explicit Socket(int port, int timeout_s = 10) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(port));
-    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
-    timeval tv{timeout_s, 0};
-    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  }
-  ~Socket() {
-    if (fd_ >= 0) close(fd_);
-  }
-  Socket(Socket&& o) noexcept : fd_(o.fd_), connected_(o.connected_), pending_(std::move(o.pending_)) { o.fd_ = -1; }
-  bool connected() const { return connected_; }
-  bool send_all(const std::string& bytes) {
-    std::size_t sent = 0;
-    while (sent < bytes.size()) {
-      const ssize_t n = ::send(fd_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-      if (n <= 0) return false;
-      sent += static_cast<std::size_t>(n);
-    }
-    return true;
-  }
-  void half_close() { shutdown(fd_, SHUT_WR); }
-  // Everything until the server closes (or the timeout).
-  std::string read_all() {
-    std::string out;
-    char buf[65536];
-    ssize_t n;
-    while ((n = recv(fd_, buf, sizeof buf, 0)) > 0) out.append(buf, static_cast<std::size_t>(n));
-    return out;
-  }
-  // One response: the head, then Content-Length bytes. Bytes of the next response that came in
-  // the same read (pipelined answers may share a segment) wait for the next call.
-  std::string read_response() {
-    std::string& out = pending_;
-    char buf[65536];
-    for (;;) {
-      const auto head_end = out.find("\r\n\r\n");
-      if (head_end != std::string::npos) {
-        std::size_t length = 0;
-        if (const auto cl = out.find("Content-Length: "); cl != std::string::npos && cl < head_end)
-          length = std::stoul(out.substr(cl + 16));
-        if (out.size() >= head_end + 4 + length) {
-          std::string one = out.substr(0, head_end + 4 + length);
-          out.erase(0, one.size());
-          return one;
-        }
-      }
-      const ssize_t n = recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) return std::exchange(out, {});
-      out.append(buf, static_cast<std::size_t>(n));
-    }
-  }
-
- private:
-  int fd_;
-  bool connected_ = false;
-  std::string pending_;
-};
 
 int status_of(const std::string& response) {
   return response.size() >= 12 && response.starts_with("HTTP/1.1 ") ? std::stoi(response.substr(9, 3)) : 0;

@@ -10,10 +10,75 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "rockd/service.hpp"
 
 namespace rockd::test {
+
+// A client socket on loopback, closed on destruction.
+class Socket {
+ public:
+  explicit Socket(int port, int timeout_s = 10) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+    timeval tv{timeout_s, 0};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  }
+  ~Socket() {
+    if (fd_ >= 0) close(fd_);
+  }
+  Socket(Socket&& o) noexcept : fd_(o.fd_), connected_(o.connected_), pending_(std::move(o.pending_)) { o.fd_ = -1; }
+  bool connected() const { return connected_; }
+  bool send_all(const std::string& bytes) {
+    std::size_t sent = 0;
+    while (sent < bytes.size()) {
+      const ssize_t n = ::send(fd_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) return false;
+      sent += static_cast<std::size_t>(n);
+    }
+    return true;
+  }
+  void half_close() { shutdown(fd_, SHUT_WR); }
+  // Everything until the server closes (or the timeout).
+  std::string read_all() {
+    std::string out;
+    char buf[65536];
+    ssize_t n;
+    while ((n = recv(fd_, buf, sizeof buf, 0)) > 0) out.append(buf, static_cast<std::size_t>(n));
+    return out;
+  }
+  // One response: the head, then Content-Length bytes. Bytes of the next response that came in
+  // the same read (pipelined answers may share a segment) wait for the next call.
+  std::string read_response() {
+    std::string& out = pending_;
+    char buf[65536];
+    for (;;) {
+      const auto head_end = out.find("\r\n\r\n");
+      if (head_end != std::string::npos) {
+        std::size_t length = 0;
+        if (const auto cl = out.find("Content-Length: "); cl != std::string::npos && cl < head_end)
+          length = std::stoul(out.substr(cl + 16));
+        if (out.size() >= head_end + 4 + length) {
+          std::string one = out.substr(0, head_end + 4 + length);
+          out.erase(0, one.size());
+          return one;
+        }
+      }
+      const ssize_t n = recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) return std::exchange(out, {});
+      out.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+
+ private:
+  int fd_;
+  bool connected_ = false;
+  std::string pending_;
+};
 
 class RunningServer {
  public:
@@ -42,39 +107,11 @@ class RunningServer {
     return c;
   }
 
-  // Sends raw bytes and returns whatever comes back (for requests a client library won't make).
+  // Sends raw bytes and returns one response (for requests a client library won't make).
   std::string raw(const std::string& request) const {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(port_));
-    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
-    timeval tv{5, 0};
-    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    std::string out;
-    if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
-      std::size_t sent = 0;
-      while (sent < request.size()) {
-        const ssize_t n = send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
-        if (n <= 0) break;
-        sent += static_cast<std::size_t>(n);
-      }
-      // no half-close: httplib treats a FIN before its answer as a gone client
-      // Read one response: the head, then Content-Length bytes (the server may keep the connection).
-      char buf[4096];
-      ssize_t n;
-      while ((n = recv(fd, buf, sizeof buf, 0)) > 0 && out.size() < (1 << 20)) {
-        out.append(buf, static_cast<std::size_t>(n));
-        const auto head_end = out.find("\r\n\r\n");
-        if (head_end == std::string::npos) continue;
-        std::size_t length = 0;
-        if (const auto cl = out.find("Content-Length: "); cl != std::string::npos && cl < head_end)
-          length = std::stoul(out.substr(cl + 16));
-        if (out.size() >= head_end + 4 + length) break;
-      }
-    }
-    close(fd);
-    return out;
+    Socket s(port_, 5);
+    if (!s.connected() || !s.send_all(request)) return {};
+    return s.read_response();  // no half-close: the server may keep the connection
   }
 
  private:

@@ -198,9 +198,9 @@ int main(int argc, char** argv) {
   rockd::MemoryRequest memory;
   memory.budget_mb = memory_mb;
   if (pool) {  // measured: Mesa's llvmpipe and the noise volumes are most of the fixed cost
-    memory.renderer_bytes = rockd::resident_bytes() - std::min(rockd::resident_bytes(), resident_before_renderer);
-    memory.renderer_anonymous_bytes =
-        rockd::anonymous_resident_bytes() - std::min(rockd::anonymous_resident_bytes(), anonymous_before_renderer);
+    const std::size_t resident = rockd::resident_bytes(), anonymous = rockd::anonymous_resident_bytes();
+    memory.renderer_bytes = resident - std::min(resident, resident_before_renderer);
+    memory.renderer_anonymous_bytes = anonymous - std::min(anonymous, anonymous_before_renderer);
   }
   if (app.count("--cache-mb")) memory.bodies_mb = bodies_mb;
   if (app.count("--mesh-cache-mb")) memory.meshes_mb = meshes_mb;
