@@ -200,7 +200,8 @@ TEST(Gate, UnfinishedHeadsTogetherStayWithinTheirByteLimit) {
     if (s.server().gate_stats().refused > static_cast<std::uint64_t>(refused)) ++refused;
   }
   EXPECT_GT(refused, 0);
-  EXPECT_LE(s.server().gate_stats().waiting_bytes, config.max_waiting_head_bytes + 64 * 1024);
+  // The gate decides before it publishes, so no reader sees the total above the limit.
+  EXPECT_LE(s.server().gate_stats().waiting_bytes, config.max_waiting_head_bytes);
   // The refused ones were told why.
   const std::string answer = slow.back().read_all();
   EXPECT_EQ(status_of(answer), 503) << answer.substr(0, 200);

@@ -38,6 +38,8 @@ constexpr int kSweepMs = 50;
 constexpr std::size_t kSmallWrite = 4096, kCoalesceBytes = 64 * 1024;
 // httplib's longest header line (CPPHTTPLIB_HEADER_MAX_LENGTH, with its CRLF).
 constexpr std::size_t kHeaderLineBytes = 8192;
+// What an empty std::string holds without allocating (15 in libstdc++).
+const std::size_t kInlineCapacity = std::string().capacity();
 
 // A complete answer written by the gate itself, for requests that never reach a worker.
 std::string canned_answer(int status, const std::string& detail, bool retry) {
@@ -132,6 +134,7 @@ struct Connection {
   bool peer_done = false;  // the client shut down its side (after a complete request, still answered)
   bool lingering = false;  // answered by the gate; reading until the client closes, then closing
   std::size_t served = 0;
+  std::size_t counted = 0;  // heap bytes of `in` that the gate counts for it while parked
   std::string remote_ip, local_ip;
   int remote_port = 0, local_port = 0;
 
@@ -375,15 +378,15 @@ class GatedServer::Gate {
     for (auto it = parked_.begin(); it != parked_.end();) {
       if (it->first->idle && !it->first->lingering) {
         unpark(it->first);
-        parked_bytes_ -= it->first->in.capacity();
+        parked_bytes_ -= it->first->counted;
+        it->first->counted = 0;
         finish(std::move(it->second));
         it = parked_.erase(it);
       } else {
         ++it;
       }
     }
-    waiting_ = parked_.size();
-    waiting_bytes_ = parked_bytes_;
+    publish();
   }
 
   void park(std::unique_ptr<Connection> c) {
@@ -393,8 +396,20 @@ class GatedServer::Gate {
     ev.data.ptr = c.get();
     if (epoll_ctl(epoll_, EPOLL_CTL_ADD, c->fd, &ev) != 0) return finish(std::move(c));
     Connection* raw = c.get();
-    parked_bytes_ += raw->in.capacity();
+    recount(raw);
     parked_.emplace(raw, std::move(c));
+    publish();
+  }
+
+  // Brings the count of a parked connection's buffer up to date. Only heap memory counts: an
+  // empty string's inline capacity is part of the Connection.
+  void recount(Connection* c) {
+    const std::size_t heap = c->in.capacity() > kInlineCapacity ? c->in.capacity() : 0;
+    parked_bytes_ = parked_bytes_ - c->counted + heap;
+    c->counted = heap;
+  }
+
+  void publish() {
     waiting_ = parked_.size();
     waiting_bytes_ = parked_bytes_;
   }
@@ -406,16 +421,22 @@ class GatedServer::Gate {
     auto it = parked_.find(c);
     auto owned = std::move(it->second);
     parked_.erase(it);
-    parked_bytes_ -= owned->in.capacity();
-    waiting_ = parked_.size();
-    waiting_bytes_ = parked_bytes_;
+    parked_bytes_ -= owned->counted;
+    owned->counted = 0;
+    publish();
     return owned;
   }
 
+  // The figures are published once the connection's fate is decided, so that a reader of the
+  // stats never sees the moment between a buffer's growth and its refusal.
   void on_readable(Connection* c) {
+    read_and_decide(c);
+    publish();
+  }
+
+  void read_and_decide(Connection* c) {
     char buf[16384];
     bool eof = false;
-    const std::size_t capacity_before = c->in.capacity();
     for (;;) {
       const ssize_t n = recv(c->fd, buf, sizeof buf, MSG_DONTWAIT);
       if (n > 0) {
@@ -431,8 +452,7 @@ class GatedServer::Gate {
         eof = true;
       break;
     }
-    parked_bytes_ += c->in.capacity() - capacity_before;
-    waiting_bytes_ = parked_bytes_;
+    recount(c);
     if (c->lingering) {
       if (eof) finish(take_parked(c));
       return;
@@ -477,9 +497,9 @@ class GatedServer::Gate {
     [[maybe_unused]] const ssize_t n = send(c->fd, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     shutdown(c->fd, SHUT_WR);
     c->lingering = true;
-    parked_bytes_ -= c->in.capacity();
     std::string().swap(c->in);  // its memory goes back now, not when the linger ends
-    waiting_bytes_ = parked_bytes_;
+    recount(c);
+    publish();
     c->pos = 0;
     c->scanned = 0;
     c->deadline = Clock::now() + kLinger;
