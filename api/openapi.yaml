@@ -57,6 +57,7 @@ paths:
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/compress'
+        - $ref: '#/components/parameters/textures'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:mesh-refs
@@ -135,6 +136,7 @@ paths:
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/compress'
+        - $ref: '#/components/parameters/textures'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         # /schema:json-refs
@@ -230,6 +232,7 @@ paths:
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/compress'
+        - $ref: '#/components/parameters/textures'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
         - $ref: '#/components/parameters/width'
@@ -624,6 +627,13 @@ components:
       in: query
       description: 'glTF vertex data: floats, quantized (KHR_mesh_quantization), or quantized and meshopt-compressed (EXT_meshopt_compression)'
       schema: {type: string, enum: [none, quantize, meshopt], default: 'none'}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    textures:
+      name: textures
+      in: query
+      description: 'glTF: a UV atlas and baked PBR maps (base colour, normal, occlusion/roughness/metallic) of this many pixels square, embedded as PNG; 0 = none'
+      schema: {type: string, enum: [0, 256, 512, 1024, 2048], default: '0'}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true
     density:

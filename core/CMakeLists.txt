@@ -20,6 +20,7 @@ add_library(rock_core STATIC
   src/generate.cpp
   src/export_gltf.cpp
   src/export_obj.cpp
+  src/uv_atlas.cpp
 )
 add_library(rock::core ALIAS rock_core)
 set_target_properties(rock_core PROPERTIES EXPORT_NAME core OUTPUT_NAME rock_core)

@@ -14,27 +14,30 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 3;
+constexpr int kGoldenGeneratorVersion = 4;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x5f5737a95c844365ull},
+    {{{"seed", "42"}}, 0x1553cdf6dcbd2af6ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0xcd58276eaec4f50bull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xfdfa83318192c9a0ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0xb97c4c0b2d0bd600ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xd0fc431ce68e0ca1ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x51f69b9817bb9e92ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xca4437b0ee0a6b37ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x60eaa0445a9e458bull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x7a1cf74392989969ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xdbcdc1a14bbf8bcfull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x23f15cba58af18fbull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x440b02d6cd834bacull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa41b7df661a8065bull},
+     0x6fb1d169de4c650eull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x9d6580d2cdba6819ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x27b393f1b97aa0cdull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xcaa528b051109c3cull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x2153760c5edd6fa3ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x7216085d6fecd8b3ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0xc1d956314f65a5daull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xfd5e0017698cd714ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xf21f80349743a8caull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xd65e2092b9245c76ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x5b868b449de87719ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa56f5665b9e3d0a1ull},
+    // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x891a8b70155b5f0full},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xe10e63ea245ae408ull},
 };
 
 std::string hex(std::uint64_t h) {

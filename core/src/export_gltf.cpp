@@ -53,22 +53,34 @@ struct Block {
 // as KHR_mesh_quantization's normalized shorts and bytes, padded to 4-byte strides, with the
 // node transform that maps them back to metres.
 struct Part {
-  Block positions, normals, indices;
-  int position_type = kFloat, normal_type = kFloat, index_type = kUnsignedInt;
+  Block positions, normals, uvs, tangents, indices;
+  int position_type = kFloat, normal_type = kFloat, uv_type = kFloat, tangent_type = kFloat, index_type = kUnsignedInt;
+  bool textured = false;  // TEXCOORD_0 and TANGENT
   bool quantized = false;
   double min[3] = {0, 0, 0}, max[3] = {0, 0, 0};  // POSITION bounds, in the stored values
   Vec3 translation;
   double scale = 1;
+  std::size_t first_view = 0;  // of its blocks, in the order of blocks()
+  // Its blocks in buffer order; the attributes first, the indices last.
+  std::vector<const Block*> blocks() const {
+    if (textured) return {&positions, &normals, &uvs, &tangents, &indices};
+    return {&positions, &normals, &indices};
+  }
 };
 
 Part encode_part(const VertexBuffer& vb, bool quantize) {
   Part part;
   const std::size_t n = vb.vertex_count();
-  for (Block* b : {&part.positions, &part.normals}) b->count = n;
+  part.textured = !vb.uvs.empty();
+  for (Block* b : {&part.positions, &part.normals, &part.uvs, &part.tangents}) b->count = n;
   if (!quantize) {
     part.positions.bytes = {reinterpret_cast<const char*>(vb.positions.data()), vb.positions.size() * sizeof(float)};
     part.normals.bytes = {reinterpret_cast<const char*>(vb.normals.data()), vb.normals.size() * sizeof(float)};
+    part.uvs.bytes = {reinterpret_cast<const char*>(vb.uvs.data()), vb.uvs.size() * sizeof(float)};
+    part.tangents.bytes = {reinterpret_cast<const char*>(vb.tangents.data()), vb.tangents.size() * sizeof(float)};
     part.positions.stride = part.normals.stride = 12;
+    part.uvs.stride = 8;
+    part.tangents.stride = 16;
     for (int a = 0; a < 3; ++a) {
       part.min[a] = vb.min[a];
       part.max[a] = vb.max[a];
@@ -106,6 +118,23 @@ Part encode_part(const VertexBuffer& vb, bool quantize) {
       std::memcpy(&part.positions.owned[8 * v], q, 8);
       std::memcpy(&part.normals.owned[4 * v], m, 4);
     }
+    if (part.textured) {  // UVs as 16-bit unsigned, tangents as 8-bit signed normalized integers
+      part.uv_type = kUnsignedShort;
+      part.tangent_type = kByte;
+      part.uvs.stride = part.tangents.stride = 4;
+      part.uvs.own(4 * n);
+      part.tangents.own(4 * n);
+      for (std::size_t v = 0; v < n; ++v) {
+        const std::uint16_t uv[2] = {
+            static_cast<std::uint16_t>(std::clamp(std::llround(vb.uvs[2 * v] * 65535.0), 0LL, 65535LL)),
+            static_cast<std::uint16_t>(std::clamp(std::llround(vb.uvs[2 * v + 1] * 65535.0), 0LL, 65535LL))};
+        std::int8_t t[4];
+        for (int a = 0; a < 4; ++a)
+          t[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.tangents[4 * v + a] * 127.0), -127LL, 127LL));
+        std::memcpy(&part.uvs.owned[4 * v], uv, 4);
+        std::memcpy(&part.tangents.owned[4 * v], t, 4);
+      }
+    }
   }
   // 65535 is the primitive-restart value of 16-bit indices; stay below it.
   const bool short_indices = n < 65535;
@@ -133,6 +162,11 @@ std::vector<Part> parts_of(const VertexBuffer& vb, const ExportInfo& info) {
   parts.push_back(encode_part(vb, quantize));
   for (const VertexBuffer& lod : info.lods) parts.push_back(encode_part(lod, quantize));
   if (info.collider) parts.push_back(encode_part(*info.collider, false));
+  std::size_t view = 0;
+  for (Part& part : parts) {
+    part.first_view = view;
+    view += part.blocks().size();
+  }
   return parts;
 }
 
@@ -146,26 +180,45 @@ struct Binary {
   std::size_t fallback_bytes = 0;
 };
 
-// Every block in buffer order, each padded to 4 bytes: what a GLB's BIN chunk holds.
-void append_blocks(const std::vector<Part>& parts, std::string& out) {
+// The PNG maps of a textured rock, in the order of their images: base colour, normal, ORM.
+std::vector<std::string_view> images_of(const ExportInfo& info) {
+  if (!info.textures) return {};
+  return {info.textures->base_color, info.textures->normal, info.textures->orm};
+}
+
+// Every block in buffer order, each padded to 4 bytes, then the images: what a GLB's BIN chunk holds.
+void append_blocks(const std::vector<Part>& parts, const ExportInfo& info, std::string& out) {
   for (const Part& part : parts)
-    for (const Block* b : {&part.positions, &part.normals, &part.indices}) {
+    for (const Block* b : part.blocks()) {
       out += b->bytes;
       out.resize(pad4(out.size()), '\0');
     }
+  for (std::string_view image : images_of(info)) {
+    out += image;
+    out.resize(pad4(out.size()), '\0');
+  }
 }
 
 // The views and, with `with_data` or under meshopt (whose sizes are known only once packed),
 // the bytes. Without, a GLB writes the blocks straight into its output: one copy fewer.
-Binary binary_of(const std::vector<Part>& parts, Compress compress, bool with_data = true) {
+// Images follow the meshes as plain views of buffer 0 (PNG is compressed already).
+Binary binary_of(const std::vector<Part>& parts, const ExportInfo& info, bool with_data = true) {
   Binary out;
-  const bool meshopt = compress == Compress::meshopt;
+  const bool meshopt = info.compress == Compress::meshopt;
+  const std::vector<std::string_view> images = images_of(info);
   std::size_t total = 0;
   for (const Part& part : parts)
-    for (const Block* b : {&part.positions, &part.normals, &part.indices}) total += pad4(b->bytes.size());
+    for (const Block* b : part.blocks()) total += pad4(b->bytes.size());
+  for (std::string_view image : images) total += pad4(image.size());
+  auto image_views = [&](std::size_t& offset) {
+    for (std::string_view image : images) {
+      out.views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", image.size()}});
+      offset = pad4(offset + image.size());
+    }
+  };
   if (!meshopt && !with_data) {
     for (const Part& part : parts)
-      for (const Block* b : {&part.positions, &part.normals, &part.indices}) {
+      for (const Block* b : part.blocks()) {
         json view = {{"buffer", 0},
                      {"byteOffset", out.size},
                      {"byteLength", b->bytes.size()},
@@ -174,11 +227,12 @@ Binary binary_of(const std::vector<Part>& parts, Compress compress, bool with_da
         out.size = pad4(out.size + b->bytes.size());
         out.views.push_back(std::move(view));
       }
+    image_views(out.size);
     return out;
   }
   if (!meshopt) out.bytes.reserve(total);
   for (const Part& part : parts)
-    for (const Block* b : {&part.positions, &part.normals, &part.indices}) {
+    for (const Block* b : part.blocks()) {
       json view = {{"buffer", meshopt ? 1 : 0},
                    {"byteLength", b->bytes.size()},
                    {"target", b->indices ? kElementArrayBuffer : kArrayBuffer}};
@@ -220,6 +274,12 @@ Binary binary_of(const std::vector<Part>& parts, Compress compress, bool with_da
       out.bytes.resize(pad4(out.bytes.size()), '\0');
       out.views.push_back(std::move(view));
     }
+  std::size_t offset = out.bytes.size();
+  image_views(offset);
+  for (std::string_view image : images) {
+    out.bytes += image;
+    out.bytes.resize(pad4(out.bytes.size()), '\0');
+  }
   out.size = out.bytes.size();
   return out;
 }
@@ -249,6 +309,26 @@ json rock_node(const ExportInfo& info) {
   return node;
 }
 
+// Without textures the material's mean colour and roughness as factors; with them the baked maps
+// (textures 0, 1, 2: base colour, tangent-space normal, occlusion/roughness/metallic), the
+// factors then 1 so that the maps alone decide.
+json material(const ExportInfo& info, const MaterialLook& look) {
+  json m = {{"name", to_string(info.material)}};
+  if (!info.textures) {
+    m["pbrMetallicRoughness"] = {{"baseColorFactor", {look.base_color[0], look.base_color[1], look.base_color[2], 1.0}},
+                                 {"metallicFactor", look.metallic},
+                                 {"roughnessFactor", look.roughness}};
+    return m;
+  }
+  m["pbrMetallicRoughness"] = {{"baseColorTexture", {{"index", 0}}},
+                               {"metallicRoughnessTexture", {{"index", 2}}},
+                               {"metallicFactor", 1.0},
+                               {"roughnessFactor", 1.0}};
+  m["normalTexture"] = {{"index", 1}};
+  m["occlusionTexture"] = {{"index", 2}};
+  return m;
+}
+
 json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& binary, json buffer) {
   json params = json::object();
   for (const auto& [name, value] : info.fields) params[name] = value;
@@ -257,7 +337,7 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
   json accessors = json::array(), meshes = json::array();
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const Part& part = parts[i];
-    const std::size_t view = 3 * i, accessor = accessors.size();
+    const std::size_t view = part.first_view, accessor = accessors.size();
     json position = {{"bufferView", view},
                      {"componentType", part.position_type},
                      {"count", part.positions.count},
@@ -269,13 +349,27 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
     if (part.quantized) position["normalized"] = normal["normalized"] = true;
     accessors.push_back(std::move(position));
     accessors.push_back(std::move(normal));
-    accessors.push_back({{"bufferView", view + 2},
+    json attributes = {{"POSITION", accessor}, {"NORMAL", accessor + 1}};
+    if (part.textured) {
+      json uv = {
+          {"bufferView", view + 2}, {"componentType", part.uv_type}, {"count", part.uvs.count}, {"type", "VEC2"}};
+      json tangent = {{"bufferView", view + 3},
+                      {"componentType", part.tangent_type},
+                      {"count", part.tangents.count},
+                      {"type", "VEC4"}};
+      if (part.quantized) uv["normalized"] = tangent["normalized"] = true;
+      attributes["TEXCOORD_0"] = accessors.size();
+      accessors.push_back(std::move(uv));
+      attributes["TANGENT"] = accessors.size();
+      accessors.push_back(std::move(tangent));
+    }
+    const std::size_t indices = accessors.size();
+    accessors.push_back({{"bufferView", view + part.blocks().size() - 1},
                          {"componentType", part.index_type},
                          {"count", part.indices.count},
                          {"type", "SCALAR"}});
     const bool collider = info.collider && i + 1 == parts.size();
-    json primitive = {
-        {"attributes", {{"POSITION", accessor}, {"NORMAL", accessor + 1}}}, {"indices", accessor + 2}, {"mode", 4}};
+    json primitive = {{"attributes", std::move(attributes)}, {"indices", indices}, {"mode", 4}};
     if (!collider) primitive["material"] = 0;
     meshes.push_back({{"name", collider ? "collider"
                                : i == 0 ? "rock"
@@ -351,16 +445,22 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
       {"scenes", json::array({{{"nodes", {0}}}})},
       {"nodes", nodes},
       {"meshes", meshes},
-      {"materials",
-       json::array({{{"name", to_string(info.material)},
-                     {"pbrMetallicRoughness",
-                      {{"baseColorFactor", {look.base_color[0], look.base_color[1], look.base_color[2], 1.0}},
-                       {"metallicFactor", look.metallic},
-                       {"roughnessFactor", look.roughness}}}}})},
+      {"materials", json::array({material(info, look)})},
       {"accessors", accessors},
       {"bufferViews", std::move(binary.views)},
       {"buffers", buffers},
   };
+  if (info.textures) {
+    // The maps, mip-mapped, clamped at the atlas border (the dilation fills every texel).
+    const std::size_t first_view = doc["bufferViews"].size() - 3;
+    const char* names[3] = {"baseColor", "normal", "occlusionRoughnessMetallic"};
+    for (std::size_t i = 0; i < 3; ++i) {
+      doc["images"].push_back(
+          {{"name", name + "-" + names[i]}, {"bufferView", first_view + i}, {"mimeType", "image/png"}});
+      doc["textures"].push_back({{"sampler", 0}, {"source", i}});
+    }
+    doc["samplers"] = json::array({{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}});
+  }
   if (!used.empty()) doc["extensionsUsed"] = used;
   if (!required.empty()) doc["extensionsRequired"] = required;
   if (!extensions.empty()) doc["extensions"] = extensions;
@@ -398,13 +498,17 @@ void append_base64(std::string& out, const char* data, std::size_t n) {
 }  // namespace
 
 ExportInfo export_info(const Params& params) {
-  return {canonical_key(params), canonical_fields(params), params.material, std::nullopt, {},
-          std::nullopt,          params.compress};
+  ExportInfo info;
+  info.key = canonical_key(params);
+  info.fields = canonical_fields(params);
+  info.material = params.material;
+  info.compress = params.compress;
+  return info;
 }
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info) {
   const std::vector<Part> parts = parts_of(vb, info);
-  Binary binary = binary_of(parts, info.compress, false);
+  Binary binary = binary_of(parts, info, false);
   const std::size_t bin = binary.size;
   const std::string packed = std::move(binary.bytes);  // empty unless meshopt
   std::string text = document(parts, info, binary, {{"byteLength", bin}}).dump();
@@ -422,13 +526,13 @@ std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info) {
   if (info.compress == Compress::meshopt)
     out += packed;
   else
-    append_blocks(parts, out);
+    append_blocks(parts, info, out);
   return out;
 }
 
 std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info) {
   const std::vector<Part> parts = parts_of(vb, info);
-  Binary binary = binary_of(parts, info.compress);
+  Binary binary = binary_of(parts, info);
   std::string uri = "data:application/octet-stream;base64,";
   append_base64(uri, binary.bytes.data(), binary.bytes.size());
   const std::size_t length = binary.bytes.size();
@@ -449,21 +553,29 @@ std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info
   return {};
 }
 
-std::string encode_rock(const Mesh& mesh, const Params& params) {
-  ExportInfo info = export_info(params);
+PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
+  PreparedRock out;
+  out.info = export_info(params);
   if (params.format != Format::obj) {  // OBJ carries neither physics, levels nor colliders
-    info.body = rigid_body(mesh, params.density);
+    out.info.body = rigid_body(mesh, params.density);
     if (params.lods) {
       // Level 0 is `mesh` itself; the file carries the coarser ones beside it.
       const std::vector<LodLevel> chain = rock_lods(mesh, params, kMaxLod - params.lod);
       for (std::size_t i = 1; i < chain.size(); ++i)
-        info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix));
+        out.info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix));
     }
     if (params.collider != ColliderKind::none)
-      info.collider =
+      out.info.collider =
           make_vertex_buffer(make_collider(mesh, params.collider, params.hull_vertices).mesh, Normals::flat, 0);
+    if (texture_pixels(params.textures) > 0) out.atlas = make_uv_atlas(mesh, texture_pixels(params.textures));
   }
-  return encode(make_vertex_buffer(mesh, params.normals, params.mix), params.format, info);
+  out.vb = make_vertex_buffer(mesh, params.normals, params.mix, out.atlas ? &*out.atlas : nullptr);
+  return out;
+}
+
+std::string encode_rock(const Mesh& mesh, const Params& params) {
+  const PreparedRock rock = prepare_rock(mesh, params);
+  return encode(rock.vb, params.format, rock.info);
 }
 
 }  // namespace rock

@@ -26,9 +26,42 @@ double cos_degrees(double degrees) {
   return sum;
 }
 
-// For each triangle edge (corner i to corner i+1), the corner of the neighbouring triangle that
-// holds the same edge's start vertex: 3 per triangle, found through each vertex's triangle list
-// (a closed 2-manifold has exactly one neighbour per edge). UINT32_MAX where there is none.
+// GPU order (meshoptimizer): triangles reordered for the post-transform vertex cache (Forsyth's
+// method), then vertices in the order the triangles first use them, so fetches stream.
+void optimize_for_gpu(VertexBuffer& vb) {
+  const std::size_t n = vb.vertex_count();
+  if (n == 0) return;
+  meshopt_optimizeVertexCache(vb.indices.data(), vb.indices.data(), vb.indices.size(), n);
+  std::vector<unsigned int> remap(n);
+  meshopt_optimizeVertexFetchRemap(remap.data(), vb.indices.data(), vb.indices.size(), n);
+  meshopt_remapIndexBuffer(vb.indices.data(), vb.indices.data(), vb.indices.size(), remap.data());
+  meshopt_remapVertexBuffer(vb.positions.data(), vb.positions.data(), n, 3 * sizeof(float), remap.data());
+  meshopt_remapVertexBuffer(vb.normals.data(), vb.normals.data(), n, 3 * sizeof(float), remap.data());
+  if (vb.uvs.empty()) return;
+  meshopt_remapVertexBuffer(vb.uvs.data(), vb.uvs.data(), n, 2 * sizeof(float), remap.data());
+  meshopt_remapVertexBuffer(vb.tangents.data(), vb.tangents.data(), n, 4 * sizeof(float), remap.data());
+  meshopt_remapVertexBuffer(vb.source.data(), vb.source.data(), n, sizeof(std::uint32_t), remap.data());
+}
+
+// The tangent of a vertex with normal n in a chart: the chart's u direction made perpendicular
+// to n, and the sign that makes cross(n, tangent) point up the image like the chart's up_axis.
+void put_tangent(float* out, Vec3 n, const UvChart& chart) {
+  Vec3 t = normalize(chart.u_axis - n * dot(n, chart.u_axis));
+  if (dot(t, t) == 0) t = normalize(cross(chart.up_axis, n));
+  const double w = dot(cross(n, t), chart.up_axis) >= 0 ? 1.0 : -1.0;
+  out[0] = static_cast<float>(t.x);
+  out[1] = static_cast<float>(t.y);
+  out[2] = static_cast<float>(t.z);
+  out[3] = static_cast<float>(w);
+}
+
+bool is_crease(const std::vector<Edge>& creases, std::uint32_t a, std::uint32_t b) {
+  const Edge e = {std::min(a, b), std::max(a, b)};
+  return std::binary_search(creases.begin(), creases.end(), e);
+}
+}  // namespace
+
+// Found through each vertex's triangle list (a closed 2-manifold has one neighbour per edge).
 std::vector<std::uint32_t> edge_neighbours(const Mesh& mesh) {
   const std::size_t V = mesh.positions.size(), F = mesh.triangles.size();
   std::vector<std::uint32_t> offset(V + 1, 0), around(3 * F);
@@ -50,25 +83,6 @@ std::vector<std::uint32_t> edge_neighbours(const Mesh& mesh) {
   }
   return out;
 }
-
-// GPU order (meshoptimizer): triangles reordered for the post-transform vertex cache (Forsyth's
-// method), then vertices in the order the triangles first use them, so fetches stream.
-void optimize_for_gpu(VertexBuffer& vb) {
-  const std::size_t n = vb.vertex_count();
-  if (n == 0) return;
-  meshopt_optimizeVertexCache(vb.indices.data(), vb.indices.data(), vb.indices.size(), n);
-  std::vector<unsigned int> remap(n);
-  meshopt_optimizeVertexFetchRemap(remap.data(), vb.indices.data(), vb.indices.size(), n);
-  meshopt_remapIndexBuffer(vb.indices.data(), vb.indices.data(), vb.indices.size(), remap.data());
-  meshopt_remapVertexBuffer(vb.positions.data(), vb.positions.data(), n, 3 * sizeof(float), remap.data());
-  meshopt_remapVertexBuffer(vb.normals.data(), vb.normals.data(), n, 3 * sizeof(float), remap.data());
-}
-
-bool is_crease(const std::vector<Edge>& creases, std::uint32_t a, std::uint32_t b) {
-  const Edge e = {std::min(a, b), std::max(a, b)};
-  return std::binary_search(creases.begin(), creases.end(), e);
-}
-}  // namespace
 
 std::vector<Edge> crease_edges(const Mesh& mesh, double degrees) {
   std::vector<Edge> out;
@@ -173,7 +187,7 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh) {
   return n;
 }
 
-VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
+VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix, const UvAtlas* atlas) {
   VertexBuffer vb;
   // Flat normals need no vertex normals at all.
   CreasedVertices smooth = mode == Normals::flat ? CreasedVertices{} : split_at_creases(mesh);
@@ -182,7 +196,44 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
     out[1] = static_cast<float>(v.y);
     out[2] = static_cast<float>(v.z);
   };
-  if (mode == Normals::smooth) {
+  auto add_texturing = [&](std::size_t v, std::size_t corner, std::uint32_t source, Vec3 normal) {
+    const auto& uv = atlas->corner_uv[corner];
+    vb.uvs[2 * v] = uv[0];
+    vb.uvs[2 * v + 1] = uv[1];
+    put_tangent(&vb.tangents[4 * v], normal, atlas->charts[atlas->chart[corner / 3]]);
+    vb.source[v] = source;
+  };
+  auto size_texturing = [&](std::size_t n) {
+    vb.uvs.resize(2 * n);
+    vb.tangents.resize(4 * n);
+    vb.source.resize(n);
+  };
+  if (mode == Normals::smooth && atlas) {
+    // One vertex per (split vertex, chart): seams only at chart borders and creases.
+    struct Entry {
+      std::uint32_t chart, vertex, next;
+    };
+    std::vector<std::uint32_t> head(smooth.source.size(), UINT32_MAX);
+    std::vector<Entry> entries;
+    entries.reserve(smooth.source.size() + smooth.source.size() / 4);
+    vb.indices.resize(smooth.corner_vertex.size());
+    for (std::size_t k = 0; k < smooth.corner_vertex.size(); ++k) {
+      const std::uint32_t s = smooth.corner_vertex[k], chart = atlas->chart[k / 3];
+      std::uint32_t e = head[s];
+      while (e != UINT32_MAX && entries[e].chart != chart) e = entries[e].next;
+      if (e == UINT32_MAX) {
+        entries.push_back({chart, static_cast<std::uint32_t>(entries.size()), head[s]});
+        e = head[s] = entries.back().vertex;
+        size_texturing(entries.size());
+        vb.positions.resize(3 * entries.size());
+        vb.normals.resize(3 * entries.size());
+        put(&vb.positions[3 * e], mesh.positions[smooth.source[s]]);
+        put(&vb.normals[3 * e], smooth.normals[s]);
+        add_texturing(e, k, smooth.source[s], smooth.normals[s]);
+      }
+      vb.indices[k] = e;
+    }
+  } else if (mode == Normals::smooth) {
     const std::size_t n = smooth.source.size();
     vb.positions.resize(3 * n);
     vb.normals.resize(3 * n);
@@ -197,15 +248,17 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix) {
     vb.positions.resize(3 * n);
     vb.normals.resize(3 * n);
     vb.indices.resize(n);
+    if (atlas) size_texturing(n);
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
       const Triangle& t = mesh.triangles[f];
       const Vec3 face = normalize(area_normal(mesh, t));
       for (std::size_t c = 0; c < 3; ++c) {
         const std::size_t v = 3 * f + c;
+        const Vec3 normal = w == 0 ? face : normalize(face * (1 - w) + smooth.normals[smooth.corner_vertex[v]] * w);
         put(&vb.positions[3 * v], mesh.positions[t[c]]);
-        put(&vb.normals[3 * v],
-            w == 0 ? face : normalize(face * (1 - w) + smooth.normals[smooth.corner_vertex[v]] * w));
+        put(&vb.normals[3 * v], normal);
         vb.indices[v] = static_cast<std::uint32_t>(v);
+        if (atlas) add_texturing(v, v, t[c], normal);
       }
     }
   }

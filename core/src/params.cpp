@@ -23,6 +23,7 @@ constexpr std::string_view kMaterials[] = {"granite", "basalt", "sandstone", "li
 constexpr std::string_view kShapes[] = {"any", "equant", "disc", "rod", "blade"};
 constexpr std::string_view kColliders[] = {"none", "hull", "box"};
 constexpr std::string_view kCompress[] = {"none", "quantize", "meshopt"};
+constexpr std::string_view kTextureSizes[] = {"0", "256", "512", "1024", "2048"};
 constexpr std::string_view kTessellations[] = {"delaunay", "subdivide", "earclip", "sharpest"};
 
 constexpr std::array kPresets = {
@@ -146,6 +147,9 @@ constexpr std::array kFields = {
     enumeration<&P::compress>("compress", kCompress,
                               "glTF vertex data: floats, quantized (KHR_mesh_quantization), or quantized and "
                               "meshopt-compressed (EXT_meshopt_compression)"),
+    enumeration<&P::textures>("textures", kTextureSizes,
+                              "glTF: a UV atlas and baked PBR maps (base colour, normal, occlusion/roughness/metallic) "
+                              "of this many pixels square, embedded as PNG; 0 = none"),
     number<&P::density>("density", 500, 8000,
                         "kg/m³ for the rigid body's mass and inertia (granite 2,700; pumice 500, iron ore 5,000+)"),
     integer<&P::seed>("seed", 0, UINT64_MAX, "random seed; the same parameters give byte-identical output"),
@@ -267,6 +271,15 @@ std::optional<ParamError> validate(const Params& p) {
                                                    std::to_string(v.integer) + "'"};
     }
   }
+  if (p.textures != TextureSize::none) {
+    const std::string given = "textures=" + std::string(to_string(p.textures));
+    if (p.format == Format::obj)
+      return ParamError{"textures", given + " needs format=glb or gltf: OBJ has no place for the baked maps"};
+    if (p.lods)
+      return ParamError{"textures", given +
+                                        " cannot be combined with lods=true (each level would need its own "
+                                        "atlas and maps): ask for each lod on its own"};
+  }
   return std::nullopt;
 }
 
@@ -308,6 +321,8 @@ std::string_view to_string(Material m) { return name_of(kMaterials, m); }
 std::string_view to_string(Shape s) { return name_of(kShapes, s); }
 std::string_view to_string(ColliderKind c) { return name_of(kColliders, c); }
 std::string_view to_string(Compress c) { return name_of(kCompress, c); }
+std::string_view to_string(TextureSize t) { return name_of(kTextureSizes, t); }
+int texture_pixels(TextureSize t) { return t == TextureSize::none ? 0 : 128 << static_cast<int>(t); }
 std::string_view file_extension(Format f) { return to_string(f); }
 std::string_view mime_type(Format f) {
   switch (f) {

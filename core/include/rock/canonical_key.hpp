@@ -19,7 +19,8 @@
 
 namespace rock {
 
-inline constexpr int kGeneratorVersion = 3;  // 3: shape, chip boxes by seed, creases, materials, physics, GPU order
+inline constexpr int kGeneratorVersion =
+    4;  // 3: shape, chip boxes by seed, creases, materials, physics, GPU order; 4: textures
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,

@@ -15,6 +15,14 @@
 
 namespace rock {
 
+// A textured rock's baked maps as PNG files (render/ bakes them; the core only embeds them).
+struct TextureMaps {
+  int size = 0;
+  std::string base_color;  // sRGB
+  std::string normal;      // tangent space, +Y up the image (glTF)
+  std::string orm;         // R ambient occlusion, G roughness, B metallic
+};
+
 struct ExportInfo {
   CanonicalKey key;
   std::vector<std::pair<std::string, std::string>> fields;  // canonical_fields(params)
@@ -32,8 +40,20 @@ struct ExportInfo {
   // quantize: KHR_mesh_quantization (positions as 16-bit, normals as 8-bit normalized integers
   // on a child node that scales them back); meshopt: that, and EXT_meshopt_compression.
   Compress compress = Compress::none;
+  // textures > 0: the maps, embedded as PNG images, sampled through TEXCOORD_0 with mip-maps.
+  std::optional<TextureMaps> textures;
 };
 ExportInfo export_info(const Params& params);
+
+// Everything encode() needs but the baked maps: the vertex buffer (with the atlas's UVs and
+// tangents when params.textures > 0), the rigid body, levels and collider. A caller that bakes
+// renders into vb's atlas, sets info.textures and encodes.
+struct PreparedRock {
+  VertexBuffer vb;
+  ExportInfo info;
+  std::optional<UvAtlas> atlas;
+};
+PreparedRock prepare_rock(const Mesh& mesh, const Params& params);
 
 // The body of a file in `format`. The string holds raw bytes (GLB is binary).
 // glTF: one mesh, one primitive with POSITION (with min/max), NORMAL and indices (16-bit when
@@ -41,7 +61,8 @@ ExportInfo export_info(const Params& params);
 std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info);
 
 // The whole last leg for a generated mesh: vertex buffer for params.normals, its rigid body at
-// params.density, then params.format.
+// params.density, then params.format. A textured rock encoded here carries its UVs and tangents
+// but no maps: baking needs the renderer (render/texture_baker.hpp).
 std::string encode_rock(const Mesh& mesh, const Params& params);
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info);

@@ -10,11 +10,16 @@
 
 #include "rock/mesh.hpp"
 #include "rock/params.hpp"
+#include "rock/uv_atlas.hpp"
 
 namespace rock {
 
 std::vector<Vec3> face_normals(const Mesh& mesh);    // one per triangle, unit length
 std::vector<Vec3> vertex_normals(const Mesh& mesh);  // one per vertex, unit length
+
+// For each triangle edge (corner i to corner i+1), the corner of the neighbouring triangle that
+// holds the same edge's start vertex: 3 per triangle; UINT32_MAX where there is none.
+std::vector<std::uint32_t> edge_neighbours(const Mesh& mesh);
 
 // Every edge whose two faces' normals differ by more than `degrees` (0 … 180), sorted. Used for
 // inflated rocks, which have no feature edges of their own; 180 gives none.
@@ -35,6 +40,11 @@ struct VertexBuffer {
   std::vector<float> positions;
   std::vector<float> normals;
   std::vector<std::uint32_t> indices;
+  // With an atlas (textures): TEXCOORD_0 (u, v per vertex), glTF TANGENT (xyz, w = ±1: the
+  // bitangent is cross(normal, tangent) · w, up in the texture image), and the mesh vertex each
+  // vertex came from (the baker reads the mesh's own per-vertex values through it).
+  std::vector<float> uvs, tangents;
+  std::vector<std::uint32_t> source;
   float min[3] = {0, 0, 0}, max[3] = {0, 0, 0};  // bounds of `positions`, exactly as stored
   std::size_t vertex_count() const { return positions.size() / 3; }
 };
@@ -44,6 +54,7 @@ struct VertexBuffer {
 // normals=smooth shares vertices and uses vertex normals, split along the mesh's creases. normals=flat gives each
 // triangle its own three vertices with the face normal; normals=mix does the same with normalize(lerp(face, vertex,
 // mix)) (3.4.2), so mix = 0 is flat and mix = 1 is smooth.
-VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals normals, double mix);
+// With `atlas`, vertices are split along chart borders too, and carry UVs, tangents and sources.
+VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals normals, double mix, const UvAtlas* atlas = nullptr);
 
 }  // namespace rock

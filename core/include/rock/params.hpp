@@ -28,9 +28,16 @@ enum class Movement { edge, half };
 enum class Format { glb, gltf, obj };
 enum class Normals { smooth, flat, mix };
 enum class Material { granite, basalt, sandstone, limestone, gem };
-enum class Shape { any, equant, disc, rod, blade };                  // Zingg's classes (rock/shape.hpp); any: unsteered
-enum class ColliderKind { none, hull, box };                         // rock/collider.hpp
-enum class Compress { none, quantize, meshopt };                     // glTF vertex data (rock/export.hpp)
+enum class Shape { any, equant, disc, rod, blade };  // Zingg's classes (rock/shape.hpp); any: unsteered
+enum class ColliderKind { none, hull, box };         // rock/collider.hpp
+enum class Compress { none, quantize, meshopt };
+enum class TextureSize {
+  none,
+  s256,
+  s512,
+  s1024,
+  s2048
+};  // baked maps (rock/uv_atlas.hpp); names "0" "256" …                     // glTF vertex data (rock/export.hpp)
 enum class Tessellation { delaunay, subdivide, earclip, sharpest };  // method=chip face tessellation
 
 // Every parameter of a rock after the preset and the defaults are applied. The initialisers
@@ -60,6 +67,7 @@ struct Params {
   bool lods = false;      // glTF: the coarser levels too, as MSFT_lod nodes
   ColliderKind collider = ColliderKind::none;
   Compress compress = Compress::none;
+  TextureSize textures = TextureSize::none;  // glTF: UV atlas and baked PBR maps of this many pixels
   int hull_vertices = 64;
 
   // method=chip (thesis 3.3): a box of relative dimensions, segmented edges, corner chipping.
@@ -136,6 +144,8 @@ std::string_view to_string(Material);
 std::string_view to_string(Shape);
 std::string_view to_string(ColliderKind);
 std::string_view to_string(Compress);
+std::string_view to_string(TextureSize);
+int texture_pixels(TextureSize);  // 0, 256 … 2048
 std::string_view to_string(Tessellation);
 
 // File extension and MIME type of a body format.

@@ -1,0 +1,478 @@
+// UV atlas: chart growth, the fold-over check, principal-axis turn and skyline packing (see the header).
+#include "rock/uv_atlas.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "rock/normals.hpp"
+
+namespace rock {
+namespace {
+
+constexpr double kMinCos = 0.6;           // a triangle joins a chart within acos(0.6) ≈ 53° of its normal
+constexpr int kPad = kPaddingTexels / 2;  // per side of a chart's rectangle
+
+struct P2 {
+  double x, y;
+};
+double orient(P2 a, P2 b, P2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+// Two perpendicular unit vectors with u × v = n.
+void basis(Vec3 n, Vec3& u, Vec3& v) {
+  const double ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
+  const Vec3 helper = ax <= ay && ax <= az ? Vec3{1, 0, 0} : ay <= az ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
+  u = normalize(cross(helper, n));
+  v = cross(n, u);
+}
+
+struct Segment {
+  P2 a, b;
+  std::uint32_t va, vb;  // mesh vertices
+};
+
+// Whether two boundary segments that share no vertex cross or touch.
+bool segments_meet(const Segment& s, const Segment& t) {
+  const double o1 = orient(s.a, s.b, t.a), o2 = orient(s.a, s.b, t.b);
+  const double o3 = orient(t.a, t.b, s.a), o4 = orient(t.a, t.b, s.b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
+  auto on = [](P2 a, P2 b, P2 p, double o) {
+    return o == 0 && std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+           p.y <= std::max(a.y, b.y);
+  };
+  return on(s.a, s.b, t.a, o1) || on(s.a, s.b, t.b, o2) || on(t.a, t.b, s.a, o3) || on(t.a, t.b, s.b, o4);
+}
+
+// Skyline bottom-left packing (Jylänki, "A Thousand Ways to Pack the Bin", 2010): rectangles in
+// the given order, each where its top ends lowest (either way round), on the outline of those
+// placed. False when one does not fit into width × height.
+struct Placement {
+  int x = 0, y = 0;
+  bool turned = false;
+};
+bool skyline_pack(const std::vector<std::array<int, 2>>& rects, int width, int height, std::vector<Placement>* out) {
+  struct Node {
+    int x, y, w;
+  };
+  std::vector<Node> sky{{0, 0, width}};
+  if (out) out->assign(rects.size(), {});
+  auto fit = [&](std::size_t i, int w, int h) {
+    if (sky[i].x + w > width) return -1;
+    int y = 0;
+    for (std::size_t j = i; w > 0; w -= sky[j].w, ++j) y = std::max(y, sky[j].y);
+    return y + h <= height ? y : -1;
+  };
+  for (std::size_t r = 0; r < rects.size(); ++r) {
+    int best_top = INT32_MAX, best_y = 0, best_w = 0, best_h = 0;
+    std::size_t best_i = 0;
+    bool best_turned = false;
+    for (int turn = 0; turn < 2; ++turn) {
+      const int w = turn ? rects[r][1] : rects[r][0], h = turn ? rects[r][0] : rects[r][1];
+      for (std::size_t i = 0; i < sky.size(); ++i) {
+        const int y = fit(i, w, h);
+        if (y >= 0 && y + h < best_top) {
+          best_top = y + h;
+          best_y = y;
+          best_i = i;
+          best_w = w;
+          best_h = h;
+          best_turned = turn == 1;
+        }
+      }
+    }
+    if (best_top == INT32_MAX) return false;
+    const int x = sky[best_i].x;
+    if (out) (*out)[r] = {x, best_y, best_turned};
+    if (best_w == 0) continue;
+    // The new top covers [x, x + w); what it hides of the nodes after it goes.
+    sky.insert(sky.begin() + static_cast<std::ptrdiff_t>(best_i), Node{x, best_y + best_h, best_w});
+    for (std::size_t j = best_i + 1; j < sky.size();) {
+      const int end = x + best_w;
+      if (sky[j].x >= end) break;
+      const int cut = end - sky[j].x;
+      if (cut >= sky[j].w) {
+        sky.erase(sky.begin() + static_cast<std::ptrdiff_t>(j));
+        continue;
+      }
+      sky[j].x += cut;
+      sky[j].w -= cut;
+      break;
+    }
+    for (std::size_t j = 0; j + 1 < sky.size();) {
+      if (sky[j].y == sky[j + 1].y) {
+        sky[j].w += sky[j + 1].w;
+        sky.erase(sky.begin() + static_cast<std::ptrdiff_t>(j + 1));
+      } else {
+        ++j;
+      }
+    }
+  }
+  return true;
+}
+
+// Andrew's monotone chain: the convex hull, counter-clockwise, without collinear points.
+std::vector<P2> convex_hull(std::vector<P2> p) {
+  std::sort(p.begin(), p.end(), [](P2 a, P2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+  p.erase(std::unique(p.begin(), p.end(), [](P2 a, P2 b) { return a.x == b.x && a.y == b.y; }), p.end());
+  if (p.size() < 3) return p;
+  std::vector<P2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && orient(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && orient(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+class AtlasBuilder {
+ public:
+  AtlasBuilder(const Mesh& mesh) : mesh_(mesh), F_(mesh.triangles.size()) {
+    normal_.resize(F_);
+    for (std::size_t f = 0; f < F_; ++f) {
+      const Triangle& t = mesh.triangles[f];
+      normal_[f] =
+          normalize(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
+    }
+    next_ = edge_neighbours(mesh);
+    chart_.assign(F_, kNone);
+  }
+
+  // First the six cube directions: each triangle to the one nearest its normal (cos ≥ 1/√3), the
+  // odd triangle whose neighbours mostly chose another direction over to theirs (within
+  // kMinCos), and each connected piece of one direction a chart. On a rounded rock these are six
+  // pillow-shaped charts that fill their rectangles well. What fails the fold-over check, and
+  // what is left of the pieces, is grown from seeds as the header says.
+  void grow_all() {
+    const Vec3 directions[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    std::vector<std::uint8_t> label(F_);
+    for (std::size_t f = 0; f < F_; ++f) {
+      const Vec3 n = normal_[f];
+      const double c[6] = {n.x, -n.x, n.y, -n.y, n.z, -n.z};
+      label[f] = static_cast<std::uint8_t>(std::max_element(c, c + 6) - c);
+    }
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t f = 0; f < F_; ++f) {
+        std::uint8_t l[3];
+        for (int e = 0; e < 3; ++e) l[e] = next_[3 * f + e] == kNone ? label[f] : label[next_[3 * f + e] / 3];
+        const std::uint8_t other = l[0] == l[1] || l[0] == l[2] ? l[0] : l[1] == l[2] ? l[1] : label[f];
+        if (other != label[f] && dot(normal_[f], directions[other]) >= kMinCos) label[f] = other;
+      }
+    for (std::uint32_t seed = 0; seed < F_; ++seed) {
+      if (chart_[seed] != kNone) continue;
+      const auto id = static_cast<std::uint32_t>(members_.size());
+      std::vector<std::uint32_t> tris{seed};
+      chart_[seed] = id;
+      for (std::size_t head = 0; head < tris.size(); ++head)
+        for (int e = 0; e < 3; ++e) {
+          const std::uint32_t k = next_[3 * tris[head] + e];
+          if (k == kNone || chart_[k / 3] != kNone || label[k / 3] != label[seed]) continue;
+          chart_[k / 3] = id;
+          tris.push_back(k / 3);
+        }
+      if (unfolded(tris, id, directions[label[seed]])) {
+        members_.push_back(std::move(tris));
+        axis_.push_back(directions[label[seed]]);
+      } else {
+        for (std::uint32_t t : tris) chart_[t] = kRegrow;
+      }
+    }
+    for (std::uint32_t& c : chart_)
+      if (c == kRegrow) c = kNone;
+    for (std::uint32_t seed = 0; seed < F_; ++seed) {
+      if (chart_[seed] != kNone) continue;
+      std::size_t limit = F_;
+      for (;;) {
+        const auto id = static_cast<std::uint32_t>(members_.size());
+        std::vector<std::uint32_t> tris = grow(seed, id, limit);
+        if (tris.size() == 1 || unfolded(tris, id, normal_[seed])) {
+          members_.push_back(std::move(tris));
+          axis_.push_back(normal_[seed]);
+          break;
+        }
+        for (std::uint32_t t : tris) chart_[t] = kNone;
+        limit = tris.size() / 2;
+      }
+    }
+  }
+
+  UvAtlas pack(int size) {
+    UvAtlas atlas;
+    atlas.texture_size = size;
+    atlas.chart = chart_;
+    atlas.corner_uv.resize(3 * F_);
+    const std::size_t C = members_.size();
+    atlas.charts.resize(C);
+    // Each chart's frame: the projection direction and its principal axes in the plane.
+    std::vector<double> min_u(C), max_u(C), min_v(C), max_v(C);
+    for (std::size_t c = 0; c < C; ++c) {
+      UvChart& chart = atlas.charts[c];
+      chart.normal = axis_[c];
+      chart.triangles = static_cast<std::uint32_t>(members_[c].size());
+      Vec3 u, v;
+      basis(axis_[c], u, v);
+      // The direction of the smallest bounding rectangle lies along an edge of the convex hull
+      // (rotating calipers); the hull's corners are boundary vertices of the chart.
+      std::vector<P2> points;
+      for (std::uint32_t t : members_[c])
+        for (int e = 0; e < 3; ++e) {
+          const std::uint32_t k = next_[3 * t + e];
+          if (k != kNone && chart_[k / 3] == c) continue;
+          const Vec3 q = mesh_.positions[mesh_.triangles[t][e]];
+          points.push_back({dot(q, u), dot(q, v)});
+        }
+      const std::vector<P2> hull = convex_hull(std::move(points));
+      double ex = 1, ey = 0, best = INFINITY;
+      for (std::size_t h = 0; h < hull.size(); ++h) {
+        const P2 a = hull[h], b = hull[(h + 1) % hull.size()];
+        const double dx = b.x - a.x, dy = b.y - a.y, l = std::sqrt(dx * dx + dy * dy);
+        if (!(l > 0)) continue;
+        const double cx = dx / l, cy = dy / l;
+        double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+        for (const P2& q : hull) {
+          const double x = q.x * cx + q.y * cy, y = q.y * cx - q.x * cy;
+          lo_x = std::min(lo_x, x);
+          hi_x = std::max(hi_x, x);
+          lo_y = std::min(lo_y, y);
+          hi_y = std::max(hi_y, y);
+        }
+        if ((hi_x - lo_x) * (hi_y - lo_y) < best) {
+          best = (hi_x - lo_x) * (hi_y - lo_y);
+          ex = cx;
+          ey = cy;
+        }
+      }
+      chart.u_axis = normalize(u * ex + v * ey);
+      chart.up_axis = cross(axis_[c], chart.u_axis);
+      bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
+      if (max_v[c] - min_v[c] > max_u[c] - min_u[c]) {  // lying down: the longer side along u
+        const Vec3 turned = chart.up_axis;
+        chart.up_axis = chart.u_axis * -1.0;
+        chart.u_axis = turned;
+        bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
+      }
+    }
+
+    // The largest density at which the skyline packs every chart: at most the one where the bare
+    // rectangles would fill the square.
+    double area = 0;
+    for (std::size_t c = 0; c < C; ++c) area += (max_u[c] - min_u[c]) * (max_v[c] - min_v[c]);
+    std::vector<std::uint32_t> order(C);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return max_u[a] - min_u[a] > max_u[b] - min_u[b];  // the longer side first (charts lie down)
+    });
+    const int room = size - 2 * kPad;  // the border keeps kPad besides each chart's own
+    std::vector<std::array<int, 2>> rects(C);
+    auto pack_at = [&](double k, std::vector<Placement>* placed) {
+      for (std::size_t r = 0; r < C; ++r) {
+        const std::uint32_t c = order[r];
+        rects[r] = {static_cast<int>(std::ceil((max_u[c] - min_u[c]) * k)) + 2 * kPad,
+                    static_cast<int>(std::ceil((max_v[c] - min_v[c]) * k)) + 2 * kPad};
+      }
+      return skyline_pack(rects, room, room, placed);
+    };
+    double lo = 0, hi = area > 0 ? size / std::sqrt(area) : 1;
+    for (int i = 0; i < 14; ++i) {  // to 1/16384 of the bound: a fraction of a texel
+      const double mid = 0.5 * (lo + hi);
+      (pack_at(mid, nullptr) ? lo : hi) = mid;
+    }
+    std::vector<Placement> placed;
+    pack_at(lo, &placed);
+    for (std::size_t r = 0; r < C; ++r) {
+      const std::uint32_t c = order[r];
+      UvChart& chart = atlas.charts[c];
+      if (placed[r].turned) {  // a quarter turn about the normal
+        const Vec3 turned = chart.up_axis;
+        chart.up_axis = chart.u_axis * -1.0;
+        chart.u_axis = turned;
+        bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
+      }
+      const int w = placed[r].turned ? rects[r][1] : rects[r][0], h = placed[r].turned ? rects[r][0] : rects[r][1];
+      chart.texels = {kPad + placed[r].x, kPad + placed[r].y, w, h};
+    }
+
+    const double inv = 1.0 / size;
+    for (std::size_t c = 0; c < C; ++c) {
+      const UvChart& chart = atlas.charts[c];
+      for (std::uint32_t t : members_[c])
+        for (int i = 0; i < 3; ++i) {
+          const Vec3 p = mesh_.positions[mesh_.triangles[t][i]];
+          const double u = chart.texels[0] + kPad + (dot(p, chart.u_axis) - min_u[c]) * lo;
+          const double v = chart.texels[1] + kPad + (max_v[c] - dot(p, chart.up_axis)) * lo;
+          atlas.corner_uv[3 * t + i] = {static_cast<float>(u * inv), static_cast<float>(v * inv)};
+        }
+    }
+    atlas.stats = atlas_stats(mesh_, atlas);
+    atlas.stats.texels_per_metre = lo;
+    return atlas;
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = UINT32_MAX, kRegrow = UINT32_MAX - 1;
+
+  // Breadth first from the seed over edges, up to `limit` triangles.
+  std::vector<std::uint32_t> grow(std::uint32_t seed, std::uint32_t id, std::size_t limit) {
+    std::vector<std::uint32_t> tris{seed};
+    chart_[seed] = id;
+    const Vec3 axis = normal_[seed];
+    for (std::size_t head = 0; head < tris.size() && tris.size() < limit; ++head) {
+      const std::uint32_t t = tris[head];
+      for (int e = 0; e < 3 && tris.size() < limit; ++e) {
+        const std::uint32_t k = next_[3 * t + e];
+        if (k == kNone) continue;
+        const std::uint32_t n = k / 3;
+        if (chart_[n] != kNone || dot(normal_[n], axis) < kMinCos) continue;
+        chart_[n] = id;
+        tris.push_back(n);
+      }
+    }
+    return tris;
+  }
+
+  // Whether the chart's projection along `axis` covers no point twice (see the header).
+  bool unfolded(const std::vector<std::uint32_t>& tris, std::uint32_t id, Vec3 axis) const {
+    Vec3 u, v;
+    basis(axis, u, v);
+    auto at = [&](std::uint32_t i) { return P2{dot(mesh_.positions[i], u), dot(mesh_.positions[i], v)}; };
+    std::vector<Segment> boundary;
+    for (std::uint32_t t : tris) {
+      const Triangle& tri = mesh_.triangles[t];
+      if (!(orient(at(tri[0]), at(tri[1]), at(tri[2])) > 0)) return false;
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t k = next_[3 * t + e];
+        if (k != kNone && chart_[k / 3] == id) continue;
+        const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
+        boundary.push_back({at(a), at(b), a, b});
+      }
+    }
+    // No two boundary segments meet except at a shared vertex: a sweep along x.
+    std::vector<std::uint32_t> by_x(boundary.size());
+    std::iota(by_x.begin(), by_x.end(), 0u);
+    auto lo = [&](std::uint32_t s) { return std::min(boundary[s].a.x, boundary[s].b.x); };
+    auto hi = [&](std::uint32_t s) { return std::max(boundary[s].a.x, boundary[s].b.x); };
+    std::sort(by_x.begin(), by_x.end(), [&](std::uint32_t a, std::uint32_t b) { return lo(a) < lo(b); });
+    for (std::size_t i = 0; i < by_x.size(); ++i) {
+      const Segment& s = boundary[by_x[i]];
+      for (std::size_t j = i + 1; j < by_x.size() && lo(by_x[j]) <= hi(by_x[i]); ++j) {
+        const Segment& t = boundary[by_x[j]];
+        if (s.va == t.va || s.va == t.vb || s.vb == t.va || s.vb == t.vb) continue;
+        if (segments_meet(s, t)) return false;
+      }
+    }
+    // Exactly one counter-clockwise loop: follow each boundary edge to one that starts where it ends.
+    std::vector<std::uint32_t> by_start(boundary.size());
+    std::iota(by_start.begin(), by_start.end(), 0u);
+    std::sort(by_start.begin(), by_start.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return boundary[a].va != boundary[b].va ? boundary[a].va < boundary[b].va : a < b;
+    });
+    std::vector<bool> used(boundary.size(), false);
+    int outer = 0;
+    for (std::uint32_t first = 0; first < boundary.size(); ++first) {
+      if (used[first]) continue;
+      double twice_area = 0;
+      for (std::uint32_t s = first; s != kNone && !used[s];) {
+        used[s] = true;
+        twice_area += boundary[s].a.x * boundary[s].b.y - boundary[s].b.x * boundary[s].a.y;
+        const std::uint32_t end = boundary[s].vb;
+        auto it = std::lower_bound(by_start.begin(), by_start.end(), end,
+                                   [&](std::uint32_t x, std::uint32_t vertex) { return boundary[x].va < vertex; });
+        s = kNone;
+        for (; it != by_start.end() && boundary[*it].va == end; ++it)
+          if (!used[*it]) {
+            s = *it;
+            break;
+          }
+      }
+      if (twice_area > 0) ++outer;
+    }
+    return outer == 1;
+  }
+
+  void bounds(std::size_t c, const UvChart& chart, double& min_u, double& max_u, double& min_v, double& max_v) const {
+    min_u = min_v = INFINITY;
+    max_u = max_v = -INFINITY;
+    for (std::uint32_t t : members_[c])
+      for (std::uint32_t i : mesh_.triangles[t]) {
+        const double u = dot(mesh_.positions[i], chart.u_axis), w = dot(mesh_.positions[i], chart.up_axis);
+        min_u = std::min(min_u, u);
+        max_u = std::max(max_u, u);
+        min_v = std::min(min_v, w);
+        max_v = std::max(max_v, w);
+      }
+  }
+
+  const Mesh& mesh_;
+  const std::size_t F_;
+  std::vector<Vec3> normal_;
+  std::vector<std::uint32_t> next_, chart_;
+  std::vector<std::vector<std::uint32_t>> members_;
+  std::vector<Vec3> axis_;
+};
+
+}  // namespace
+
+UvAtlas make_uv_atlas(const Mesh& mesh, int texture_size) {
+  AtlasBuilder builder(mesh);
+  builder.grow_all();
+  return builder.pack(texture_size);
+}
+
+AtlasStats atlas_stats(const Mesh& mesh, const UvAtlas& atlas) {
+  AtlasStats s;
+  s.charts = atlas.charts.size();
+  const std::size_t F = mesh.triangles.size();
+  struct Sample {
+    double ratio, area;
+  };
+  std::vector<Sample> samples(F);
+  double uv_total = 0, area_total = 0;
+  for (std::size_t f = 0; f < F; ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3 e1 = mesh.positions[t[1]] - mesh.positions[t[0]], e2 = mesh.positions[t[2]] - mesh.positions[t[0]];
+    const auto& a = atlas.corner_uv[3 * f];
+    const auto& b = atlas.corner_uv[3 * f + 1];
+    const auto& c = atlas.corner_uv[3 * f + 2];
+    const double du1 = double(b[0]) - a[0], dv1 = double(b[1]) - a[1], du2 = double(c[0]) - a[0],
+                 dv2 = double(c[1]) - a[1];
+    const double uv_area = 0.5 * std::abs(du1 * dv2 - du2 * dv1);
+    const double area = 0.5 * length(cross(e1, e2));
+    uv_total += uv_area;
+    area_total += area;
+    samples[f] = {area > 0 ? uv_area / area : 0, area};
+    // The map from the triangle's plane (orthonormal x along e1) to UV, and its singular values.
+    if (area <= 0 || uv_area <= 0) continue;
+    const double l1 = length(e1);
+    const double x2 = dot(e2, e1) / l1, y2 = 2 * area / l1;
+    // J · (l1, 0) = (du1, dv1), J · (x2, y2) = (du2, dv2).
+    const double j11 = du1 / l1, j21 = dv1 / l1;
+    const double j12 = (du2 - j11 * x2) / y2, j22 = (dv2 - j21 * x2) / y2;
+    const double p = j11 * j11 + j21 * j21, q = j11 * j12 + j21 * j22, r = j12 * j12 + j22 * j22;
+    const double mean = 0.5 * (p + r), dev = std::sqrt(0.25 * (p - r) * (p - r) + q * q);
+    const double big = mean + dev, small = mean - dev;
+    if (small > 0) s.max_stretch = std::max(s.max_stretch, std::sqrt(big / small));
+  }
+  s.utilisation = uv_total;
+  if (area_total <= 0) return s;
+  const double mean = uv_total / area_total;
+  double within = 0;
+  for (const Sample& x : samples)
+    if (x.ratio >= 0.5 * mean && x.ratio <= 2 * mean) within += x.area;
+  s.density_within = within / area_total;
+  // The middle 95 % of the triangles (by count: two selections instead of a sort).
+  auto by_ratio = [](const Sample& a, const Sample& b) { return a.ratio < b.ratio; };
+  const std::size_t first = F / 40, last = F - 1 - F / 40;
+  std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(last), samples.end(), by_ratio);
+  const double high = samples[last].ratio;
+  std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(first),
+                   samples.begin() + static_cast<std::ptrdiff_t>(last), by_ratio);
+  const double low = samples[first].ratio;
+  s.density_spread = low > 0 ? high / low : 0;
+  return s;
+}
+
+}  // namespace rock
