@@ -16,12 +16,14 @@
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/occlusion.hpp"
 #include "rock/params.hpp"
 #ifdef ROCKGEN_WITH_RENDER
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/png.hpp"
 #include "rock/render/preview_params.hpp"
+#include "rock/render/texture_bake.hpp"
 #endif
 
 namespace {
@@ -115,14 +117,19 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   const rock::Mesh mesh = rock::generate(params);
 #ifdef ROCKGEN_WITH_RENDER
-  if (!preview_output.empty()) {
+  // One GL context for the preview and the bake, made only when one of them is asked for.
+  std::unique_ptr<rock::render::GlContext> context;
+  std::unique_ptr<rock::render::MeshRenderer> renderer;
+  auto have_renderer = [&](const char* what) {
+    if (renderer) return true;
     std::string error;
-    auto context = rock::render::GlContext::create(&error);
-    auto renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
-    if (!renderer) {
-      std::fprintf(stderr, "rockgen: cannot render a preview: %s\n", error.c_str());
-      return 1;
-    }
+    context = rock::render::GlContext::create(&error);
+    renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
+    if (!renderer) std::fprintf(stderr, "rockgen: cannot %s: %s\n", what, error.c_str());
+    return renderer != nullptr;
+  };
+  if (!preview_output.empty()) {
+    if (!have_renderer("render a preview")) return 1;
     std::string gl_error;
     const rock::render::Image image = renderer->render(mesh, preview.value(), nullptr, &gl_error);
     if (!gl_error.empty()) {
@@ -141,7 +148,33 @@ int main(int argc, char** argv) {
     if (output.empty()) return 0;
   }
 #endif
-  const std::string body = rock::encode_rock(mesh, params);
+  std::string body;
+  if (rock::texture_pixels(params.textures) > 0) {
+#ifdef ROCKGEN_WITH_RENDER
+    if (!have_renderer("bake textures")) return 1;
+    rock::PreparedRock rock = rock::prepare_rock(mesh, params);
+    rock::render::BakeParams bake;
+    bake.size = rock::texture_pixels(params.textures);
+    bake.material = params.material;
+    bake.seed = params.seed;
+    rock::render::BakeTiming timing;
+    std::string gl_error;
+    const auto baked = renderer->bake(mesh, rock.vb, rock::vertex_occlusion(mesh), bake, &timing, &gl_error);
+    if (!gl_error.empty()) return fail("the textures could not be baked: " + gl_error);
+    rock.info.textures = rock::render::encode_maps(baked, &timing);
+    body = rock::encode(rock.vb, params.format, rock.info);
+    if (!quiet)
+      std::fprintf(stderr,
+                   "rockgen: baked %d² maps into %zu charts (%.0f %% of the square) on %s: draw %.1f ms, "
+                   "readback %.1f ms, dilation %.1f ms, PNG %.1f ms\n",
+                   bake.size, rock.atlas->stats.charts, 100 * rock.atlas->stats.utilisation,
+                   context->renderer().c_str(), timing.draw_ms, timing.readback_ms, timing.dilate_ms, timing.encode_ms);
+#else
+    return fail("textures need the renderer, and this rockgen was built without it (ROCK_BUILD_RENDER=OFF)");
+#endif
+  } else {
+    body = rock::encode_rock(mesh, params);
+  }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   if (output == "-") {

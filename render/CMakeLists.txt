@@ -3,7 +3,7 @@
 include(${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
 set(shader_dir ${PROJECT_SOURCE_DIR}/shaders)
 set(embedded_sources)
-foreach(shader rock.vert lighting.glsl material.frag green.frag normals.frag ground.frag)
+foreach(shader rock.vert lighting.glsl materials.glsl material.frag green.frag normals.frag ground.frag bake.vert bake.frag)
   string(REPLACE "." "_" symbol ${shader})
   embed_file(${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp ${shader_dir}/${shader} rock::render::embedded::${symbol})
   list(APPEND embedded_sources ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp)
@@ -14,6 +14,7 @@ add_library(rock_render STATIC
   src/gl_context.cpp
   src/mesh_renderer.cpp
   src/png.cpp
+  src/texture_bake.cpp
   src/render_pool.cpp
   ${embedded_sources}
 )

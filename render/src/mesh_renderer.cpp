@@ -17,6 +17,7 @@
 #include "rock/normals.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/random.hpp"
+#include "rock/render/texture_bake.hpp"
 #include "rock/shape.hpp"
 #include "shaders_embedded.hpp"
 
@@ -69,11 +70,16 @@ GLuint compile(GLenum type, const std::string& source, std::string* error) {
   return shader;
 }
 
-GLuint link(std::string_view fragment_body, std::string* error) {
+// A program of `vertex` and the fragment stage `fragment_body` after the shared lighting (and,
+// for the material's programs, materials.glsl).
+GLuint link(std::string_view vertex, std::string_view fragment_body, bool with_materials, std::string* error) {
   const std::string header = "#version 330 core\n";
-  const GLuint vs = compile(GL_VERTEX_SHADER, std::string(embedded::rock_vert), error);
+  const GLuint vs = compile(GL_VERTEX_SHADER, std::string(vertex), error);
   const GLuint fs =
-      compile(GL_FRAGMENT_SHADER, header + std::string(embedded::lighting_glsl) + std::string(fragment_body), error);
+      compile(GL_FRAGMENT_SHADER,
+              header + std::string(embedded::lighting_glsl) +
+                  (with_materials ? std::string(embedded::materials_glsl) : std::string()) + std::string(fragment_body),
+              error);
   if (!vs || !fs) return 0;
   const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
@@ -124,7 +130,7 @@ struct Program {
 };
 
 // The programs, by what they draw.
-enum ProgramKind { kMaterialProgram, kGreenProgram, kNormalsProgram, kGroundProgram, kProgramCount };
+enum ProgramKind { kMaterialProgram, kGreenProgram, kNormalsProgram, kGroundProgram, kBakeProgram, kProgramCount };
 
 // Floats per vertex: position, face normal, vertex normal, barycentric, occlusion.
 constexpr int kVertexFloats = 13;
@@ -181,14 +187,46 @@ struct MeshRenderer::Gl {
   }
 };
 
+namespace {
+// The uniforms of materials.glsl: the material's look, the texture scale and bump, and what the
+// seed decides. Bedding parallel to the rock's broad faces (a sedimentary stone splits along
+// it): the axis of least spread of the solid, tilted up to about 14° by the seed, which also
+// picks the variant. Only sandstone has beds, so only it pays for the moments.
+void set_material(GLuint noise_texture, GLuint bump_texture, const Program& program, const Mesh& mesh,
+                  Material material, std::uint64_t seed, double grain, double bump) {
+  const MaterialLook look = material_look(material);
+  glUniform1i(program.material, static_cast<int>(material));
+  glUniform3f(program.base_color, float(look.base_color[0]), float(look.base_color[1]), float(look.base_color[2]));
+  glUniform1f(program.roughness, static_cast<float>(look.roughness));
+  glUniform1f(program.grain, static_cast<float>(grain));
+  glUniform1f(program.bump, static_cast<float>(bump));
+  Rng rng(seed, 0x626564ull /* "bed" */);
+  const Vec3 tilt{rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25)};
+  const Vec3 flat =
+      material == Material::sandstone ? symmetric_eigen(solid_moments(mesh).covariance).axes[2] : Vec3{0, 1, 0};
+  const Vec3 bedding = normalize(flat + tilt);
+  glUniform3f(program.bedding, float(bedding.x), float(bedding.y), float(bedding.z));
+  glUniform1f(program.variant, static_cast<float>(rng.next_unit()));
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_3D, noise_texture);
+  glUniform1i(program.noise_volume, 0);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_3D, bump_texture);
+  glUniform1i(program.bump_volume, 1);
+}
+}  // namespace
+
 std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise_size) {
   std::unique_ptr<MeshRenderer> r(new MeshRenderer);
   r->gl_ = std::make_unique<Gl>();
   Gl& g = *r->gl_;
   const std::string_view fragments[kProgramCount] = {embedded::material_frag, embedded::green_frag,
-                                                     embedded::normals_frag, embedded::ground_frag};
+                                                     embedded::normals_frag, embedded::ground_frag,
+                                                     embedded::bake_frag};
   for (int i = 0; i < kProgramCount; ++i) {
-    const GLuint program = link(fragments[i], error);
+    const bool bake = i == kBakeProgram;
+    const GLuint program =
+        link(bake ? embedded::bake_vert : embedded::rock_vert, fragments[i], bake || i == kMaterialProgram, error);
     if (!program) return nullptr;
     g.programs[i] = Program(program);
   }
@@ -328,30 +366,7 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
     glUniform3f(pr.up_direction, world_up.x, world_up.y, world_up.z);
   };
   common(program);
-  if (material) {
-    const MaterialLook look = material_look(*material);
-    glUniform1i(program.material, static_cast<int>(*material));
-    glUniform3f(program.base_color, float(look.base_color[0]), float(look.base_color[1]), float(look.base_color[2]));
-    glUniform1f(program.roughness, static_cast<float>(look.roughness));
-    glUniform1f(program.grain, static_cast<float>(p.grain));
-    glUniform1f(program.bump, static_cast<float>(p.bump));
-    // Bedding parallel to the rock's broad faces (a sedimentary stone splits along it): the axis
-    // of least spread of the solid, tilted up to about 14° by the seed, which also picks the
-    // variant. Only sandstone has beds, so only it pays for the moments.
-    Rng rng(p.seed, 0x626564ull /* "bed" */);
-    const Vec3 tilt{rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25)};
-    const Vec3 flat =
-        *material == Material::sandstone ? symmetric_eigen(solid_moments(mesh).covariance).axes[2] : Vec3{0, 1, 0};
-    const Vec3 bedding = normalize(flat + tilt);
-    glUniform3f(program.bedding, float(bedding.x), float(bedding.y), float(bedding.z));
-    glUniform1f(program.variant, static_cast<float>(rng.next_unit()));
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_3D, g.noise_texture);
-    glUniform1i(program.noise_volume, 0);
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_3D, g.bump_texture);
-    glUniform1i(program.bump_volume, 1);
-  }
+  if (material) set_material(g.noise_texture, g.bump_texture, program, mesh, *material, p.seed, p.grain, p.bump);
   const auto rock_vertices = static_cast<GLsizei>(mesh.triangles.size() * 3);
   glDrawArrays(GL_TRIANGLES, 0, rock_vertices);
   if (p.ground) {  // blended over what is there, behind the rock: a shadow only
@@ -392,6 +407,96 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
     *timing = {std::chrono::duration<double, std::milli>(t1 - t0).count(),
                std::chrono::duration<double, std::milli>(t2 - t1).count(), ms_since(t2)};
   return image;
+}
+
+BakedMaps MeshRenderer::bake(const Mesh& mesh, const VertexBuffer& vb, const std::vector<float>& occlusion,
+                             const BakeParams& p, BakeTiming* timing, std::string* gl_error) {
+  Gl& g = *gl_;
+  take_gl_errors();
+  const auto t0 = Clock::now();
+  const int n = p.size;
+  BakedMaps out;
+  // Per vertex: position, normal, tangent (4), uv (2), occlusion.
+  constexpr int kFloats = 13;
+  const std::size_t count = vb.vertex_count();
+  std::vector<float> data(count * kFloats);
+  for (std::size_t v = 0; v < count && !vb.uvs.empty(); ++v) {
+    float* d = &data[v * kFloats];
+    std::copy_n(&vb.positions[3 * v], 3, d);
+    std::copy_n(&vb.normals[3 * v], 3, d + 3);
+    std::copy_n(&vb.tangents[4 * v], 4, d + 6);
+    std::copy_n(&vb.uvs[2 * v], 2, d + 10);
+    d[12] = vb.source[v] < occlusion.size() ? occlusion[vb.source[v]] : 1.f;
+  }
+  GLuint vao = 0, buffers[2] = {0, 0}, fbo = 0, maps[3] = {0, 0, 0};
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glGenBuffers(2, buffers);
+  glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STREAM_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[1]);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(vb.indices.size() * sizeof(std::uint32_t)),
+               vb.indices.data(), GL_STREAM_DRAW);
+  const int sizes[5] = {3, 3, 4, 2, 1}, offsets[5] = {0, 3, 6, 10, 12};
+  for (GLuint a = 0; a < 5; ++a) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, kFloats * sizeof(float),
+                          reinterpret_cast<void*>(offsets[a] * sizeof(float)));
+  }
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glGenTextures(3, maps);
+  for (GLuint i = 0; i < 3; ++i) {
+    glBindTexture(GL_TEXTURE_2D, maps[i]);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, n, n, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, maps[i], 0);
+  }
+  const GLenum targets[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glDrawBuffers(3, targets);
+  const auto t1 = Clock::now();
+
+  glViewport(0, 0, n, n);
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);  // charts keep their orientation, but a viewer's v runs the other way
+  glDisable(GL_BLEND);
+  const Program& program = g.programs[kBakeProgram];
+  glUseProgram(program.id);
+  set_material(g.noise_texture, g.bump_texture, program, mesh, p.material, p.seed, p.grain, p.bump);
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(vb.indices.size()), GL_UNSIGNED_INT, nullptr);
+  glFinish();
+  const auto t2 = Clock::now();
+
+  Image* images[3] = {&out.base_color, &out.normal, &out.orm};
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  for (int i = 0; i < 3; ++i) {
+    images[i]->width = images[i]->height = n;
+    images[i]->rgba.resize(static_cast<std::size_t>(n) * n * 4);
+    glReadBuffer(targets[i]);
+    glReadPixels(0, 0, n, n, GL_RGBA, GL_UNSIGNED_BYTE, images[i]->rgba.data());
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(3, maps);
+  glDeleteBuffers(2, buffers);
+  glDeleteVertexArrays(1, &vao);
+  glBindVertexArray(g.vao);  // the preview's state as render() expects it
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  const std::string errors = take_gl_errors();
+  if (gl_error) *gl_error = errors;
+  const auto t3 = Clock::now();
+
+  out.covered.resize(static_cast<std::size_t>(n) * n);
+  for (std::size_t i = 0; i < out.covered.size(); ++i) out.covered[i] = out.base_color.rgba[4 * i + 3] != 0;
+  dilate({&out.base_color, &out.normal, &out.orm}, out.covered, n);
+  if (timing) {
+    timing->upload_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    timing->draw_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+    timing->readback_ms = std::chrono::duration<double, std::milli>(t3 - t2).count();
+    timing->dilate_ms = ms_since(t3);
+  }
+  return out;
 }
 
 }  // namespace rock::render

@@ -11,9 +11,14 @@
 #include <vector>
 
 #include "rock/mesh.hpp"
+#include "rock/normals.hpp"
 #include "rock/render/preview_params.hpp"
 
 namespace rock::render {
+
+struct BakeParams;
+struct BakeTiming;
+struct BakedMaps;
 
 struct Image {
   int width = 0, height = 0;
@@ -37,6 +42,11 @@ class MeshRenderer {
   // with the mesh; otherwise it is computed here.
   Image render(const Mesh& mesh, const PreviewParams& params, RenderTiming* timing = nullptr,
                std::string* gl_error = nullptr, const std::vector<float>* occlusion = nullptr);
+
+  // The material baked into the atlas of a textured vertex buffer (rock/render/texture_bake.hpp),
+  // dilated. `occlusion` holds one value per mesh vertex (vb.source indexes it).
+  BakedMaps bake(const Mesh& mesh, const VertexBuffer& vb, const std::vector<float>& occlusion,
+                 const BakeParams& params, BakeTiming* timing = nullptr, std::string* gl_error = nullptr);
 
   double noise_ms() const { return noise_ms_; }  // 3D texture precomputation (thesis 4.5: 610 ms at 64³)
   int noise_size() const { return noise_size_; }

@@ -1,0 +1,47 @@
+// rock/render/texture_bake.hpp — the rock's material baked into its UV atlas as glTF PBR maps.
+//
+// MeshRenderer::bake draws every triangle of a textured vertex buffer (rock/normals.hpp, with an
+// atlas from rock/uv_atlas.hpp) at its UVs with the preview's own material functions
+// (shaders/materials.glsl) evaluated at the surface point in object space, into three maps at
+// once: base colour (sRGB), the bumped normal in tangent space, and occlusion/roughness/metallic.
+// Texels no triangle covers are then filled from the nearest covered one (dilate), so that the
+// chart borders do not bleed the clear colour into coarser mip levels. What a triangle covers is
+// GL's rule: the texel centres inside it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rock/export.hpp"
+#include "rock/params.hpp"
+#include "rock/render/mesh_renderer.hpp"
+#include "rock/render/preview_params.hpp"
+
+namespace rock::render {
+
+struct BakeParams {
+  int size = 1024;  // texels per side
+  Material material = Material::granite;
+  std::uint64_t seed = 0;                // a sandstone's bedding, the variant: as in the preview
+  double grain = PreviewParams{}.grain;  // the preview's defaults, so the GLB looks like the preview
+  double bump = PreviewParams{}.bump;
+};
+
+struct BakeTiming {
+  double upload_ms = 0, draw_ms = 0, readback_ms = 0, dilate_ms = 0, encode_ms = 0;
+};
+
+struct BakedMaps {
+  Image base_color, normal, orm;      // size × size RGBA, the image's first row (v = 0) first
+  std::vector<std::uint8_t> covered;  // per texel: 1 where a triangle covers its centre
+};
+
+// Fills every texel of `maps` whose `covered` is 0 with the texel values of the nearest covered
+// texel (breadth first over edge neighbours, so "nearest" in steps). Without any covered texel
+// the maps stay as they are.
+void dilate(std::vector<Image*> maps, const std::vector<std::uint8_t>& covered, int size);
+
+// The three maps as PNG files (RGB; the level of compression is the previews').
+TextureMaps encode_maps(const BakedMaps& maps, BakeTiming* timing = nullptr);
+
+}  // namespace rock::render
