@@ -24,10 +24,8 @@ std::string_view to_string(RenderOutcome outcome) {
 }
 
 struct RenderPool::Job {
-  std::shared_ptr<const Mesh> mesh;
-  std::shared_ptr<const std::vector<float>> occlusion;
-  PreviewParams params;
-  std::promise<Result> promise;
+  std::function<void(MeshRenderer&)> work;  // fills in what its waiter reads, then signals
+  std::promise<void> done;
   std::atomic<bool> abandoned{false};  // the waiter gave up: skip it if it has not started
 };
 
@@ -80,47 +78,81 @@ void RenderPool::run(std::size_t) {
       queue_.pop_front();
     }
     if (job->abandoned) continue;
-    Result result;
-    try {
-      std::string gl_error;
-      const Image image = renderer->render(*job->mesh, job->params, &result.timing, &gl_error, job->occlusion.get());
-      if (!gl_error.empty()) {
-        result = {{}, RenderOutcome::failed, "the preview could not be rendered: " + gl_error, {}, 0};
-      } else {
-        const auto start = std::chrono::steady_clock::now();
-        result.png = encode_png(image);
-        result.encode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        if (result.png.empty()) result = {{}, RenderOutcome::failed, "PNG encoding failed", {}, 0};
-      }
-    } catch (const std::exception& e) {
-      result = {{}, RenderOutcome::failed, std::string("render failed: ") + e.what(), {}, 0};
-    }
-    job->promise.set_value(std::move(result));
+    job->work(*renderer);
+    job->done.set_value();
   }
   renderer.reset();  // GL objects go while their context is still current
+}
+
+RenderPool::Wait RenderPool::submit(std::function<void(MeshRenderer&)> work, std::chrono::milliseconds deadline) {
+  auto job = std::make_shared<Job>();
+  job->work = std::move(work);
+  auto future = job->done.get_future();
+  {
+    std::lock_guard lock(mutex_);
+    if (queue_.size() >= options_.queue) return Wait::queue_full;
+    queue_.push_back(job);
+  }
+  wake_.notify_one();
+  if (future.wait_for(deadline) != std::future_status::ready) {
+    job->abandoned = true;
+    return Wait::timed_out;
+  }
+  return Wait::done;
 }
 
 RenderPool::Result RenderPool::render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params,
                                       std::chrono::milliseconds deadline,
                                       std::shared_ptr<const std::vector<float>> occlusion) {
   if (!ready()) return {{}, RenderOutcome::unavailable, "the preview renderer is unavailable: " + failure_, {}, 0};
-  auto job = std::make_shared<Job>();
-  job->mesh = std::move(mesh);
-  job->occlusion = std::move(occlusion);
-  job->params = params;
-  auto future = job->promise.get_future();
-  {
-    std::lock_guard lock(mutex_);
-    if (queue_.size() >= options_.queue)
-      return {{}, RenderOutcome::queue_full, "the render queue is full; retry shortly", {}, 0};
-    queue_.push_back(job);
-  }
-  wake_.notify_one();
-  if (future.wait_for(deadline) != std::future_status::ready) {
-    job->abandoned = true;
+  // Shared with the job: a job that outlives its waiter's deadline still has somewhere to write.
+  auto result = std::make_shared<Result>();
+  const Wait wait = submit(
+      [result, mesh = std::move(mesh), occlusion = std::move(occlusion), params](MeshRenderer& renderer) {
+        try {
+          std::string gl_error;
+          const Image image = renderer.render(*mesh, params, &result->timing, &gl_error, occlusion.get());
+          if (!gl_error.empty()) {
+            *result = {{}, RenderOutcome::failed, "the preview could not be rendered: " + gl_error, {}, 0};
+            return;
+          }
+          const auto start = std::chrono::steady_clock::now();
+          result->png = encode_png(image);
+          result->encode_ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+          if (result->png.empty()) *result = {{}, RenderOutcome::failed, "PNG encoding failed", {}, 0};
+        } catch (const std::exception& e) {
+          *result = {{}, RenderOutcome::failed, std::string("render failed: ") + e.what(), {}, 0};
+        }
+      },
+      deadline);
+  if (wait == Wait::queue_full) return {{}, RenderOutcome::queue_full, "the render queue is full; retry shortly", {}, 0};
+  if (wait == Wait::timed_out)
     return {{}, RenderOutcome::timed_out, "the preview was not rendered in time; retry shortly", {}, 0};
-  }
-  return future.get();
+  return std::move(*result);
+}
+
+RenderPool::BakeResult RenderPool::bake(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const VertexBuffer> vb,
+                                        std::shared_ptr<const std::vector<float>> occlusion, const BakeParams& params,
+                                        std::chrono::milliseconds deadline) {
+  if (!ready()) return {{}, RenderOutcome::unavailable, "textures need the renderer, which is unavailable: " + failure_, {}};
+  auto result = std::make_shared<BakeResult>();
+  const Wait wait = submit(
+      [result, mesh = std::move(mesh), vb = std::move(vb), occlusion = std::move(occlusion),
+       params](MeshRenderer& renderer) {
+        try {
+          std::string gl_error;
+          result->maps = renderer.bake(*mesh, *vb, *occlusion, params, &result->timing, &gl_error);
+          if (!gl_error.empty()) *result = {{}, RenderOutcome::failed, "the textures could not be baked: " + gl_error, {}};
+        } catch (const std::exception& e) {
+          *result = {{}, RenderOutcome::failed, std::string("baking failed: ") + e.what(), {}};
+        }
+      },
+      deadline);
+  if (wait == Wait::queue_full) return {{}, RenderOutcome::queue_full, "the render queue is full; retry shortly", {}};
+  if (wait == Wait::timed_out)
+    return {{}, RenderOutcome::timed_out, "the textures were not baked in time; retry shortly", {}};
+  return std::move(*result);
 }
 
 }  // namespace rock::render

@@ -84,6 +84,12 @@ int main(int argc, char** argv) {
       ->envname(env("MAX_TRIANGLES"))
       ->check(CLI::Range(1, 1 << 30))
       ->capture_default_str();
+  int max_textures = 0;
+  app.add_option("--max-textures", max_textures,
+                 "largest textures= baked, in pixels (0 = none); by default the largest of 256 … 2048 whose bake "
+                 "fits the memory budget's work reserve beside the largest rock")
+      ->envname(env("MAX_TEXTURES"))
+      ->check(CLI::IsMember({0, 256, 512, 1024, 2048}));
   app.add_option("--max-lod-triangles", config.max_lod_triangles,
                  "largest rock that gets levels of detail (lod, lods, /rock.json lods), in triangles of level 0")
       ->envname(env("MAX_LOD_TRIANGLES"))
@@ -209,6 +215,12 @@ int main(int argc, char** argv) {
   memory.largest_work_bytes =
       std::max(rockd::work_estimate(config.max_triangles, rockd::Work::obj),
                pool ? rockd::work_estimate(config.max_triangles, rockd::Work::preview) : std::size_t{0});
+  if (app.count("--max-textures")) {  // asked for: the budget must hold it
+    config.max_texture_pixels = pool ? max_textures : 0;
+    memory.largest_work_bytes = std::max(memory.largest_work_bytes,
+                                         rockd::work_estimate(config.max_triangles, rockd::Work::glb) +
+                                             rockd::texture_work(config.max_texture_pixels));
+  }
   std::string memory_error;
   const auto shares = rockd::share_memory(memory, memory_error);
   if (!shares) {
@@ -216,12 +228,18 @@ int main(int argc, char** argv) {
     return 2;
   }
   config.memory = *shares;
+  if (!pool) config.max_texture_pixels = 0;
+  if (!app.count("--max-textures"))
+    while (config.max_texture_pixels > 0 &&
+           rockd::work_estimate(config.max_triangles, rockd::Work::glb) + rockd::texture_work(config.max_texture_pixels) >
+               shares->work)
+      config.max_texture_pixels = config.max_texture_pixels > 256 ? config.max_texture_pixels / 2 : 0;
   config.memory_budget_bytes = memory_mb << 20;
   const auto mib = [](std::size_t bytes) { return std::to_string(bytes >> 20); };
   rockd::log_event("memory budget " + std::to_string(memory_mb) + " MiB: renderer " + mib(shares->renderer) +
                    ", bodies " + mib(shares->bodies) + ", meshes " + mib(shares->meshes) + " (+" +
                    mib(shares->occlusions) + " occlusion), previews " + mib(shares->previews) + ", work " +
-                   mib(shares->work) + " MiB");
+                   mib(shares->work) + " MiB; textures up to " + std::to_string(config.max_texture_pixels) + " px");
 
   if (config.three_dir.empty()) config.three_dir = find_three_dir();
   if (!std::filesystem::exists(config.three_dir + "/build/three.module.js")) {

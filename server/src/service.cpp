@@ -12,6 +12,7 @@
 #include "rock/occlusion.hpp"
 #include "rock/physics.hpp"
 #include "rock/render/preview_params.hpp"
+#include "rock/uv_atlas.hpp"
 #include "rock/shape.hpp"
 #include "rockd/embedded.hpp"
 #include "rockd/gzip.hpp"
@@ -220,6 +221,15 @@ std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawPa
   }
   const rock::Params& params = parsed.value();
   const auto tris = rock::triangle_count(params);
+  if (const int pixels = rock::texture_pixels(params.textures); pixels > config_.max_texture_pixels) {
+    send_problem(res, 400,
+                 config_.max_texture_pixels == 0
+                     ? std::string("textures need the renderer, and this server has none (or --max-textures 0)")
+                     : "textures=" + std::to_string(pixels) + " is more than this server bakes (at most " +
+                           std::to_string(config_.max_texture_pixels) + ", --max-textures / --memory-mb)",
+                 "textures");
+    return std::nullopt;
+  }
   if (tris <= config_.max_triangles) {
     if ((params.lod == 0 && !params.lods) || tris <= config_.max_lod_triangles) return params;
     send_problem(res, 400,
@@ -282,13 +292,33 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
     const Work work = params.format == rock::Format::obj    ? Work::obj
                       : params.format == rock::Format::gltf ? Work::gltf
                                                             : Work::glb;
-    const Admission::Slot slot =
-        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), work));
+    const int pixels = rock::texture_pixels(params.textures);
+    const Admission::Slot slot = admission_.acquire(
+        config_.queue_wait, work_estimate(rock::triangle_count(params), work) + texture_work(pixels));
     if (!slot) return overloaded();
     const auto mesh = mesh_for(params, key.hex());
     if (!mesh) return {nullptr, 503};
     auto body = std::make_shared<Body>();
-    body->bytes = rock::encode_rock(*mesh, params);
+    if (pixels == 0) {
+      body->bytes = rock::encode_rock(*mesh, params);
+    } else {
+      // The atlas and vertex buffer here, the bake on a render thread, the PNGs and GLB here again.
+      rock::PreparedRock rock = rock::prepare_rock(*mesh, params);
+      auto vb = std::make_shared<const rock::VertexBuffer>(std::move(rock.vb));
+      rock::render::BakeParams bake;
+      bake.size = pixels;
+      bake.material = params.material;
+      bake.seed = params.seed;
+      if (!renderer_) return {nullptr, 503, false, "textures need the renderer, and this server has none"};
+      auto baked = renderer_->bake(mesh, vb, occlusion_for(*mesh, key.hex()), bake, config_.render_wait);
+      if (baked.outcome != rock::render::RenderOutcome::ok) {
+        if (baked.outcome == rock::render::RenderOutcome::failed)
+          log_event("textures " + identity_key + ": " + baked.detail, LogLevel::error);
+        return {nullptr, status_of(baked.outcome), false, baked.detail};
+      }
+      rock.info.textures = rock::render::encode_maps(baked.maps);
+      body->bytes = rock::encode(*vb, params.format, rock.info);
+    }
     body->content_type = std::string(rock::mime_type(params.format));
     body->etag = "\"" + identity_key + "\"";
     body->key = key.hex();
@@ -310,7 +340,11 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
       return {std::move(body), 200};
     });
   }
-  if (!got.body) return send_overloaded(res);
+  if (!got.body) {
+    if (got.detail.empty()) return send_overloaded(res);
+    if (got.status == 503) res.set_header("Retry-After", "1");
+    return send_problem(res, got.status, got.detail, "textures");
+  }
   send_body(req, res, got.body, got.hit);
 }
 
@@ -400,6 +434,18 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
           {"obj", base + "/rock?" + q + "&format=obj"},
           {"preview", base + "/rock/preview.png?" + q}}},
     };
+    if (const int pixels = rock::texture_pixels(params.textures); pixels > 0) {
+      j["links"].erase("obj");  // OBJ has no place for the maps
+      const rock::UvAtlas atlas = rock::make_uv_atlas(mesh, pixels);
+      j["atlas"] = {{"texture_size", pixels},
+                    {"charts", atlas.stats.charts},
+                    {"utilisation", atlas.stats.utilisation},
+                    {"density_within_half_to_double", atlas.stats.density_within},
+                    {"density_spread", atlas.stats.density_spread},
+                    {"max_stretch", atlas.stats.max_stretch},
+                    {"texels_per_metre", atlas.stats.texels_per_metre},
+                    {"padding_texels", rock::kPaddingTexels}};
+    }
     auto body = std::make_shared<Body>();
     body->bytes = j.dump(2) + "\n";
     body->content_type = "application/json";

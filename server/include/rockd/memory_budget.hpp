@@ -22,6 +22,9 @@ namespace rockd {
 // Mesa's copies of the vertex buffers, the framebuffer).
 enum class Work { mesh, glb, gltf, obj, json, collider, preview };
 std::size_t work_estimate(std::uint64_t triangles, Work what);
+// Baking textures of `pixels` square: three RGBA maps on the GPU (llvmpipe: in memory), read
+// back, the dilation's queue and the PNG files: 48 bytes per texel, rounded up from 43 counted.
+std::size_t texture_work(int pixels);
 
 struct MemoryShares {
   std::size_t bodies = 0, meshes = 0, occlusions = 0, previews = 0;  // bytes

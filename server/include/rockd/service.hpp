@@ -36,6 +36,8 @@ struct ServiceConfig {
   std::chrono::milliseconds render_wait{15000};  // longest wait for a preview
   std::string three_dir;                         // three.js package for the gallery's 3D view ("" = none)
   std::uint64_t max_triangles = 400'000;
+  // Largest textures= baked (0: none); main() lowers the default to what the work reserve holds.
+  int max_texture_pixels = 2048;
   // Levels of detail (lod > 0, lods=true, /rock.json "lods") cost about 200× generation and
   // fail more often on big meshes: only for rocks up to this many triangles (icosa iterations 6).
   std::uint64_t max_lod_triangles = 81'920;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -18,6 +19,7 @@
 #include "rock/mesh.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/preview_params.hpp"
+#include "rock/render/texture_bake.hpp"
 
 namespace rock::render {
 
@@ -61,9 +63,23 @@ class RenderPool {
   Result render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params, std::chrono::milliseconds deadline,
                 std::shared_ptr<const std::vector<float>> occlusion = nullptr);
 
+  struct BakeResult {
+    BakedMaps maps;  // empty unless outcome == ok
+    RenderOutcome outcome = RenderOutcome::ok;
+    std::string detail;
+    BakeTiming timing;
+  };
+  // The textures of a prepared rock (its vertex buffer with an atlas), on a render thread.
+  BakeResult bake(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const VertexBuffer> vb,
+                  std::shared_ptr<const std::vector<float>> occlusion, const BakeParams& params,
+                  std::chrono::milliseconds deadline);
+
  private:
   struct Job;
   void run(std::size_t index);
+  // Queues `work` for a render thread; false when the queue is full or the deadline passes first.
+  enum class Wait { done, queue_full, timed_out };
+  Wait submit(std::function<void(MeshRenderer&)> work, std::chrono::milliseconds deadline);
 
   Options options_;
   std::vector<std::thread> threads_;
