@@ -1,5 +1,6 @@
 add_executable(rock_tests
   params_test.cpp
+  uv_atlas_test.cpp
   inflate_test.cpp
   chip_test.cpp
   export_test.cpp

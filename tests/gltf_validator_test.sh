@@ -35,4 +35,15 @@ done
 for tess in subdivide earclip sharpest; do
   "$rockgen" -q --method chip --tessellation $tess --chips 8 --rounds 2 --seed 4 --normals mix -o "$dir/chip-$tess.gltf"
 done
+# Textured rocks at every size: UVs, tangents and the three baked PNG maps (needs the renderer).
+if "$rockgen" --help 2>&1 | grep -q -- --preview; then
+  n=0
+  for size in 256 512 1024 2048; do
+    n=$((n + 1))
+    "$rockgen" -q --seed $n --iterations 3 --textures $size -o "$dir/textures-$size.glb"
+  done
+  "$rockgen" -q --preset block --seed 2 --textures 256 --compress quantize -o "$dir/textures-quantize.gltf"
+  "$rockgen" -q --preset eroded --seed 2 --textures 256 --compress meshopt --collider hull -o "$dir/textures-meshopt.glb"
+  "$rockgen" -q --seed 2 --textures 256 --normals flat --lod 2 --material sandstone -o "$dir/textures-flat-lod.glb"
+fi
 node "$here/tools/validate_gltf.mjs" "$dir"/*.glb "$dir"/*.gltf

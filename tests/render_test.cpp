@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <spng.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -12,11 +13,13 @@
 #include <memory>
 #include <sstream>
 
+#include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/png.hpp"
+#include "rock/render/texture_bake.hpp"
 
 namespace rock::render {
 namespace {
@@ -295,6 +298,72 @@ TEST_F(Render, ContextReportsItsPlatform) {
   EXPECT_FALSE(context_->renderer().empty());
   EXPECT_TRUE(context_->platform() == "device" || context_->platform() == "surfaceless" ||
               context_->platform() == "default");
+}
+
+}  // namespace
+}  // namespace rock::render
+
+namespace rock::render {
+namespace {
+
+// The bake (rock/render/texture_bake.hpp): every texel whose centre a UV triangle covers is
+// written, the dilation fills all the rest, and the normal map holds unit normals facing out.
+TEST_F(Render, BakeCoversEveryTexelOfEveryTriangleAndDilationFillsTheRest) {
+  const std::vector<RawParam> raw = {{"seed", "4"}, {"iterations", "4"}, {"textures", "256"}};
+  const auto p = parse_params(raw);
+  ASSERT_TRUE(p) << p.error().detail;
+  const Mesh mesh = generate(p.value());
+  const PreparedRock rock = prepare_rock(mesh, p.value());
+  ASSERT_TRUE(rock.atlas);
+  BakeParams bake;
+  bake.size = 256;
+  bake.seed = 4;
+  BakeTiming timing;
+  std::string gl_error;
+  const BakedMaps maps = renderer_->bake(mesh, rock.vb, vertex_occlusion(mesh), bake, &timing, &gl_error);
+  ASSERT_EQ(gl_error, "");
+  const int n = bake.size;
+  ASSERT_EQ(maps.covered.size(), std::size_t(n) * n);
+  std::size_t inside = 0, missed = 0, covered = 0;
+  for (std::uint8_t c : maps.covered) covered += c;
+  const auto& uv = rock.atlas->corner_uv;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    double x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+      x[i] = uv[3 * t + i][0] * n;
+      y[i] = uv[3 * t + i][1] * n;
+    }
+    for (int py = int(std::min({y[0], y[1], y[2]})); py <= int(std::max({y[0], y[1], y[2]})) && py < n; ++py)
+      for (int px = int(std::min({x[0], x[1], x[2]})); px <= int(std::max({x[0], x[1], x[2]})) && px < n; ++px) {
+        const double cx = px + 0.5, cy = py + 0.5;
+        double e[3];
+        for (int i = 0; i < 3; ++i) {
+          const int j = (i + 1) % 3;
+          e[i] = (x[j] - x[i]) * (cy - y[i]) - (y[j] - y[i]) * (cx - x[i]);
+        }
+        // Clearly inside (a hundredth of a texel from every edge), whichever the orientation.
+        const double len = std::max({std::abs(x[1] - x[0]) + std::abs(y[1] - y[0]), 1e-9});
+        const double m = 0.01 * len;
+        const bool in = (e[0] > m && e[1] > m && e[2] > m) || (e[0] < -m && e[1] < -m && e[2] < -m);
+        if (!in) continue;
+        ++inside;
+        missed += maps.covered[std::size_t(py) * n + px] == 0;
+      }
+  }
+  EXPECT_GT(inside, std::size_t(n) * n / 3);
+  EXPECT_EQ(missed, 0u);
+  EXPECT_LT(covered, std::size_t(n) * n);  // the padding is there to be filled
+  for (const Image* m : {&maps.base_color, &maps.normal, &maps.orm})
+    for (std::size_t i = 3; i < m->rgba.size(); i += 4) ASSERT_EQ(m->rgba[i], 255) << "texel " << i / 4;
+  for (std::size_t i = 0; i < maps.normal.rgba.size(); i += 4) {
+    const double nx = maps.normal.rgba[i] / 127.5 - 1, ny = maps.normal.rgba[i + 1] / 127.5 - 1,
+                 nz = maps.normal.rgba[i + 2] / 127.5 - 1;
+    ASSERT_NEAR(nx * nx + ny * ny + nz * nz, 1.0, 0.05);
+    ASSERT_GT(nz, 0.5);  // bump detail tilts, never flips
+  }
+  const TextureMaps files = encode_maps(maps, &timing);
+  EXPECT_EQ(files.size, n);
+  for (const std::string* f : {&files.base_color, &files.normal, &files.orm}) EXPECT_EQ(f->substr(1, 3), "PNG");
 }
 
 }  // namespace

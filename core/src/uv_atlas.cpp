@@ -261,26 +261,45 @@ class AtlasBuilder {
     // rectangles would fill the square.
     double area = 0;
     for (std::size_t c = 0; c < C; ++c) area += (max_u[c] - min_u[c]) * (max_v[c] - min_v[c]);
+    // Three orders to place them in (longer side, shorter side, area: each first); the one that
+    // packs at the highest density wins.
+    auto side_u = [&](std::uint32_t c) { return max_u[c] - min_u[c]; };
+    auto side_v = [&](std::uint32_t c) { return max_v[c] - min_v[c]; };
     std::vector<std::uint32_t> order(C);
-    std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return max_u[a] - min_u[a] > max_u[b] - min_u[b];  // the longer side first (charts lie down)
-    });
+    auto sort_by = [&](int rule) {
+      std::iota(order.begin(), order.end(), 0u);
+      std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        if (rule == 0) return side_u(a) > side_u(b);
+        if (rule == 1) return side_v(a) > side_v(b);
+        return side_u(a) * side_v(a) > side_u(b) * side_v(b);
+      });
+    };
     const int room = size - 2 * kPad;  // the border keeps kPad besides each chart's own
     std::vector<std::array<int, 2>> rects(C);
     auto pack_at = [&](double k, std::vector<Placement>* placed) {
       for (std::size_t r = 0; r < C; ++r) {
         const std::uint32_t c = order[r];
-        rects[r] = {static_cast<int>(std::ceil((max_u[c] - min_u[c]) * k)) + 2 * kPad,
-                    static_cast<int>(std::ceil((max_v[c] - min_v[c]) * k)) + 2 * kPad};
+        rects[r] = {static_cast<int>(std::ceil(side_u(c) * k)) + 2 * kPad,
+                    static_cast<int>(std::ceil(side_v(c) * k)) + 2 * kPad};
       }
       return skyline_pack(rects, room, room, placed);
     };
-    double lo = 0, hi = area > 0 ? size / std::sqrt(area) : 1;
-    for (int i = 0; i < 14; ++i) {  // to 1/16384 of the bound: a fraction of a texel
-      const double mid = 0.5 * (lo + hi);
-      (pack_at(mid, nullptr) ? lo : hi) = mid;
+    double lo = 0;
+    int best_rule = 0;
+    for (int rule = 0; rule < 3; ++rule) {
+      sort_by(rule);
+      double a = lo, b = area > 0 ? size / std::sqrt(area) : 1;
+      if (a > 0 && !pack_at(a, nullptr)) continue;
+      for (int i = 0; i < 14; ++i) {  // to 1/16384 of the bound: a fraction of a texel
+        const double mid = 0.5 * (a + b);
+        (pack_at(mid, nullptr) ? a : b) = mid;
+      }
+      if (a > lo) {
+        lo = a;
+        best_rule = rule;
+      }
     }
+    sort_by(best_rule);
     std::vector<Placement> placed;
     pack_at(lo, &placed);
     for (std::size_t r = 0; r < C; ++r) {

@@ -126,7 +126,8 @@ RenderPool::Result RenderPool::render(std::shared_ptr<const Mesh> mesh, const Pr
         }
       },
       deadline);
-  if (wait == Wait::queue_full) return {{}, RenderOutcome::queue_full, "the render queue is full; retry shortly", {}, 0};
+  if (wait == Wait::queue_full)
+    return {{}, RenderOutcome::queue_full, "the render queue is full; retry shortly", {}, 0};
   if (wait == Wait::timed_out)
     return {{}, RenderOutcome::timed_out, "the preview was not rendered in time; retry shortly", {}, 0};
   return std::move(*result);
@@ -135,7 +136,8 @@ RenderPool::Result RenderPool::render(std::shared_ptr<const Mesh> mesh, const Pr
 RenderPool::BakeResult RenderPool::bake(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const VertexBuffer> vb,
                                         std::shared_ptr<const std::vector<float>> occlusion, const BakeParams& params,
                                         std::chrono::milliseconds deadline) {
-  if (!ready()) return {{}, RenderOutcome::unavailable, "textures need the renderer, which is unavailable: " + failure_, {}};
+  if (!ready())
+    return {{}, RenderOutcome::unavailable, "textures need the renderer, which is unavailable: " + failure_, {}};
   auto result = std::make_shared<BakeResult>();
   const Wait wait = submit(
       [result, mesh = std::move(mesh), vb = std::move(vb), occlusion = std::move(occlusion),
@@ -143,7 +145,8 @@ RenderPool::BakeResult RenderPool::bake(std::shared_ptr<const Mesh> mesh, std::s
         try {
           std::string gl_error;
           result->maps = renderer.bake(*mesh, *vb, *occlusion, params, &result->timing, &gl_error);
-          if (!gl_error.empty()) *result = {{}, RenderOutcome::failed, "the textures could not be baked: " + gl_error, {}};
+          if (!gl_error.empty())
+            *result = {{}, RenderOutcome::failed, "the textures could not be baked: " + gl_error, {}};
         } catch (const std::exception& e) {
           *result = {{}, RenderOutcome::failed, std::string("baking failed: ") + e.what(), {}};
         }

@@ -217,9 +217,9 @@ int main(int argc, char** argv) {
                pool ? rockd::work_estimate(config.max_triangles, rockd::Work::preview) : std::size_t{0});
   if (app.count("--max-textures")) {  // asked for: the budget must hold it
     config.max_texture_pixels = pool ? max_textures : 0;
-    memory.largest_work_bytes = std::max(memory.largest_work_bytes,
-                                         rockd::work_estimate(config.max_triangles, rockd::Work::glb) +
-                                             rockd::texture_work(config.max_texture_pixels));
+    memory.largest_work_bytes =
+        std::max(memory.largest_work_bytes, rockd::work_estimate(config.max_triangles, rockd::Work::glb) +
+                                                rockd::texture_work(config.max_texture_pixels));
   }
   std::string memory_error;
   const auto shares = rockd::share_memory(memory, memory_error);
@@ -230,9 +230,9 @@ int main(int argc, char** argv) {
   config.memory = *shares;
   if (!pool) config.max_texture_pixels = 0;
   if (!app.count("--max-textures"))
-    while (config.max_texture_pixels > 0 &&
-           rockd::work_estimate(config.max_triangles, rockd::Work::glb) + rockd::texture_work(config.max_texture_pixels) >
-               shares->work)
+    while (config.max_texture_pixels > 0 && rockd::work_estimate(config.max_triangles, rockd::Work::glb) +
+                                                    rockd::texture_work(config.max_texture_pixels) >
+                                                shares->work)
       config.max_texture_pixels = config.max_texture_pixels > 256 ? config.max_texture_pixels / 2 : 0;
   config.memory_budget_bytes = memory_mb << 20;
   const auto mib = [](std::size_t bytes) { return std::to_string(bytes >> 20); };
