@@ -15,9 +15,12 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/normals.hpp"
+#include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/png.hpp"
+#include "rock/render/texture_bake.hpp"
+#include "rock/uv_atlas.hpp"
 
 namespace {
 
@@ -256,6 +259,70 @@ BENCHMARK(BM_Preview512)
     ->Args({6, 1})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+
+// The UV atlas (rock/uv_atlas.hpp) at 1024²: range(0) 0 is an icosa rock at iterations 5
+// (20,480 triangles), 1 is preset=block. Counters: charts and the share of the square used.
+void BM_Atlas(benchmark::State& state) {
+  const rock::Params p =
+      state.range(0) == 0
+          ? icosa(5)
+          : rock::parse_params(std::vector<rock::RawParam>{{"preset", "block"}, {"seed", "42"}}).value();
+  const rock::Mesh mesh = rock::generate(p);
+  rock::UvAtlas atlas;
+  for (auto _ : state) {
+    atlas = rock::make_uv_atlas(mesh, 1024);
+    benchmark::DoNotOptimize(atlas.corner_uv.data());
+  }
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+  state.counters["charts"] = static_cast<double>(atlas.stats.charts);
+  state.counters["utilisation"] = atlas.stats.utilisation;
+  state.SetLabel(state.range(0) == 0 ? "iterations=5" : "preset=block");
+}
+BENCHMARK(BM_Atlas)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Baking all three maps (texture_bake.hpp) at range(1)² for the rock of BM_Atlas range(0), on
+// whatever GL the machine has: p50 over 5 bakes of the draw, readback and dilation (the bake),
+// and of the PNG encoding of the three maps, after one bake that warms the shader up.
+void BM_Bake(benchmark::State& state) {
+  std::string error;
+  auto context = rock::render::GlContext::create(&error);
+  auto renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
+  if (!renderer) {
+    state.SkipWithError(("no GL: " + error).c_str());
+    return;
+  }
+  const int size = static_cast<int>(state.range(1));
+  rock::Params p = state.range(0) == 0
+                       ? icosa(5)
+                       : rock::parse_params(std::vector<rock::RawParam>{{"preset", "block"}, {"seed", "42"}}).value();
+  p.textures = size == 1024 ? rock::TextureSize::s1024 : rock::TextureSize::s2048;
+  const rock::Mesh mesh = rock::generate(p);
+  const rock::PreparedRock rock = rock::prepare_rock(mesh, p);
+  const std::vector<float> occlusion = rock::vertex_occlusion(mesh);
+  rock::render::BakeParams bake;
+  bake.size = size;
+  renderer->bake(mesh, rock.vb, occlusion, bake);
+  std::vector<double> draw, readback, dilate, total, encode;
+  for (auto _ : state) {
+    for (int i = 0; i < 5; ++i) {
+      rock::render::BakeTiming t;
+      const auto maps = renderer->bake(mesh, rock.vb, occlusion, bake, &t);
+      rock::render::encode_maps(maps, &t);
+      draw.push_back(t.upload_ms + t.draw_ms);
+      readback.push_back(t.readback_ms);
+      dilate.push_back(t.dilate_ms);
+      total.push_back(t.upload_ms + t.draw_ms + t.readback_ms + t.dilate_ms);
+      encode.push_back(t.encode_ms);
+    }
+  }
+  state.counters["draw_ms"] = p50(draw);
+  state.counters["readback_ms"] = p50(readback);
+  state.counters["dilate_ms"] = p50(dilate);
+  state.counters["bake_ms"] = p50(total);
+  state.counters["png_ms"] = p50(encode);
+  state.SetLabel(std::string(state.range(0) == 0 ? "iterations=5 " : "preset=block ") + std::to_string(size) + "²");
+}
+BENCHMARK(BM_Bake)->ArgsProduct({{0, 1}, {1024, 2048}})->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -3,6 +3,6 @@
 #include <string_view>
 
 namespace rock::render::embedded {
-extern const std::string_view rock_vert, lighting_glsl, materials_glsl, material_frag, green_frag, normals_frag, ground_frag,
-    bake_vert, bake_frag;
+extern const std::string_view rock_vert, lighting_glsl, materials_glsl, material_frag, green_frag, normals_frag,
+    ground_frag, bake_vert, bake_frag;
 }
