@@ -260,14 +260,19 @@ BENCHMARK(BM_Preview512)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
+// The rocks of the texture benchmarks: 0 an icosa rock at iterations 5, 1 preset=block.
+rock::Params textured_rock(std::int64_t which, int pixels) {
+  rock::Params p = which == 0
+                       ? icosa(5)
+                       : rock::parse_params(std::vector<rock::RawParam>{{"preset", "block"}, {"seed", "42"}}).value();
+  p.textures = pixels == 1024 ? rock::TextureSize::s1024 : rock::TextureSize::s2048;
+  return p;
+}
+
 // The UV atlas (rock/uv_atlas.hpp) at 1024²: range(0) 0 is an icosa rock at iterations 5
 // (20,480 triangles), 1 is preset=block. Counters: charts and the share of the square used.
 void BM_Atlas(benchmark::State& state) {
-  const rock::Params p =
-      state.range(0) == 0
-          ? icosa(5)
-          : rock::parse_params(std::vector<rock::RawParam>{{"preset", "block"}, {"seed", "42"}}).value();
-  const rock::Mesh mesh = rock::generate(p);
+  const rock::Mesh mesh = rock::generate(textured_rock(state.range(0), 1024));
   rock::UvAtlas atlas;
   for (auto _ : state) {
     atlas = rock::make_uv_atlas(mesh, 1024);
@@ -292,15 +297,11 @@ void BM_Bake(benchmark::State& state) {
     return;
   }
   const int size = static_cast<int>(state.range(1));
-  rock::Params p = state.range(0) == 0
-                       ? icosa(5)
-                       : rock::parse_params(std::vector<rock::RawParam>{{"preset", "block"}, {"seed", "42"}}).value();
-  p.textures = size == 1024 ? rock::TextureSize::s1024 : rock::TextureSize::s2048;
+  const rock::Params p = textured_rock(state.range(0), size);
   const rock::Mesh mesh = rock::generate(p);
   const rock::PreparedRock rock = rock::prepare_rock(mesh, p);
   const std::vector<float> occlusion = rock::vertex_occlusion(mesh);
-  rock::render::BakeParams bake;
-  bake.size = size;
+  const rock::render::BakeParams bake = rock::render::bake_params(p);
   renderer->bake(mesh, rock.vb, occlusion, bake);
   std::vector<double> draw, readback, dilate, total, encode;
   for (auto _ : state) {

@@ -153,10 +153,7 @@ int main(int argc, char** argv) {
 #ifdef ROCKGEN_WITH_RENDER
     if (!have_renderer("bake textures")) return 1;
     rock::PreparedRock rock = rock::prepare_rock(mesh, params);
-    rock::render::BakeParams bake;
-    bake.size = rock::texture_pixels(params.textures);
-    bake.material = params.material;
-    bake.seed = params.seed;
+    const rock::render::BakeParams bake = rock::render::bake_params(params);
     rock::render::BakeTiming timing;
     std::string gl_error;
     const auto baked = renderer->bake(mesh, rock.vb, rock::vertex_occlusion(mesh), bake, &timing, &gl_error);

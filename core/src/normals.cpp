@@ -209,29 +209,34 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix, cons
     vb.source.resize(n);
   };
   if (mode == Normals::smooth && atlas) {
-    // One vertex per (split vertex, chart): seams only at chart borders and creases.
+    // One vertex per (split vertex, chart): seams only at chart borders and creases. Each split
+    // vertex lists its vertices, each known by the first corner that used it.
     struct Entry {
-      std::uint32_t chart, vertex, next;
+      std::uint32_t split, corner, next;
     };
     std::vector<std::uint32_t> head(smooth.source.size(), UINT32_MAX);
-    std::vector<Entry> entries;
-    entries.reserve(smooth.source.size() + smooth.source.size() / 4);
+    std::vector<Entry> vertices;
+    vertices.reserve(smooth.source.size() + smooth.source.size() / 4);
     vb.indices.resize(smooth.corner_vertex.size());
-    for (std::size_t k = 0; k < smooth.corner_vertex.size(); ++k) {
+    for (std::uint32_t k = 0; k < smooth.corner_vertex.size(); ++k) {
       const std::uint32_t s = smooth.corner_vertex[k], chart = atlas->chart[k / 3];
       std::uint32_t e = head[s];
-      while (e != UINT32_MAX && entries[e].chart != chart) e = entries[e].next;
+      while (e != UINT32_MAX && atlas->chart[vertices[e].corner / 3] != chart) e = vertices[e].next;
       if (e == UINT32_MAX) {
-        entries.push_back({chart, static_cast<std::uint32_t>(entries.size()), head[s]});
-        e = head[s] = entries.back().vertex;
-        size_texturing(entries.size());
-        vb.positions.resize(3 * entries.size());
-        vb.normals.resize(3 * entries.size());
-        put(&vb.positions[3 * e], mesh.positions[smooth.source[s]]);
-        put(&vb.normals[3 * e], smooth.normals[s]);
-        add_texturing(e, k, smooth.source[s], smooth.normals[s]);
+        e = static_cast<std::uint32_t>(vertices.size());
+        vertices.push_back({s, k, head[s]});
+        head[s] = e;
       }
       vb.indices[k] = e;
+    }
+    vb.positions.resize(3 * vertices.size());
+    vb.normals.resize(3 * vertices.size());
+    size_texturing(vertices.size());
+    for (std::size_t v = 0; v < vertices.size(); ++v) {
+      const std::uint32_t s = vertices[v].split;
+      put(&vb.positions[3 * v], mesh.positions[smooth.source[s]]);
+      put(&vb.normals[3 * v], smooth.normals[s]);
+      add_texturing(v, vertices[v].corner, smooth.source[s], smooth.normals[s]);
     }
   } else if (mode == Normals::smooth) {
     const std::size_t n = smooth.source.size();

@@ -1,4 +1,5 @@
-// UV atlas: chart growth, the fold-over check, principal-axis turn and skyline packing (see the header).
+// UV atlas: cube-direction charts, the fold-over check, the smallest-rectangle turn and skyline
+// packing (see the header).
 #include "rock/uv_atlas.hpp"
 
 #include <algorithm>
@@ -129,6 +130,13 @@ std::vector<P2> convex_hull(std::vector<P2> p) {
   return h;
 }
 
+// A quarter turn of a chart about its normal: its u and v extents trade places.
+void quarter_turn(UvChart& chart) {
+  const Vec3 turned = chart.up_axis;
+  chart.up_axis = chart.u_axis * -1.0;
+  chart.u_axis = turned;
+}
+
 class AtlasBuilder {
  public:
   AtlasBuilder(const Mesh& mesh) : mesh_(mesh), F_(mesh.triangles.size()) {
@@ -153,17 +161,20 @@ class AtlasBuilder {
     for (std::size_t f = 0; f < F_; ++f) {
       const Vec3 n = normal_[f];
       const double c[6] = {n.x, -n.x, n.y, -n.y, n.z, -n.z};
-      label[f] = static_cast<std::uint8_t>(std::max_element(c, c + 6) - c);
+      // A triangle without area has no direction: it becomes a chart of its own below.
+      label[f] = dot(n, n) > 0 ? static_cast<std::uint8_t>(std::max_element(c, c + 6) - c) : kNoLabel;
     }
     for (int pass = 0; pass < 2; ++pass)
       for (std::size_t f = 0; f < F_; ++f) {
         std::uint8_t l[3];
         for (int e = 0; e < 3; ++e) l[e] = next_[3 * f + e] == kNone ? label[f] : label[next_[3 * f + e] / 3];
         const std::uint8_t other = l[0] == l[1] || l[0] == l[2] ? l[0] : l[1] == l[2] ? l[1] : label[f];
-        if (other != label[f] && dot(normal_[f], directions[other]) >= kMinCos) label[f] = other;
+        if (other != label[f] && other != kNoLabel && label[f] != kNoLabel &&
+            dot(normal_[f], directions[other]) >= kMinCos)
+          label[f] = other;
       }
     for (std::uint32_t seed = 0; seed < F_; ++seed) {
-      if (chart_[seed] != kNone) continue;
+      if (chart_[seed] != kNone || label[seed] == kNoLabel) continue;
       const auto id = static_cast<std::uint32_t>(members_.size());
       std::vector<std::uint32_t> tris{seed};
       chart_[seed] = id;
@@ -250,9 +261,7 @@ class AtlasBuilder {
       chart.up_axis = cross(axis_[c], chart.u_axis);
       bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
       if (max_v[c] - min_v[c] > max_u[c] - min_u[c]) {  // lying down: the longer side along u
-        const Vec3 turned = chart.up_axis;
-        chart.up_axis = chart.u_axis * -1.0;
-        chart.u_axis = turned;
+        quarter_turn(chart);
         bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
       }
     }
@@ -305,10 +314,8 @@ class AtlasBuilder {
     for (std::size_t r = 0; r < C; ++r) {
       const std::uint32_t c = order[r];
       UvChart& chart = atlas.charts[c];
-      if (placed[r].turned) {  // a quarter turn about the normal
-        const Vec3 turned = chart.up_axis;
-        chart.up_axis = chart.u_axis * -1.0;
-        chart.u_axis = turned;
+      if (placed[r].turned) {
+        quarter_turn(chart);
         bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
       }
       const int w = placed[r].turned ? rects[r][1] : rects[r][0], h = placed[r].turned ? rects[r][0] : rects[r][1];
@@ -333,6 +340,7 @@ class AtlasBuilder {
 
  private:
   static constexpr std::uint32_t kNone = UINT32_MAX, kRegrow = UINT32_MAX - 1;
+  static constexpr std::uint8_t kNoLabel = 255;
 
   // Breadth first from the seed over edges, up to `limit` triangles.
   std::vector<std::uint32_t> grow(std::uint32_t seed, std::uint32_t id, std::size_t limit) {

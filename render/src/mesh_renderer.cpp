@@ -480,9 +480,7 @@ BakedMaps MeshRenderer::bake(const Mesh& mesh, const VertexBuffer& vb, const std
   glDeleteFramebuffers(1, &fbo);
   glDeleteTextures(3, maps);
   glDeleteBuffers(2, buffers);
-  glDeleteVertexArrays(1, &vao);
-  glBindVertexArray(g.vao);  // the preview's state as render() expects it
-  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glDeleteVertexArrays(1, &vao);  // render() binds its own again
   const std::string errors = take_gl_errors();
   if (gl_error) *gl_error = errors;
   const auto t3 = Clock::now();

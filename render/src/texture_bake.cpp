@@ -6,6 +6,14 @@
 
 namespace rock::render {
 
+BakeParams bake_params(const Params& rock) {
+  BakeParams p;
+  p.size = texture_pixels(rock.textures);
+  p.material = rock.material;
+  p.seed = rock.seed;
+  return p;
+}
+
 void dilate(std::vector<Image*> maps, const std::vector<std::uint8_t>& covered, int size) {
   const std::size_t n = static_cast<std::size_t>(size) * size;
   std::vector<std::uint32_t> queue;

@@ -305,12 +305,9 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
       // The atlas and vertex buffer here, the bake on a render thread, the PNGs and GLB here again.
       rock::PreparedRock rock = rock::prepare_rock(*mesh, params);
       auto vb = std::make_shared<const rock::VertexBuffer>(std::move(rock.vb));
-      rock::render::BakeParams bake;
-      bake.size = pixels;
-      bake.material = params.material;
-      bake.seed = params.seed;
       if (!renderer_) return {nullptr, 503, false, "textures need the renderer, and this server has none"};
-      auto baked = renderer_->bake(mesh, vb, occlusion_for(*mesh, key.hex()), bake, config_.render_wait);
+      auto baked = renderer_->bake(mesh, vb, occlusion_for(*mesh, key.hex()), rock::render::bake_params(params),
+                                   config_.render_wait);
       if (baked.outcome != rock::render::RenderOutcome::ok) {
         if (baked.outcome == rock::render::RenderOutcome::failed)
           log_event("textures " + identity_key + ": " + baked.detail, LogLevel::error);
@@ -343,7 +340,7 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   if (!got.body) {
     if (got.detail.empty()) return send_overloaded(res);
     if (got.status == 503) res.set_header("Retry-After", "1");
-    return send_problem(res, got.status, got.detail, "textures");
+    return send_problem(res, got.status, got.detail);  // the renderer's state, not a parameter's
   }
   send_body(req, res, got.body, got.hit);
 }

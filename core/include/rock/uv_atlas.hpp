@@ -1,22 +1,26 @@
 // rock/uv_atlas.hpp — texture coordinates for a closed mesh: charts, flattened and packed.
 //
-// Charts grow from seed triangles over edge neighbours whose normal is within about 53° of the
-// seed's (cos ≥ 0.6) and are flattened by orthographic projection along that normal. Projection
-// keeps every triangle's shape up to the tilt: its map's singular values are 1 and cos θ ≥ 0.6, so
-// the stretch (their ratio) is at most 1/0.6 ≈ 1.67 and the texel density of every triangle lies
-// within 0.6 … 1 of the flat value — by construction, not by tuning. A chipped rock's planar faces
-// become charts of their own; an inflated rock gets a few caps and the pieces between them.
+// Each triangle goes to the one of the six cube directions nearest its normal (a lone triangle
+// whose neighbours chose another direction within 53° of its normal goes over to theirs), and
+// each connected piece of one direction is a chart, flattened by orthographic projection along
+// it. Projection keeps every triangle's shape up to its tilt θ: the map's singular values are 1
+// and cos θ ≥ 1/√3, so the stretch (their ratio) is at most √3 ≈ 1.73 and every triangle's texel
+// density lies within 0.58 … 1 of the flat value — by construction, not by tuning. A rounded rock
+// gets six pillow-shaped charts and a few small pieces; a chipped rock's faces fall into the
+// direction they face.
 //
 // A projected chart can still fold over itself (a spiral of front-facing triangles). Summed over
 // positively oriented triangles, the number of triangles over a point is the winding number of the
 // chart's boundary around it, so a chart whose boundary segments do not cross and form exactly one
-// counter-clockwise loop (holes run clockwise) covers every point at most once. A chart that fails
-// is grown again at half its size until it passes; one triangle always does.
+// counter-clockwise loop (holes run clockwise) covers every point at most once. A piece that fails
+// is grown again from seed triangles, over neighbours within 53° of the seed's normal (stretch ≤
+// 1/0.6), at half its size until it passes; one triangle always does.
 //
-// Charts are turned to their principal axes, scaled to one common texel density and packed in
-// shelves into the unit square with a gap of at least 4 texels (kPaddingTexels) between any two
-// charts and 2 to the border at `texture_size`, at the largest density that fits. Deterministic:
-// additions, multiplications, divisions and sqrt only.
+// Charts are turned to their smallest bounding rectangle (an edge of the convex hull: rotating
+// calipers), scaled to one common texel density and skyline-packed into the unit square with a
+// gap of at least 4 texels (kPaddingTexels) between any two charts and 2 to the border at
+// `texture_size`, at the largest density that fits. Deterministic: additions, multiplications,
+// divisions and sqrt only.
 #pragma once
 
 #include <array>

@@ -27,6 +27,9 @@ struct BakeParams {
   double bump = PreviewParams{}.bump;
 };
 
+// A textured rock's bake: its texture size, material and seed, the preview's grain and bump.
+BakeParams bake_params(const Params& rock);
+
 struct BakeTiming {
   double upload_ms = 0, draw_ms = 0, readback_ms = 0, dilate_ms = 0, encode_ms = 0;
 };
