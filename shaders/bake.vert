@@ -17,8 +17,8 @@ void main() {
   v_model_position = position;
   v_normal = normal;
   v_tangent = tangent.xyz;
-  // As a glTF viewer builds it (three.js: cross(normal, tangent) · w, interpolated unnormalised).
-  v_bitangent = cross(normal, tangent.xyz) * tangent.w;
+  // As a glTF viewer builds it (three.js: normalize(cross(normal, tangent) · w) per vertex).
+  v_bitangent = normalize(cross(normal, tangent.xyz) * tangent.w);
   v_occlusion = occlusion;
   // glTF's v runs down the image, GL's rows up the framebuffer: row 0, read back first, is v = 0,
   // the image's first row.

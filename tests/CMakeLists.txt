@@ -44,6 +44,9 @@ add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
 
 # The gallery in Debian's chromium through playwright-core, against the rockd binary.
 add_test(NAME gallery_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:rockd> ${CMAKE_BINARY_DIR}/gallery.png)
+# three.js renders the textured GLB beside rockd's preview of the same rock (textures issue).
+add_test(NAME textures_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:rockd>
+                                       ${CMAKE_BINARY_DIR}/side-by-side textures_test.mjs)
 
 # README.md and api/openapi.yaml carry the parameter tables generated from the schema itself.
 add_test(NAME schema_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/schema-docs --check $<TARGET_FILE:rockd>)

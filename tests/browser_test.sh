@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Starts the rockd binary on a free port and runs the gallery's browser test against it.
-# Usage: browser_test.sh path/to/rockd screenshot.png
+# Starts the rockd binary on a free port and runs a browser test against it: the gallery's
+# (tests/browser/gallery_test.mjs) unless another script of tests/browser is named.
+# Usage: browser_test.sh path/to/rockd OUTPUT [script.mjs]
 set -euo pipefail
-rockd=$1 screenshot=$2
+rockd=$1 screenshot=$2 script=${3:-gallery_test.mjs}
 here=$(cd "$(dirname "$0")" && pwd)
 log=$(mktemp)
 "$rockd" --port 0 --log-level warn --log-format text > "$log" 2>&1 &
@@ -15,4 +16,4 @@ for _ in $(seq 600); do
   sleep 0.05
 done
 [ -n "$port" ] || { echo "rockd did not start"; cat "$log"; exit 1; }
-node "$here/browser/gallery_test.mjs" "http://127.0.0.1:$port" "$screenshot"
+node "$here/browser/$script" "http://127.0.0.1:$port" "$screenshot"

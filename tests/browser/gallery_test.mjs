@@ -106,10 +106,13 @@ try {
 
   await page.click('main .tile:first-child button');
   await page.waitForFunction(() => window.rockdViewerLoaded, null, { timeout: 60000 });
+  // The 3D view shows the rock with its baked maps (textures issue).
+  const viewed = await page.evaluate(() => [window.rockdViewerLoaded, window.rockdViewerTextured]);
+  if (!viewed[0].includes('textures=') || !viewed[1]) fail(`the 3D view shows no baked maps: ${viewed}`);
   await page.waitForTimeout(500);
   await page.screenshot({ path: screenshot });
   if (errors.length) fail('console errors: ' + errors.join(' | '));
-  console.log(`gallery: 24 previews decoded twice, controls update images and URL, 3D view loaded ${links[0]}; ` +
+  console.log(`gallery: 24 previews decoded twice, controls update images and URL, 3D view loaded ${viewed[0]} with its maps; ` +
               `three.js vertices none/quantize/meshopt ${counts.none.vertices}/${counts.quantize.vertices}/${counts.meshopt.vertices}`);
 } finally {
   await browser.close();
