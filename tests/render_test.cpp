@@ -361,6 +361,27 @@ TEST_F(Render, BakeCoversEveryTexelOfEveryTriangleAndDilationFillsTheRest) {
     ASSERT_NEAR(nx * nx + ny * ny + nz * nz, 1.0, 0.05);
     ASSERT_GT(nz, 0.5);  // bump detail tilts, never flips
   }
+  // Golden figures of the maps: each channel's mean over the covered texels, within 1.5 levels.
+  // Not exact hashes: llvmpipe compiles the shader for the CPU it runs on (FMA or not), so the
+  // last bit of a texel may differ between machines; a changed material or bake moves these.
+  const double golden[3][3] = {{152.59, 148.14, 143.58}, {127.49, 127.47, 255.00}, {255.00, 216.96, 0.00}};
+  const Image* golden_maps[3] = {&maps.base_color, &maps.normal, &maps.orm};
+  for (int m = 0; m < 3; ++m) {
+    double mean[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < maps.covered.size(); ++i)
+      if (maps.covered[i])
+        for (int c = 0; c < 3; ++c) mean[c] += golden_maps[m]->rgba[4 * i + c];
+    for (int c = 0; c < 3; ++c) {
+      mean[c] /= static_cast<double>(covered);
+      EXPECT_NEAR(mean[c], golden[m][c], 1.5) << "map " << m << " channel " << c;
+    }
+  }
+  // And the bump detail in the normal map: its mean tilt, |x| + |y| in levels.
+  double tilt = 0;
+  for (std::size_t i = 0; i < maps.covered.size(); ++i)
+    if (maps.covered[i])
+      tilt += std::abs(maps.normal.rgba[4 * i] - 127.5) + std::abs(maps.normal.rgba[4 * i + 1] - 127.5);
+  EXPECT_NEAR(tilt / static_cast<double>(covered), 3.69, 0.5);
   const TextureMaps files = encode_maps(maps, &timing);
   EXPECT_EQ(files.size, n);
   for (const std::string* f : {&files.base_color, &files.normal, &files.orm}) EXPECT_EQ(f->substr(1, 3), "PNG");

@@ -13,6 +13,8 @@ namespace {
 
 constexpr double kMinCos = 0.6;           // a triangle joins a chart within acos(0.6) ≈ 53° of its normal
 constexpr int kPad = kPaddingTexels / 2;  // per side of a chart's rectangle
+constexpr double kMergeCos = 0.5;         // a small piece may join a direction within 60° (stretch ≤ 2)
+constexpr std::size_t kSmallPiece = 50;   // "small": under 1/50 of the triangles
 
 struct P2 {
   double x, y;
@@ -173,6 +175,7 @@ class AtlasBuilder {
             dot(normal_[f], directions[other]) >= kMinCos)
           label[f] = other;
       }
+    merge_small_pieces(label, directions);
     for (std::uint32_t seed = 0; seed < F_; ++seed) {
       if (chart_[seed] != kNone || label[seed] == kNoLabel) continue;
       const auto id = static_cast<std::uint32_t>(members_.size());
@@ -208,6 +211,40 @@ class AtlasBuilder {
         for (std::uint32_t t : tris) chart_[t] = kNone;
         limit = tris.size() / 2;
       }
+    }
+  }
+
+  // A piece of one direction smaller than kSmallPiece of the triangles goes over, whole, to the
+  // direction most of its border neighbours have, if every one of its triangles is within 60° of
+  // it (cos ≥ 0.5: stretch ≤ 2, density ≥ half the flat value). Speckle along the cube edges of a
+  // rough rock would otherwise become dozens of tiny charts, each a rectangle of its own.
+  void merge_small_pieces(std::vector<std::uint8_t>& label, const Vec3 (&directions)[6]) const {
+    const std::size_t small = std::max<std::size_t>(8, F_ / kSmallPiece);
+    std::vector<std::uint32_t> piece(F_, kNone), tris;
+    for (std::uint32_t seed = 0; seed < F_; ++seed) {
+      if (piece[seed] != kNone || label[seed] == kNoLabel) continue;
+      tris.assign(1, seed);
+      piece[seed] = seed;
+      for (std::size_t head = 0; head < tris.size(); ++head)
+        for (int e = 0; e < 3; ++e) {
+          const std::uint32_t k = next_[3 * tris[head] + e];
+          if (k == kNone || piece[k / 3] != kNone || label[k / 3] != label[seed]) continue;
+          piece[k / 3] = seed;
+          tris.push_back(k / 3);
+        }
+      if (tris.size() >= small) continue;
+      std::size_t votes[6] = {0, 0, 0, 0, 0, 0};
+      for (std::uint32_t t : tris)
+        for (int e = 0; e < 3; ++e) {
+          const std::uint32_t k = next_[3 * t + e];
+          if (k != kNone && label[k / 3] != label[seed] && label[k / 3] != kNoLabel) ++votes[label[k / 3]];
+        }
+      const auto best = static_cast<std::uint8_t>(std::max_element(votes, votes + 6) - votes);
+      if (votes[best] == 0) continue;
+      bool within = true;
+      for (std::uint32_t t : tris) within = within && dot(normal_[t], directions[best]) >= kMergeCos;
+      if (!within) continue;
+      for (std::uint32_t t : tris) label[t] = best;
     }
   }
 

@@ -5,9 +5,11 @@
 // each connected piece of one direction is a chart, flattened by orthographic projection along
 // it. Projection keeps every triangle's shape up to its tilt θ: the map's singular values are 1
 // and cos θ ≥ 1/√3, so the stretch (their ratio) is at most √3 ≈ 1.73 and every triangle's texel
-// density lies within 0.58 … 1 of the flat value — by construction, not by tuning. A rounded rock
-// gets six pillow-shaped charts and a few small pieces; a chipped rock's faces fall into the
-// direction they face.
+// density lies within 0.58 … 1 of the flat value — by construction, not by tuning. A piece under
+// 1/50 of the triangles joins, whole, the direction most of its border has when every one of its
+// triangles is within 60° of it (stretch ≤ 2, density ≥ 0.5 of flat), so the speckle along the
+// cube edges of a rough rock does not become dozens of tiny charts. A rounded rock gets six
+// pillow-shaped charts; a chipped rock's faces fall into the direction they face.
 //
 // A projected chart can still fold over itself (a spiral of front-facing triangles). Summed over
 // positively oriented triangles, the number of triangles over a point is the winding number of the
