@@ -37,7 +37,7 @@ const Golden kGolden[] = {
     {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa56f5665b9e3d0a1ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
     {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x66ed88441ab5db31ull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x4303afbcbd8ebe23ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xfa6c64bc4deddf35ull},
 };
 
 std::string hex(std::uint64_t h) {

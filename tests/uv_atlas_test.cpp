@@ -149,8 +149,9 @@ TEST(UvAtlas, TexelDensityIsEvenAndStretchBounded) {
     for (auto [r, a] : ratio_area)
       if (r >= 0.5 * mean && r <= 2 * mean) within += a;
     EXPECT_GE(within / area_total, 0.95);
-    // The issue's target is 60 %; over these rocks the atlas reaches 56 … 87 % (the note on the
-    // textures issue): this floor is what it holds everywhere, not the target.
+    // The issue's target is 60 %; over these 29 rocks the atlas reaches 57.7 … 87.4 % (mean
+    // 70.7 %, 3 below 60 %; the note on the textures issue): this floor is what it holds
+    // everywhere, not the target.
     EXPECT_GE(uv_total, 0.5) << "utilisation of " << raw[0].first << "=" << raw[0].second << " seed " << raw[1].second;
   }
 }

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "rock/normals.hpp"
+#include "rock/random.hpp"
 
 namespace rock {
 namespace {
@@ -15,6 +16,7 @@ constexpr double kMinCos = 0.6;           // a triangle joins a chart within aco
 constexpr int kPad = kPaddingTexels / 2;  // per side of a chart's rectangle
 constexpr double kMergeCos = 0.5;         // a small piece may join a direction within 60° (stretch ≤ 2)
 constexpr std::size_t kSmallPiece = 50;   // "small": under 1/50 of the triangles
+constexpr int kShuffles = 24;             // packing orders tried beyond the three sorted ones
 
 struct P2 {
   double x, y;
@@ -312,7 +314,19 @@ class AtlasBuilder {
     auto side_u = [&](std::uint32_t c) { return max_u[c] - min_u[c]; };
     auto side_v = [&](std::uint32_t c) { return max_v[c] - min_v[c]; };
     std::vector<std::uint32_t> order(C);
+    // Rules 0 … 2 sort; later ones swap neighbours of the best order so far, at random (a fixed
+    // stream: the same rock packs the same way everywhere).
+    std::vector<std::uint32_t> best_order;
+    Rng shuffle(0x7061636bull /* "pack" */);
     auto sort_by = [&](int rule) {
+      if (rule >= 3) {
+        order = best_order;
+        for (int swaps = 0; swaps < 2 && C > 1; ++swaps) {
+          const std::uint32_t i = shuffle.below(static_cast<std::uint32_t>(C - 1));
+          std::swap(order[i], order[i + 1]);
+        }
+        return;
+      }
       std::iota(order.begin(), order.end(), 0u);
       std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
         if (rule == 0) return side_u(a) > side_u(b);
@@ -331,8 +345,7 @@ class AtlasBuilder {
       return skyline_pack(rects, room, room, placed);
     };
     double lo = 0;
-    int best_rule = 0;
-    for (int rule = 0; rule < 3; ++rule) {
+    for (int rule = 0; rule < 3 + kShuffles; ++rule) {
       sort_by(rule);
       double a = lo, b = area > 0 ? size / std::sqrt(area) : 1;
       if (a > 0 && !pack_at(a, nullptr)) continue;
@@ -340,12 +353,12 @@ class AtlasBuilder {
         const double mid = 0.5 * (a + b);
         (pack_at(mid, nullptr) ? a : b) = mid;
       }
-      if (a > lo) {
+      if (a > lo || best_order.empty()) {
         lo = a;
-        best_rule = rule;
+        best_order = order;
       }
     }
-    sort_by(best_rule);
+    order = best_order;
     std::vector<Placement> placed;
     pack_at(lo, &placed);
     for (std::size_t r = 0; r < C; ++r) {

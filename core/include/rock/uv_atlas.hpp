@@ -19,7 +19,8 @@
 // 1/0.6), at half its size until it passes; one triangle always does.
 //
 // Charts are turned to their smallest bounding rectangle (an edge of the convex hull: rotating
-// calipers), scaled to one common texel density and skyline-packed into the unit square with a
+// calipers), scaled to one common texel density and skyline-packed (three sorted orders, then
+// random neighbour swaps of the best, from a fixed stream) into the unit square with a
 // gap of at least 4 texels (kPaddingTexels) between any two charts and 2 to the border at
 // `texture_size`, at the largest density that fits. Deterministic: additions, multiplications,
 // divisions and sqrt only.
