@@ -873,8 +873,22 @@ components:
             principal_moments: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: "kg·m², descending"}
             principal_axes: {type: array, items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}, description: Unit and right-handed.}
             orientation: {type: array, items: {type: number}, minItems: 4, maxItems: 4, description: "Quaternion x, y, z, w from the mesh's axes onto the principal axes"}
+        atlas:
+          type: object
+          description: Only with textures > 0. The UV atlas the baked maps use (rock/uv_atlas.hpp).
+          required: [texture_size, charts, utilisation, density_within_half_to_double, density_spread, max_stretch, texels_per_metre, padding_texels]
+          properties:
+            texture_size: {type: integer, description: Pixels per side of each map.}
+            charts: {type: integer}
+            utilisation: {type: number, description: UV area of the triangles over the unit square.}
+            density_within_half_to_double: {type: number, description: Share of the surface whose texel density is 0.5 … 2 × the mean.}
+            density_spread: {type: number, description: Largest over smallest texel density of the middle 95 % of the triangles.}
+            max_stretch: {type: number, description: Largest ratio of a triangle map's singular values (≤ 2).}
+            texels_per_metre: {type: number}
+            padding_texels: {type: integer, description: Least gap between two charts.}
         links:
           type: object
+          description: With textures > 0 there is no obj link (OBJ has no place for the maps).
           properties:
             glb: {type: string, format: uri}
             gltf: {type: string, format: uri}

@@ -147,6 +147,62 @@ TEST(Preview, WithoutARendererMeshesAreServedAndPreviewsAnswer503) {
   EXPECT_EQ(c.Get("/rock?seed=1")->status, 200);
   EXPECT_EQ(nlohmann::json::parse(c.Get("/healthz")->body)["renderer"]["state"], "disabled");
   EXPECT_EQ(c.Get("/rock/preview.png?width=5")->status, 400);  // bad input is still 400 first
+  // A textured rock needs the renderer too: 503 saying so, after the parameters were checked.
+  auto textured = c.Get("/rock?seed=1&textures=256");
+  EXPECT_EQ(textured->status, 503);
+  EXPECT_NE(textured->body.find("disabled"), std::string::npos) << textured->body;
+  EXPECT_EQ(c.Get("/rock?seed=1&textures=300")->status, 400);
+}
+
+// The JSON chunk of a GLB (glTF 2.0 §4.4: 12-byte header, then the JSON chunk's length and type).
+nlohmann::json glb_json(const std::string& glb) {
+  const auto u32 = [&](std::size_t at) {
+    return std::uint32_t(std::uint8_t(glb[at])) | std::uint32_t(std::uint8_t(glb[at + 1])) << 8 |
+           std::uint32_t(std::uint8_t(glb[at + 2])) << 16 | std::uint32_t(std::uint8_t(glb[at + 3])) << 24;
+  };
+  return nlohmann::json::parse(glb.substr(20, u32(12)));
+}
+
+TEST(Textures, ATexturedRockIsBakedOnceAndServedFromTheCache) {
+  RunningServer s({}, pool());
+  auto c = s.client();
+  auto first = c.Get("/rock?seed=3&iterations=3&textures=256");
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 200) << first->body;
+  EXPECT_EQ(first->get_header_value("Content-Type"), "model/gltf-binary");
+  const nlohmann::json doc = glb_json(first->body);
+  ASSERT_EQ(doc["images"].size(), 3u);
+  for (const auto& image : doc["images"]) EXPECT_EQ(image["mimeType"], "image/png");
+  EXPECT_EQ(doc["materials"][0]["normalTexture"]["index"], 1);
+  EXPECT_TRUE(doc["meshes"][0]["primitives"][0]["attributes"].contains("TEXCOORD_0"));
+  EXPECT_TRUE(doc["meshes"][0]["primitives"][0]["attributes"].contains("TANGENT"));
+  auto again = c.Get("/rock?iterations=3&textures=256&seed=3");
+  EXPECT_EQ(again->get_header_value("X-Cache"), "HIT");
+  EXPECT_EQ(again->body, first->body);
+  // The untextured rock is another body with neither maps nor UVs.
+  EXPECT_FALSE(glb_json(c.Get("/rock?seed=3&iterations=3")->body).contains("images"));
+  // OBJ has no place for maps; /rock.json describes the atlas and offers no OBJ.
+  auto obj = c.Get("/rock?seed=3&iterations=3&textures=256&format=obj");
+  EXPECT_EQ(obj->status, 400);
+  EXPECT_EQ(nlohmann::json::parse(obj->body)["param"], "textures");
+  const auto info = nlohmann::json::parse(c.Get("/rock.json?seed=3&iterations=3&textures=256")->body);
+  EXPECT_EQ(info["atlas"]["texture_size"], 256);
+  EXPECT_GT(info["atlas"]["utilisation"].get<double>(), 0.5);
+  EXPECT_LE(info["atlas"]["max_stretch"].get<double>(), 2.0 + 1e-9);
+  EXPECT_FALSE(info["links"].contains("obj"));
+}
+
+TEST(Textures, SizesBeyondTheServersLimitAreRefusedNamingTextures) {
+  ServiceConfig config;
+  config.max_texture_pixels = 512;
+  RunningServer s(config, pool());
+  auto c = s.client();
+  auto big = c.Get("/rock?seed=3&textures=1024");
+  EXPECT_EQ(big->status, 400);
+  const auto problem = nlohmann::json::parse(big->body);
+  EXPECT_EQ(problem["param"], "textures");
+  EXPECT_NE(problem["detail"].get<std::string>().find("at most 512"), std::string::npos) << problem["detail"];
+  EXPECT_EQ(s.service().generations(), 0u);  // refused before any work
 }
 
 TEST(Gallery, IsServedAsHtml) {

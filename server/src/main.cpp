@@ -216,7 +216,7 @@ int main(int argc, char** argv) {
       std::max(rockd::work_estimate(config.max_triangles, rockd::Work::obj),
                pool ? rockd::work_estimate(config.max_triangles, rockd::Work::preview) : std::size_t{0});
   if (app.count("--max-textures")) {  // asked for: the budget must hold it
-    config.max_texture_pixels = pool ? max_textures : 0;
+    config.max_texture_pixels = max_textures;
     memory.largest_work_bytes =
         std::max(memory.largest_work_bytes, rockd::work_estimate(config.max_triangles, rockd::Work::glb) +
                                                 rockd::texture_work(config.max_texture_pixels));
@@ -228,7 +228,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   config.memory = *shares;
-  if (!pool) config.max_texture_pixels = 0;
   if (!app.count("--max-textures"))
     while (config.max_texture_pixels > 0 && rockd::work_estimate(config.max_triangles, rockd::Work::glb) +
                                                     rockd::texture_work(config.max_texture_pixels) >

@@ -224,7 +224,7 @@ std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawPa
   if (const int pixels = rock::texture_pixels(params.textures); pixels > config_.max_texture_pixels) {
     send_problem(res, 400,
                  config_.max_texture_pixels == 0
-                     ? std::string("textures need the renderer, and this server has none (or --max-textures 0)")
+                     ? std::string("this server bakes no textures (--max-textures 0)")
                      : "textures=" + std::to_string(pixels) + " is more than this server bakes (at most " +
                            std::to_string(config_.max_texture_pixels) + ", --max-textures / --memory-mb)",
                  "textures");
@@ -254,6 +254,18 @@ std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawPa
   return std::nullopt;
 }
 
+// Previews and textured rocks need the render pool: without it they are a 503 that says why
+// (meshes are still served). False when it answered.
+bool RockService::renderer_ready(httplib::Response& res, const std::string& what) const {
+  if (renderer_ && renderer_->ready()) return true;
+  res.set_header("Retry-After", "60");
+  send_problem(res, 503,
+               renderer_
+                   ? "the renderer, which makes " + what + ", is unavailable: " + renderer_->failure()
+                   : "the renderer, which makes " + what + ", is disabled (--no-renderer); meshes are still served");
+  return false;
+}
+
 void RockService::handle_rock(const httplib::Request& req, httplib::Response& res) {
   auto raw = parse_query(req.target);
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
@@ -269,6 +281,7 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   const auto accepted = accept_rock(raw.value(), res);
   if (!accepted) return;
   const rock::Params& params = *accepted;
+  if (rock::texture_pixels(params.textures) > 0 && !renderer_ready(res, "textured rocks")) return;
 
   const rock::CanonicalKey key = rock::canonical_key(params);
   const std::string ext(rock::file_extension(params.format));
@@ -305,7 +318,6 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
       // The atlas and vertex buffer here, the bake on a render thread, the PNGs and GLB here again.
       rock::PreparedRock rock = rock::prepare_rock(*mesh, params);
       auto vb = std::make_shared<const rock::VertexBuffer>(std::move(rock.vb));
-      if (!renderer_) return {nullptr, 503, false, "textures need the renderer, and this server has none"};
       auto baked = renderer_->bake(mesh, vb, occlusion_for(*mesh, key.hex()), rock::render::bake_params(params),
                                    config_.render_wait);
       if (baked.outcome != rock::render::RenderOutcome::ok) {
@@ -628,12 +640,7 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
     res.status = 304;
     return;
   }
-  if (!renderer_ || !renderer_->ready()) {
-    res.set_header("Retry-After", "60");
-    return send_problem(res, 503,
-                        renderer_ ? "the preview renderer is unavailable: " + renderer_->failure()
-                                  : "the preview renderer is disabled (--no-renderer); meshes are still served");
-  }
+  if (!renderer_ready(res, "previews")) return;
   Produced got = obtain(previews_, cache_key, [&]() -> Produced {
     const Admission::Slot slot =
         admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::preview));

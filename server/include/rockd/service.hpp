@@ -127,6 +127,7 @@ class RockService {
   // --max-triangles (naming iterations, or unit for method=chip).
   std::optional<rock::Params> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;
   nlohmann::json renderer_state() const;
+  bool renderer_ready(httplib::Response& res, const std::string& what) const;
   nlohmann::json memory_json() const;
   nlohmann::json connections_json() const;
 
