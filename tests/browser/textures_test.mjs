@@ -3,7 +3,7 @@
 // the silhouettes overlap (intersection over union) ≥ 95 % and the mean absolute luminance
 // difference inside the rock is < 12 levels. The same rock without textures (one flat PBR colour)
 // is measured beside it, to show what the maps add.
-//   node tests/browser/textures_test.mjs http://127.0.0.1:PORT OUT_PREFIX
+//   node tests/browser/textures_test.mjs http://127.0.0.1:PORT OUT_PREFIX [SIZE]   (images SIZE², 512)
 import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -13,7 +13,8 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const require = createRequire(path.join(here, '../../tools/package.json'));
 const { chromium } = require('playwright-core');
 
-const [base, out] = process.argv.slice(2);
+const [base, out, sizeArg] = process.argv.slice(2);
+const size = Number(sizeArg || 512);
 const fail = (message) => { console.error('FAIL: ' + message); process.exit(1); };
 
 const browser = await chromium.launch({
@@ -35,8 +36,7 @@ try {
   }));
   await page.goto(base + '/side-by-side.html', { waitUntil: 'load' });
 
-  const compare = (rock) => page.evaluate(async ({ rock }) => {
-    const size = 512;
+  const compare = (rock) => page.evaluate(async ({ rock, size }) => {
     const THREE = await import('three');
     const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
     // rockd's display transform (shaders/lighting.glsl): a shoulder c / (1 + 0.12 c) before sRGB.
@@ -79,7 +79,7 @@ try {
     renderer.render(scene, camera);
 
     const preview = new Image();
-    preview.src = '/rock/preview.png?' + rock;
+    preview.src = `/rock/preview.png?${rock}&width=${size}&height=${size}`;
     await preview.decode();
     const pixels = (source) => {
       const c = document.createElement('canvas');
@@ -106,7 +106,7 @@ try {
     renderer.dispose();
     return { iou: both / either, difference: sum / both, threeLuma: lumaA / both, previewLuma: lumaB / both,
              three: a.url, preview: b.url };
-  }, { rock });
+  }, { rock, size });
 
   const save = (name, url) => fs.writeFileSync(`${out}-${name}.png`, Buffer.from(url.split(',')[1], 'base64'));
   const lines = [];
