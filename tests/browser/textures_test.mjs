@@ -39,11 +39,12 @@ try {
   const compare = (rock) => page.evaluate(async ({ rock, size }) => {
     const THREE = await import('three');
     const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const { MeshoptDecoder } = await import('three/addons/libs/meshopt_decoder.module.js');
     // rockd's display transform (shaders/lighting.glsl): a shoulder c / (1 + 0.12 c) before sRGB.
     THREE.ShaderChunk.tonemapping_pars_fragment = THREE.ShaderChunk.tonemapping_pars_fragment.replace(
       'vec3 CustomToneMapping( vec3 color ) { return color; }',
       'vec3 CustomToneMapping( vec3 color ) { return color / ( vec3( 1.0 ) + 0.12 * color ); }');
-    const gltf = await new GLTFLoader().loadAsync('/rock?' + rock);
+    const gltf = await new GLTFLoader().setMeshoptDecoder(MeshoptDecoder).loadAsync('/rock?' + rock);
     const scene = new THREE.Scene();
     scene.background = new THREE.Color(0x1e2228);  // the preview's default background
     scene.add(gltf.scene);
@@ -79,7 +80,7 @@ try {
     renderer.render(scene, camera);
 
     const preview = new Image();
-    preview.src = `/rock/preview.png?${rock}&width=${size}&height=${size}`;
+    preview.src = `/rock/preview.png?${rock.replace(/&compress=\w+/, '')}&width=${size}&height=${size}`;
     await preview.decode();
     const pixels = (source) => {
       const c = document.createElement('canvas');
@@ -124,6 +125,13 @@ try {
     console.log(line);
     if (textured.iou < 0.95) fail(`${rock}: the silhouettes overlap only ${(100 * textured.iou).toFixed(1)} %`);
     if (textured.difference >= 12) fail(`${rock}: mean luminance difference ${textured.difference.toFixed(1)} ≥ 12`);
+  }
+  // Quantized UVs and tangents (KHR_mesh_quantization, and EXT_meshopt_compression over it) look the same.
+  for (const compress of ['quantize', 'meshopt']) {
+    const rock = 'seed=5&iterations=5&normals=mix&mix=1&textures=1024&compress=' + compress;
+    const r = await compare(rock);
+    console.log(`${rock}: silhouettes overlap ${(100 * r.iou).toFixed(1)} %, mean |ΔY| inside ${r.difference.toFixed(1)} levels`);
+    if (r.iou < 0.95 || r.difference >= 12) fail(`${rock} does not look like its preview`);
   }
   if (errors.length) fail('console errors: ' + errors.join(' | '));
 } finally {
