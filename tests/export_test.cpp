@@ -175,6 +175,55 @@ TEST(Export, QuantizedAndMeshoptFilesRoundTrip) {
             std::string::npos);
 }
 
+// textures > 0: TEXCOORD_0 and TANGENT come back from tinygltf as the vertex buffer holds them,
+// in floats and quantized (16-bit UVs within half a step, 8-bit tangents within one); the maps
+// themselves are baked by the renderer (render_test, and the validator on rockgen's files).
+TEST(Export, TexturedFilesCarryTheAtlasUvsAndTangents) {
+  for (const char* compress : {"none", "quantize"}) {
+    const Params p = params({{"seed", "6"}, {"textures", "512"}, {"compress", compress}});
+    const Mesh mesh = generate(p);
+    const PreparedRock rock = prepare_rock(mesh, p);
+    ASSERT_TRUE(rock.atlas);
+    const tinygltf::Model m = load(encode(rock.vb, Format::glb, rock.info), true);
+    const auto& prim = m.meshes[0].primitives[0];
+    const auto& uv = m.accessors[prim.attributes.at("TEXCOORD_0")];
+    const auto& tangent = m.accessors[prim.attributes.at("TANGENT")];
+    ASSERT_EQ(uv.count, rock.vb.vertex_count());
+    ASSERT_EQ(tangent.count, rock.vb.vertex_count());
+    const auto& uv_view = m.bufferViews[uv.bufferView];
+    const auto& t_view = m.bufferViews[tangent.bufferView];
+    const unsigned char* uv_bytes = m.buffers[0].data.data() + uv_view.byteOffset + uv.byteOffset;
+    const unsigned char* t_bytes = m.buffers[0].data.data() + t_view.byteOffset + tangent.byteOffset;
+    double uv_error = 0, tangent_error = 0;
+    for (std::size_t v = 0; v < uv.count; ++v)
+      for (int a = 0; a < 4; ++a) {
+        if (std::string(compress) == "none") {
+          float x;
+          if (a < 2) {
+            std::memcpy(&x, uv_bytes + 8 * v + 4 * a, 4);
+            uv_error = std::max(uv_error, double(std::abs(x - rock.vb.uvs[2 * v + a])));
+          }
+          std::memcpy(&x, t_bytes + 16 * v + 4 * a, 4);
+          tangent_error = std::max(tangent_error, double(std::abs(x - rock.vb.tangents[4 * v + a])));
+        } else {
+          EXPECT_EQ(uv.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+          EXPECT_TRUE(uv.normalized && tangent.normalized);
+          if (a < 2) {
+            std::uint16_t q;
+            std::memcpy(&q, uv_bytes + 4 * v + 2 * a, 2);
+            uv_error = std::max(uv_error, std::abs(q / 65535.0 - rock.vb.uvs[2 * v + a]));
+          }
+          const auto q = static_cast<std::int8_t>(t_bytes[4 * v + a]);
+          tangent_error = std::max(tangent_error, std::abs(q / 127.0 - rock.vb.tangents[4 * v + a]));
+        }
+      }
+    const bool exact = std::string(compress) == "none";
+    EXPECT_LE(uv_error, exact ? 0.0 : 0.5 / 65535 + 1e-7) << compress;
+    EXPECT_LE(tangent_error, exact ? 0.0 : 1.0 / 127) << compress;
+    EXPECT_TRUE(m.images.empty());  // no maps without the renderer
+  }
+}
+
 // Each material has its own PBR colour and roughness, the preview's mean colour.
 TEST(Export, EveryMaterialHasItsOwnPbrFactors) {
   std::vector<std::vector<double>> colours;
