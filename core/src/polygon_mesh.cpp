@@ -173,8 +173,56 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
   // it would call for splitting the segment, which belongs to the neighbour face too.
   const double max_radius = 0.8 * unit;
   const double cos_min_angle = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+  // Cells about S_unit wide over the polygon's box, grown by one cell: a cell that no segment's
+  // diametral circle (its box) reaches holds no boundary point, so it lies wholly inside or
+  // wholly outside the polygon; a flood fill from the outer ring tells which. A point in an inside
+  // cell is strictly inside and at least a circle's margin from every segment: it encroaches on
+  // none, and needs no scan of the boundary. Elsewhere the scan below answers as before.
+  const double cell = unit;
+  const int nx = std::min(512, static_cast<int>((hi.x - lo.x) / cell) + 3);
+  const int ny = std::min(512, static_cast<int>((hi.y - lo.y) / cell) + 3);
+  const double cell_x = (hi.x - lo.x + 2 * cell) / (nx - 1), cell_y = (hi.y - lo.y + 2 * cell) / (ny - 1);
+  enum : std::uint8_t { kUnknown, kNearBoundary, kOutside };
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(nx) * ny, kUnknown);
+  auto cell_of = [&](double x, double y, int& cx, int& cy) {
+    cx = static_cast<int>(std::floor((x - lo.x + cell) / cell_x));
+    cy = static_cast<int>(std::floor((y - lo.y + cell) / cell_y));
+    return cx >= 0 && cy >= 0 && cx < nx && cy < ny;
+  };
+  for (std::size_t k = 0; k < B; ++k) {
+    const Point2 a = boundary[k], b = boundary[(k + 1) % B];
+    const Point2 m{(a.x + b.x) / 2, (a.y + b.y) / 2};
+    const double r = std::sqrt(dist2(a, b) / 4 * 1.02) * 1.01 + 1e-9 * std::sqrt(T.scale2);
+    int x0, y0, x1, y1;
+    cell_of(m.x - r, m.y - r, x0, y0);
+    cell_of(m.x + r, m.y + r, x1, y1);
+    for (int y = std::max(0, y0); y <= std::min(ny - 1, y1); ++y)
+      for (int x = std::max(0, x0); x <= std::min(nx - 1, x1); ++x)
+        cells[static_cast<std::size_t>(y) * nx + x] = kNearBoundary;
+  }
+  {
+    std::vector<std::uint32_t> fill;
+    auto reach = [&](int x, int y) {
+      std::uint8_t& state = cells[static_cast<std::size_t>(y) * nx + x];
+      if (state != kUnknown) return;
+      state = kOutside;
+      fill.push_back(static_cast<std::uint32_t>(y * nx + x));
+    };
+    for (int x = 0; x < nx; ++x) reach(x, 0), reach(x, ny - 1);
+    for (int y = 0; y < ny; ++y) reach(0, y), reach(nx - 1, y);
+    while (!fill.empty()) {
+      const int at = static_cast<int>(fill.back()), x = at % nx, y = at / nx;
+      fill.pop_back();
+      if (x > 0) reach(x - 1, y);
+      if (x + 1 < nx) reach(x + 1, y);
+      if (y > 0) reach(x, y - 1);
+      if (y + 1 < ny) reach(x, y + 1);
+    }
+  }
   // The boundary segment whose diametral circle holds q (or that q is beyond), or B for none.
   auto encroaches = [&](Point2 q) {
+    int cx, cy;
+    if (cell_of(q.x, q.y, cx, cy) && cells[static_cast<std::size_t>(cy) * nx + cx] == kUnknown) return B;
     for (std::size_t k = 0; k < B; ++k) {
       const Point2 a = boundary[k], b = boundary[(k + 1) % B];
       const Point2 m{(a.x + b.x) / 2, (a.y + b.y) / 2};
@@ -190,14 +238,19 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
   // re-reads the whole list, and most of it is already fine (the verdict is a function of the
   // corners alone, so skipping it changes nothing).
   std::vector<Tri> good;
+  // Likewise a triangle whose circumcentre encroaches on the boundary: that depends on its corners
+  // and the boundary alone, which no insertion changes (before, every insertion sent every such
+  // triangle through the O(B) boundary test again).
+  std::vector<Tri> encroaching;
   const std::size_t max_points = B + 40 + static_cast<std::size_t>(8 * (hi.x - lo.x) * (hi.y - lo.y) / (unit * unit));
   for (bool changed = true; changed && T.pts.size() < max_points;) {
     changed = false;
     for (std::size_t t = 0; t < T.tris.size() && T.pts.size() < max_points; ++t) {
       rejected.resize(T.tris.size(), 0);
       good.resize(T.tris.size(), {UINT32_MAX, UINT32_MAX, UINT32_MAX});
+      encroaching.resize(T.tris.size(), {UINT32_MAX, UINT32_MAX, UINT32_MAX});
       if (rejected[t] == epoch) continue;
-      if (good[t] == T.tris[t]) continue;
+      if (good[t] == T.tris[t] || encroaching[t] == T.tris[t]) continue;
       const Point2 a = T.p(T.tris[t][0]), b = T.p(T.tris[t][1]), cc = T.p(T.tris[t][2]);
       const double d = 2 * orient(a, b, cc);
       const double a2 = a.x * a.x + a.y * a.y, b2 = b.x * b.x + b.y * b.y, c2 = cc.x * cc.x + cc.y * cc.y;
@@ -214,7 +267,10 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
       if (where == kNone) {
         // Only sharp triangles ask for the boundary to be split; large ones stay as they are.
         if (sharp && segment < B && encroached) encroached->push_back(segment);
-        rejected[t] = epoch;
+        if (segment < B)
+          encroaching[t] = T.tris[t];
+        else
+          rejected[t] = epoch;  // not located: a later insertion may change that
         continue;
       }
       T.insert_in(where, centre_t);
