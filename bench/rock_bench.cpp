@@ -279,8 +279,8 @@ void BM_Atlas(benchmark::State& state) {
     benchmark::DoNotOptimize(atlas.corner_uv.data());
   }
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
-  state.counters["charts"] = static_cast<double>(atlas.stats.charts);
-  state.counters["utilisation"] = atlas.stats.utilisation;
+  state.counters["charts"] = static_cast<double>(atlas.charts.size());
+  state.counters["utilisation"] = rock::atlas_stats(mesh, atlas).utilisation;
   state.SetLabel(state.range(0) == 0 ? "iterations=5" : "preset=block");
 }
 BENCHMARK(BM_Atlas)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "rockgen: baked %d² maps into %zu charts (%.0f %% of the square) on %s: draw %.1f ms, "
                    "readback %.1f ms, dilation %.1f ms, PNG %.1f ms\n",
-                   bake.size, rock.atlas->stats.charts, 100 * rock.atlas->stats.utilisation,
+                   bake.size, rock.atlas->charts.size(), 100 * rock::atlas_stats(mesh, *rock.atlas).utilisation,
                    context->renderer().c_str(), timing.draw_ms, timing.readback_ms, timing.dilate_ms, timing.encode_ms);
 #else
     return fail("textures need the renderer, and this rockgen was built without it (ROCK_BUILD_RENDER=OFF)");

@@ -33,7 +33,25 @@ std::vector<std::vector<RawParam>> cases() {
     out.push_back({{"seed", seed}, {"iterations", "5"}, {"roughness", "0.05"}});
     out.push_back({{"seed", seed}, {"method", "chip"}, {"chips", "8"}, {"rounds", "3"}});
   }
+  // The edges of the parameter space (utilisation_floor below tells them apart).
+  out.push_back({{"seed", "6"}, {"base", "tetra"}, {"iterations", "0"}});
+  out.push_back({{"seed", "6"}, {"base", "cube"}, {"iterations", "1"}, {"normals", "flat"}});
+  out.push_back({{"seed", "6"}, {"base", "octa"}, {"iterations", "6"}, {"roughness", "0.25"}});
+  out.push_back({{"seed", "6"}, {"squash_y", "0.1,0.1"}, {"squash_z", "0.1,0.2"}});
+  out.push_back({{"seed", "6"}, {"preset", "slab"}, {"lod", "4"}});
+  out.push_back({{"seed", "6"}, {"method", "chip"}, {"tessellation", "sharpest"}, {"chips", "8"}, {"rounds", "6"}});
   return out;
+}
+
+// The issue's target is 60 %. Over the 29 ordinary rocks above the atlas reaches 57.7 … 87.4 %
+// (mean 70.7 %, 3 below 60 %); at the edges of the parameter space it falls lower: a rock
+// squashed to a disc is two round charts (two discs side by side fill at most 39 % of a square)
+// and roughness 0.25 at iterations 6 breaks the surface into many small charts (36 %). These
+// floors are what the atlas holds, not the target (the note on the textures issue).
+double utilisation_floor(const std::vector<RawParam>& raw) {
+  for (const auto& [name, value] : raw)
+    if (name == "squash_y" || (name == "roughness" && value == "0.25")) return 0.3;
+  return 0.5;
 }
 
 // How many triangles cover each texel centre (a texel whose centre is on an edge counts for the
@@ -93,6 +111,7 @@ TEST(UvAtlas, ChartsAreAtLeastThePaddingApart) {
     const Mesh mesh = rock_of(raw);
     for (int size : {256, 1024}) {
       const UvAtlas atlas = make_uv_atlas(mesh, size);
+      EXPECT_EQ(atlas.padding_texels, kPaddingTexels);  // every one of these fits padded
       // Each chart's UV bounds, in texels.
       std::vector<std::array<double, 4>> box(atlas.charts.size(), {1e9, 1e9, -1e9, -1e9});
       for (std::size_t t = 0; t < atlas.chart.size(); ++t)
@@ -149,10 +168,8 @@ TEST(UvAtlas, TexelDensityIsEvenAndStretchBounded) {
     for (auto [r, a] : ratio_area)
       if (r >= 0.5 * mean && r <= 2 * mean) within += a;
     EXPECT_GE(within / area_total, 0.95);
-    // The issue's target is 60 %; over these 29 rocks the atlas reaches 57.7 … 87.4 % (mean
-    // 70.7 %, 3 below 60 %; the note on the textures issue): this floor is what it holds
-    // everywhere, not the target.
-    EXPECT_GE(uv_total, 0.5) << "utilisation of " << raw[0].first << "=" << raw[0].second << " seed " << raw[1].second;
+    EXPECT_GE(uv_total, utilisation_floor(raw))
+        << "utilisation of " << raw[0].first << "=" << raw[0].second << " seed " << raw[1].second;
   }
 }
 

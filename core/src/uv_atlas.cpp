@@ -16,6 +16,7 @@ constexpr double kMinCos = 0.6;           // a triangle joins a chart within aco
 constexpr int kPad = kPaddingTexels / 2;  // per side of a chart's rectangle
 constexpr double kMergeCos = 0.5;         // a small piece may join a direction within 60° (stretch ≤ 2)
 constexpr std::size_t kSmallPiece = 50;   // "small": under 1/50 of the triangles
+constexpr std::size_t kTinyChart = 16;    // charts below this many triangles try to join a neighbour
 constexpr int kShuffles = 24;             // packing orders tried beyond the three sorted ones
 
 struct P2 {
@@ -34,6 +35,7 @@ void basis(Vec3 n, Vec3& u, Vec3& v) {
 struct Segment {
   P2 a, b;
   std::uint32_t va, vb;  // mesh vertices
+  std::uint32_t corner;  // the half-edge: edge corner % 3 of triangle corner / 3
 };
 
 // Whether two boundary segments that share no vertex cross or touch.
@@ -250,6 +252,59 @@ class AtlasBuilder {
     }
   }
 
+  // Charts of fewer than kTinyChart triangles (what is left between caps on a very rough rock)
+  // join the neighbouring chart they share most edges with, if all their triangles lie within
+  // 60° of its direction and the union still passes the fold-over check. Each tiny chart would
+  // otherwise cost a padded rectangle of its own.
+  void merge_tiny_charts() {
+    for (std::uint32_t c = 0; c < members_.size(); ++c) {
+      if (members_[c].empty() || members_[c].size() >= kTinyChart) continue;
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> shared;  // (chart, edges)
+      for (std::uint32_t t : members_[c])
+        for (int e = 0; e < 3; ++e) {
+          const std::uint32_t k = next_[3 * t + e];
+          if (k == kNone || chart_[k / 3] == c) continue;
+          const std::uint32_t d = chart_[k / 3];
+          auto it = std::find_if(shared.begin(), shared.end(), [&](const auto& x) { return x.first == d; });
+          if (it == shared.end())
+            shared.push_back({d, 1});
+          else
+            ++it->second;
+        }
+      std::stable_sort(shared.begin(), shared.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+      if (shared.size() > 2) shared.resize(2);  // the two it borders most: each try checks a whole chart
+      for (const auto& [d, edges] : shared) {
+        bool within = true;
+        for (std::uint32_t t : members_[c]) within = within && dot(normal_[t], axis_[d]) >= kMergeCos;
+        if (!within) continue;
+        std::vector<std::uint32_t> joined = members_[d];
+        joined.insert(joined.end(), members_[c].begin(), members_[c].end());
+        for (std::uint32_t t : members_[c]) chart_[t] = d;
+        if (unfolded(joined, d, axis_[d], members_[d].size())) {
+          members_[d] = std::move(joined);
+          members_[c].clear();
+          break;
+        }
+        for (std::uint32_t t : members_[c]) chart_[t] = c;
+      }
+    }
+    // Renumber without the emptied charts.
+    std::vector<std::uint32_t> id(members_.size(), kNone);
+    std::size_t kept = 0;
+    for (std::size_t c = 0; c < members_.size(); ++c) {
+      if (members_[c].empty()) continue;
+      id[c] = static_cast<std::uint32_t>(kept);
+      if (kept != c) {  // moving a vector onto itself would empty it
+        members_[kept] = std::move(members_[c]);
+        axis_[kept] = axis_[c];
+      }
+      ++kept;
+    }
+    members_.resize(kept);
+    axis_.resize(kept);
+    for (std::uint32_t& c : chart_) c = id[c];
+  }
+
   UvAtlas pack(int size) {
     UvAtlas atlas;
     atlas.texture_size = size;
@@ -334,30 +389,38 @@ class AtlasBuilder {
         return side_u(a) * side_v(a) > side_u(b) * side_v(b);
       });
     };
-    const int room = size - 2 * kPad;  // the border keeps kPad besides each chart's own
+    // The padding is kPad texels on each side of every chart; only when so many charts do not fit
+    // even at a vanishing density (thousands of them on a very rough rock at 256²) does it shrink,
+    // to what fits, and stats.padding_texels says so.
+    int pad = kPad;
     std::vector<std::array<int, 2>> rects(C);
     auto pack_at = [&](double k, std::vector<Placement>* placed) {
       for (std::size_t r = 0; r < C; ++r) {
         const std::uint32_t c = order[r];
-        rects[r] = {static_cast<int>(std::ceil(side_u(c) * k)) + 2 * kPad,
-                    static_cast<int>(std::ceil(side_v(c) * k)) + 2 * kPad};
+        rects[r] = {static_cast<int>(std::ceil(side_u(c) * k)) + 2 * pad,
+                    static_cast<int>(std::ceil(side_v(c) * k)) + 2 * pad};
       }
+      const int room = size - 2 * pad;  // the border keeps pad besides each chart's own
       return skyline_pack(rects, room, room, placed);
     };
     double lo = 0;
-    for (int rule = 0; rule < 3 + kShuffles; ++rule) {
-      sort_by(rule);
-      double a = lo, b = area > 0 ? size / std::sqrt(area) : 1;
-      if (a > 0 && !pack_at(a, nullptr)) continue;
-      for (int i = 0; i < 14; ++i) {  // to 1/16384 of the bound: a fraction of a texel
-        const double mid = 0.5 * (a + b);
-        (pack_at(mid, nullptr) ? a : b) = mid;
+    for (;; --pad) {
+      for (int rule = 0; rule < 3 + kShuffles; ++rule) {
+        sort_by(rule);
+        double a = lo, b = area > 0 ? size / std::sqrt(area) : 1;
+        if (a > 0 ? !pack_at(a, nullptr) : !pack_at(b * 1e-6, nullptr)) continue;
+        for (int i = 0; i < 14; ++i) {  // to 1/16384 of the bound: a fraction of a texel
+          const double mid = 0.5 * (a + b);
+          (pack_at(mid, nullptr) ? a : b) = mid;
+        }
+        if (a > lo || best_order.empty()) {
+          lo = a;
+          best_order = order;
+        }
       }
-      if (a > lo || best_order.empty()) {
-        lo = a;
-        best_order = order;
-      }
+      if (!best_order.empty() || pad == 0) break;
     }
+    if (best_order.empty()) best_order = order;  // nothing fits even unpadded: all UVs collapse
     order = best_order;
     std::vector<Placement> placed;
     pack_at(lo, &placed);
@@ -369,7 +432,7 @@ class AtlasBuilder {
         bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
       }
       const int w = placed[r].turned ? rects[r][1] : rects[r][0], h = placed[r].turned ? rects[r][0] : rects[r][1];
-      chart.texels = {kPad + placed[r].x, kPad + placed[r].y, w, h};
+      chart.texels = {pad + placed[r].x, pad + placed[r].y, w, h};
     }
 
     const double inv = 1.0 / size;
@@ -378,13 +441,13 @@ class AtlasBuilder {
       for (std::uint32_t t : members_[c])
         for (int i = 0; i < 3; ++i) {
           const Vec3 p = mesh_.positions[mesh_.triangles[t][i]];
-          const double u = chart.texels[0] + kPad + (dot(p, chart.u_axis) - min_u[c]) * lo;
-          const double v = chart.texels[1] + kPad + (max_v[c] - dot(p, chart.up_axis)) * lo;
+          const double u = chart.texels[0] + pad + (dot(p, chart.u_axis) - min_u[c]) * lo;
+          const double v = chart.texels[1] + pad + (max_v[c] - dot(p, chart.up_axis)) * lo;
           atlas.corner_uv[3 * t + i] = {static_cast<float>(u * inv), static_cast<float>(v * inv)};
         }
     }
-    atlas.stats = atlas_stats(mesh_, atlas);
-    atlas.stats.texels_per_metre = lo;
+    atlas.texels_per_metre = lo;
+    atlas.padding_texels = 2 * pad;
     return atlas;
   }
 
@@ -412,19 +475,21 @@ class AtlasBuilder {
   }
 
   // Whether the chart's projection along `axis` covers no point twice (see the header).
-  bool unfolded(const std::vector<std::uint32_t>& tris, std::uint32_t id, Vec3 axis) const {
+  // The first `checked` triangles are known to be positively oriented in this projection.
+  bool unfolded(const std::vector<std::uint32_t>& tris, std::uint32_t id, Vec3 axis, std::size_t checked = 0) const {
     Vec3 u, v;
     basis(axis, u, v);
     auto at = [&](std::uint32_t i) { return P2{dot(mesh_.positions[i], u), dot(mesh_.positions[i], v)}; };
     std::vector<Segment> boundary;
-    for (std::uint32_t t : tris) {
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      const std::uint32_t t = tris[i];
       const Triangle& tri = mesh_.triangles[t];
-      if (!(orient(at(tri[0]), at(tri[1]), at(tri[2])) > 0)) return false;
+      if (i >= checked && !(orient(at(tri[0]), at(tri[1]), at(tri[2])) > 0)) return false;
       for (int e = 0; e < 3; ++e) {
         const std::uint32_t k = next_[3 * t + e];
         if (k != kNone && chart_[k / 3] == id) continue;
         const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
-        boundary.push_back({at(a), at(b), a, b});
+        boundary.push_back({at(a), at(b), a, b, 3 * t + static_cast<std::uint32_t>(e)});
       }
     }
     // No two boundary segments meet except at a shared vertex: a sweep along x.
@@ -441,29 +506,31 @@ class AtlasBuilder {
         if (segments_meet(s, t)) return false;
       }
     }
-    // Exactly one counter-clockwise loop: follow each boundary edge to one that starts where it ends.
-    std::vector<std::uint32_t> by_start(boundary.size());
-    std::iota(by_start.begin(), by_start.end(), 0u);
-    std::sort(by_start.begin(), by_start.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return boundary[a].va != boundary[b].va ? boundary[a].va < boundary[b].va : a < b;
-    });
+    // Exactly one counter-clockwise loop. A boundary edge a → b continues with the boundary edge
+    // that leaves b next around b inside the chart (turning across the chart's own edges), so a
+    // vertex where the boundary touches itself splits the loops as the surface does.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> by_corner(boundary.size());
+    for (std::uint32_t i = 0; i < boundary.size(); ++i) by_corner[i] = {boundary[i].corner, i};
+    std::sort(by_corner.begin(), by_corner.end());
+    auto successor = [&](std::uint32_t s) {
+      std::uint32_t t = boundary[s].corner / 3, e = (boundary[s].corner % 3 + 1) % 3;
+      for (std::size_t guard = 0; guard <= tris.size(); ++guard) {
+        const std::uint32_t k = 3 * t + e, across = next_[k];
+        if (across == kNone || chart_[across / 3] != id)
+          return std::lower_bound(by_corner.begin(), by_corner.end(), std::make_pair(k, 0u))->second;
+        t = across / 3;
+        e = across % 3;
+      }
+      return kNone;
+    };
     std::vector<bool> used(boundary.size(), false);
     int outer = 0;
     for (std::uint32_t first = 0; first < boundary.size(); ++first) {
       if (used[first]) continue;
       double twice_area = 0;
-      for (std::uint32_t s = first; s != kNone && !used[s];) {
+      for (std::uint32_t s = first; s != kNone && !used[s]; s = successor(s)) {
         used[s] = true;
         twice_area += boundary[s].a.x * boundary[s].b.y - boundary[s].b.x * boundary[s].a.y;
-        const std::uint32_t end = boundary[s].vb;
-        auto it = std::lower_bound(by_start.begin(), by_start.end(), end,
-                                   [&](std::uint32_t x, std::uint32_t vertex) { return boundary[x].va < vertex; });
-        s = kNone;
-        for (; it != by_start.end() && boundary[*it].va == end; ++it)
-          if (!used[*it]) {
-            s = *it;
-            break;
-          }
       }
       if (twice_area > 0) ++outer;
     }
@@ -496,6 +563,7 @@ class AtlasBuilder {
 UvAtlas make_uv_atlas(const Mesh& mesh, int texture_size) {
   AtlasBuilder builder(mesh);
   builder.grow_all();
+  builder.merge_tiny_charts();
   return builder.pack(texture_size);
 }
 

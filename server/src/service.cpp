@@ -281,7 +281,6 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   const auto accepted = accept_rock(raw.value(), res);
   if (!accepted) return;
   const rock::Params& params = *accepted;
-  if (rock::texture_pixels(params.textures) > 0 && !renderer_ready(res, "textured rocks")) return;
 
   const rock::CanonicalKey key = rock::canonical_key(params);
   const std::string ext(rock::file_extension(params.format));
@@ -300,6 +299,8 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
     res.status = 304;
     return;
   }
+  // After the revalidation: a client that holds the bytes needs no renderer.
+  if (rock::texture_pixels(params.textures) > 0 && !renderer_ready(res, "textured rocks")) return;
 
   auto generate_identity = [&]() -> Produced {
     const Work work = params.format == rock::Format::obj    ? Work::obj
@@ -446,14 +447,15 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
     if (const int pixels = rock::texture_pixels(params.textures); pixels > 0) {
       j["links"].erase("obj");  // OBJ has no place for the maps
       const rock::UvAtlas atlas = rock::make_uv_atlas(mesh, pixels);
+      const rock::AtlasStats stats = rock::atlas_stats(mesh, atlas);
       j["atlas"] = {{"texture_size", pixels},
-                    {"charts", atlas.stats.charts},
-                    {"utilisation", atlas.stats.utilisation},
-                    {"density_within_half_to_double", atlas.stats.density_within},
-                    {"density_spread", atlas.stats.density_spread},
-                    {"max_stretch", atlas.stats.max_stretch},
-                    {"texels_per_metre", atlas.stats.texels_per_metre},
-                    {"padding_texels", rock::kPaddingTexels}};
+                    {"charts", stats.charts},
+                    {"utilisation", stats.utilisation},
+                    {"density_within_half_to_double", stats.density_within},
+                    {"density_spread", stats.density_spread},
+                    {"max_stretch", stats.max_stretch},
+                    {"texels_per_metre", atlas.texels_per_metre},
+                    {"padding_texels", atlas.padding_texels}};
     }
     auto body = std::make_shared<Body>();
     body->bytes = j.dump(2) + "\n";

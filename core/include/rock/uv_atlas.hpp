@@ -16,14 +16,17 @@
 // chart's boundary around it, so a chart whose boundary segments do not cross and form exactly one
 // counter-clockwise loop (holes run clockwise) covers every point at most once. A piece that fails
 // is grown again from seed triangles, over neighbours within 53° of the seed's normal (stretch ≤
-// 1/0.6), at half its size until it passes; one triangle always does.
+// 1/0.6), at half its size until it passes; one triangle always does. Charts left with fewer than
+// 16 triangles then join the neighbour they border most where the union stays within 60° and
+// passes the same check (a very rough rock leaves hundreds of them between its caps).
 //
 // Charts are turned to their smallest bounding rectangle (an edge of the convex hull: rotating
 // calipers), scaled to one common texel density and skyline-packed (three sorted orders, then
 // random neighbour swaps of the best, from a fixed stream) into the unit square with a
 // gap of at least 4 texels (kPaddingTexels) between any two charts and 2 to the border at
-// `texture_size`, at the largest density that fits. Deterministic: additions, multiplications,
-// divisions and sqrt only.
+// `texture_size`, at the largest density that fits. (Only if that many charts do not fit at
+// any density does the gap shrink, to what fits: padding_texels.) Deterministic: additions,
+// multiplications, divisions and sqrt only.
 #pragma once
 
 #include <array>
@@ -44,21 +47,24 @@ struct UvChart {
   std::array<int, 4> texels{};  // its rectangle in the texture: x, y, width, height (with padding)
 };
 
+struct UvAtlas {
+  int texture_size = 0;
+  std::vector<std::uint32_t> chart;             // per triangle
+  std::vector<std::array<float, 2>> corner_uv;  // 3 per triangle, in [0, 1]
+  std::vector<UvChart> charts;
+  double texels_per_metre = 0;
+  int padding_texels = kPaddingTexels;  // the least gap between two charts (less only where
+                                        // kPaddingTexels would not fit every chart at any density)
+};
+
+// What a user asks about an atlas (/rock.json), measured from its UVs: not made with every atlas,
+// since an export needs none of it.
 struct AtlasStats {
   std::size_t charts = 0;
   double utilisation = 0;     // UV area of the triangles / the unit square
   double density_within = 0;  // share of the surface whose UV/3D area ratio is 0.5 … 2 × the mean
   double density_spread = 0;  // largest / smallest ratio over the middle 95 % of the triangles
   double max_stretch = 0;     // largest ratio of a triangle map's singular values
-  double texels_per_metre = 0;
-};
-
-struct UvAtlas {
-  int texture_size = 0;
-  std::vector<std::uint32_t> chart;             // per triangle
-  std::vector<std::array<float, 2>> corner_uv;  // 3 per triangle, in [0, 1]
-  std::vector<UvChart> charts;
-  AtlasStats stats;
 };
 
 UvAtlas make_uv_atlas(const Mesh& mesh, int texture_size);
