@@ -38,6 +38,9 @@ expect_error growth --growth 2,1
 expect_error base --base sphere
 expect_error k --k inf
 expect_error bogus --bogus 1
+expect_error textures --textures 300
+expect_error textures --textures 256 --format obj
+expect_error textures --textures 256 --lods true
 set +e; "$rockgen" --seed 1 -o "$dir/rock.stl" 2>/dev/null; rc=$?; set -e
 [ $rc -eq 2 ] || fail "unknown extension exit $rc"
 
@@ -47,4 +50,10 @@ grep -q -- "--iterations" <<< "$help" || fail "--help lacks --iterations"
 grep -q "0 … 8" <<< "$help" || fail "--help lacks ranges"
 grep -q -- "--tessellation" <<< "$help" || fail "--help lacks the chip parameters"
 grep -q -- "--preview" <<< "$help" || fail "--help lacks --preview"
+grep -q -- "--textures" <<< "$help" || fail "--help lacks --textures"
+
+# --textures N: the GLB carries three PNG maps, and says how the bake went.
+msg=$("$rockgen" --seed 2 --iterations 3 --textures 256 -o "$dir/textured.glb" 2>&1)
+[[ $msg == *"baked 256² maps"* ]] || fail "no bake line: $msg"
+[ "$(grep -ao 'image/png' "$dir/textured.glb" | wc -l)" -eq 3 ] || fail "the textured GLB does not hold 3 PNG images"
 echo "rockgen CLI: all checks passed"
