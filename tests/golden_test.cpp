@@ -36,8 +36,8 @@ const Golden kGolden[] = {
     {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x5b868b449de87719ull},
     {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa56f5665b9e3d0a1ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x6afd2d7d28228c4aull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xfa6c64bc4deddf35ull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x671b82ece47550full},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xe7f580dfaa53daa1ull},
 };
 
 std::string hex(std::uint64_t h) {

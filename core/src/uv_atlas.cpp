@@ -408,7 +408,8 @@ class AtlasBuilder {
       for (int rule = 0; rule < 3 + kShuffles; ++rule) {
         sort_by(rule);
         double a = lo, b = area > 0 ? size / std::sqrt(area) : 1;
-        if (a > 0 ? !pack_at(a, nullptr) : !pack_at(b * 1e-6, nullptr)) continue;
+        if (a == 0) a = b * 1e-6;  // the least density tried: below it every chart is a point
+        if (!pack_at(a, nullptr)) continue;
         for (int i = 0; i < 14; ++i) {  // to 1/16384 of the bound: a fraction of a texel
           const double mid = 0.5 * (a + b);
           (pack_at(mid, nullptr) ? a : b) = mid;
