@@ -91,10 +91,13 @@ void BM_VertexBuffer(benchmark::State& state) {
 }
 BENCHMARK(BM_VertexBuffer)->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
 
-// The vertex cache order of the exported buffer: ACMR (vertex shader runs per triangle with a
-// 16-entry FIFO cache; 3 is none reused, 0.5 the limit for large meshes) of the generator's own
-// triangle order and of the buffer after meshopt_optimizeVertexCache, for smooth normals (shared
-// vertices). The time is that of make_vertex_buffer, optimisation included.
+// The vertex cache order of the exported buffer: ACMR (vertex shader runs per triangle; 3 is none
+// reused, 0.5 the limit for large meshes) of the generator's own triangle order, of the exported
+// buffer (meshopt_optimizeVertexCacheFifo) and, for comparison, of meshopt_optimizeVertexCache
+// (Forsyth-style scoring) on the same triangles, under the cache models meshoptimizer's analyser
+// has: a 16-entry FIFO, AMD GCN (14 entries, 64-wide waves, 128-primitive groups), NVIDIA
+// (32/32/32) and Intel (128-entry FIFO). Smooth normals (shared vertices); the time is that of
+// make_vertex_buffer, optimisation included, and forsyth_ms that of the alternative alone.
 void BM_VertexCacheOrder(benchmark::State& state) {
   rock::Params p = icosa(static_cast<int>(state.range(0)));
   if (state.range(1)) {
@@ -103,19 +106,33 @@ void BM_VertexCacheOrder(benchmark::State& state) {
   }
   const rock::Mesh mesh = rock::generate(p);
   const rock::CreasedVertices split = rock::split_at_creases(mesh);
-  const auto before =
-      meshopt_analyzeVertexCache(split.corner_vertex.data(), split.corner_vertex.size(), split.source.size(), 16, 0, 0);
+  const std::vector<std::uint32_t>& original = split.corner_vertex;
+  const std::size_t n = split.source.size();
   rock::VertexBuffer vb;
   for (auto _ : state) {
     vb = rock::make_vertex_buffer(mesh, rock::Normals::smooth, 0);
     benchmark::DoNotOptimize(vb.indices.data());
   }
-  const auto after = meshopt_analyzeVertexCache(vb.indices.data(), vb.indices.size(), vb.vertex_count(), 16, 0, 0);
-  if (vb.vertex_count() != split.source.size()) state.SkipWithError("the optimised buffer lost or gained vertices");
+  if (vb.vertex_count() != n) state.SkipWithError("the optimised buffer lost or gained vertices");
+  std::vector<std::uint32_t> forsyth(original.size());
+  const auto t = Clock::now();
+  meshopt_optimizeVertexCache(forsyth.data(), original.data(), original.size(), n);
+  state.counters["forsyth_ms"] = std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  struct Model {
+    const char* name;
+    unsigned cache, warp, group;
+  };
+  for (const Model m : {Model{"fifo16", 16, 0, 0}, {"amd", 14, 64, 128}, {"nv", 32, 32, 32}, {"intel", 128, 0, 0}}) {
+    auto acmr = [&](const std::vector<std::uint32_t>& indices) {
+      return meshopt_analyzeVertexCache(indices.data(), indices.size(), n, m.cache, m.warp, m.group).acmr;
+    };
+    const std::string name = m.name;
+    if (name == "fifo16") state.counters["acmr_before"] = acmr(original);
+    state.counters["acmr_" + name] = acmr(vb.indices);
+    state.counters["forsyth_" + name] = acmr(forsyth);
+  }
   state.SetLabel(state.range(1) ? "chip" : "inflate");
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
-  state.counters["acmr_before"] = before.acmr;
-  state.counters["acmr_after"] = after.acmr;
 }
 BENCHMARK(BM_VertexCacheOrder)->Args({5, 0})->Args({7, 0})->Args({5, 1})->Unit(benchmark::kMicrosecond);
 

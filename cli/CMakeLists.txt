@@ -1,5 +1,5 @@
 # rockgen: the command-line generator. Without the renderer it has no --preview.
-add_executable(rockgen rockgen.cpp)
+add_executable(rockgen rockgen.cpp one_shot_heap.cpp)
 target_link_libraries(rockgen PRIVATE rock_core CLI11::CLI11)
 if(ROCK_BUILD_RENDER)
   target_link_libraries(rockgen PRIVATE rock_render)

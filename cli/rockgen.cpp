@@ -13,6 +13,7 @@
 #include <iostream>
 #include <map>
 
+#include "one_shot_heap.hpp"
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
@@ -114,6 +115,9 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  // About 110 bytes of heap per triangle at its peak (iterations 7: 36 MiB), with room for the
+  // encoder's buffers.
+  rockgen::reserve_huge_page_heap(160 * rock::triangle_count(params) + (8 << 20));
   const auto start = std::chrono::steady_clock::now();
   const rock::Mesh mesh = rock::generate(params);
 #ifdef ROCKGEN_WITH_RENDER

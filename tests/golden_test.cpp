@@ -14,30 +14,30 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 4;
+constexpr int kGoldenGeneratorVersion = 5;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x1553cdf6dcbd2af6ull},
+    {{{"seed", "42"}}, 0xed4bd64684353423ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0x6fb1d169de4c650eull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x9d6580d2cdba6819ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x27b393f1b97aa0cdull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xcaa528b051109c3cull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x2153760c5edd6fa3ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x7216085d6fecd8b3ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0xc1d956314f65a5daull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xfd5e0017698cd714ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xf21f80349743a8caull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xd65e2092b9245c76ull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x5b868b449de87719ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa56f5665b9e3d0a1ull},
+     0x4d114352cacb0745ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xd469b5a1f2eaa2e9ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xe20d44f43db16811ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x8aa208bf46b156b3ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x132cfed3e9ceb127ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xcdb9a5eb57fc8ca7ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x2ff112f64413c749ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xa0131caa5735ea07ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x9279496d56deb4c6ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x9287cf5243788391ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x4035d31e6fd1e064ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xe915e3ddfecd103full},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x671b82ece47550full},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xe7f580dfaa53daa1ull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x78844972901e9e77ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xc2f848f60378cf2eull},
 };
 
 std::string hex(std::uint64_t h) {

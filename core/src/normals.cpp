@@ -26,12 +26,17 @@ double cos_degrees(double degrees) {
   return sum;
 }
 
-// GPU order (meshoptimizer): triangles reordered for the post-transform vertex cache (Forsyth's
-// method), then vertices in the order the triangles first use them, so fetches stream.
+// GPU order (meshoptimizer): triangles reordered for a 16-entry post-transform vertex cache, then
+// vertices in the order the triangles first use them, so fetches stream. The FIFO optimiser, not
+// meshopt_optimizeVertexCache: on these meshes it is 6–7× faster (10 ms against 69 ms at 327,680
+// triangles, the larger part of a one-shot rockgen) and as good or better under every cache model
+// meshopt_analyzeVertexCache has but Intel's 128-entry one (README, "GPU order").
+constexpr unsigned kVertexCacheSize = 16;
+
 void optimize_for_gpu(VertexBuffer& vb) {
   const std::size_t n = vb.vertex_count();
   if (n == 0) return;
-  meshopt_optimizeVertexCache(vb.indices.data(), vb.indices.data(), vb.indices.size(), n);
+  meshopt_optimizeVertexCacheFifo(vb.indices.data(), vb.indices.data(), vb.indices.size(), n, kVertexCacheSize);
   std::vector<unsigned int> remap(n);
   meshopt_optimizeVertexFetchRemap(remap.data(), vb.indices.data(), vb.indices.size(), n);
   meshopt_remapIndexBuffer(vb.indices.data(), vb.indices.data(), vb.indices.size(), remap.data());

@@ -19,8 +19,9 @@
 
 namespace rock {
 
-inline constexpr int kGeneratorVersion =
-    4;  // 3: shape, chip boxes by seed, creases, materials, physics, GPU order; 4: textures
+// 3: shape, chip boxes by seed, creases, materials, physics, GPU order; 4: textures; 5: the FIFO
+// vertex cache order
+inline constexpr int kGeneratorVersion = 5;
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,
