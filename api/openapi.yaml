@@ -343,6 +343,8 @@ paths:
                       refused: {type: integer, description: Turned away with 503 at --max-connections or at the head-bytes limit.}
                       head_timeouts: {type: integer, description: Heads that did not arrive within --read-timeout (408).}
                       oversize_heads: {type: integer, description: Heads over the size limits (431 from the gate).}
+                      served_inline: {type: integer, description: Requests answered on the gate's own thread (cached bodies up to 256 KiB, revalidations, health checks).}
+                      deferred: {type: integer, description: Requests tried on the gate's thread that needed a worker (a miss, a larger body).}
                       limit: {type: integer}
   /metrics:
     get:
@@ -350,7 +352,7 @@ paths:
       operationId: getMetrics
       responses:
         '200':
-          description: rockd_requests_total, rockd_request_duration_seconds, rockd_generation_duration_seconds, rockd_generations_total, rockd_cache_*, rockd_inflight_generations, rockd_queued_generations, rockd_rejected_total, rockd_resident_memory_bytes, rockd_anonymous_memory_bytes, rockd_memory_budget_bytes, rockd_malloc_trims_total, rockd_occlusion_cache_*, rockd_connections_open, rockd_connections_waiting, rockd_connections_accepted_total, rockd_connections_refused_total, rockd_head_timeouts_total, rockd_oversize_heads_total.
+          description: rockd_requests_total, rockd_request_duration_seconds, rockd_generation_duration_seconds, rockd_generations_total, rockd_cache_*, rockd_inflight_generations, rockd_queued_generations, rockd_rejected_total, rockd_resident_memory_bytes, rockd_anonymous_memory_bytes, rockd_memory_budget_bytes, rockd_malloc_trims_total, rockd_occlusion_cache_*, rockd_connections_open, rockd_connections_waiting, rockd_connections_accepted_total, rockd_connections_refused_total, rockd_head_timeouts_total, rockd_oversize_heads_total, rockd_gate_inline_total, rockd_gate_deferred_total.
           content:
             text/plain: {schema: {type: string}}
   /params.json:

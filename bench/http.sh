@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # HTTP benchmark of rockd against nginx serving the same bytes, with wrk, on loopback.
 #   bench/http.sh [seconds-per-run]      (default 10; needs scripts/build first)
+#   ROCKD=… ROCKGEN=… bench/http.sh 5    another build of both, for a before/after pair
 # (a) cached GLB hits at 64 connections, rockd vs nginx: requests/s and their ratio;
 # (b) p50/p99 latency of both; (c) cold misses for distinct seeds at iterations 4, at 64
 # connections (queueing on the cores) and at 2 (the latency of one miss).
@@ -21,10 +22,10 @@ trap cleanup EXIT
 . bench/wrk.sh
 
 query="seed=42&iterations=4"
-build/bin/rockgen -q --seed 42 --iterations 4 -o "$dir/rock.glb"
+"${ROCKGEN:-build/bin/rockgen}" -q --seed 42 --iterations 4 -o "$dir/rock.glb"
 mkdir -p "$dir/www" && cp "$dir/rock.glb" "$dir/www/rock.glb"
 
-build/bin/rockd --port $rockd_port --log-level warn > "$dir/rockd.log" 2>&1 &
+"${ROCKD:-build/bin/rockd}" --port $rockd_port --log-level warn > "$dir/rockd.log" 2>&1 &
 pids+=($!)
 static_nginx_conf "$dir" "$nginx_port" > "$dir/nginx.conf"
 nginx -c "$dir/nginx.conf" -p "$dir" &

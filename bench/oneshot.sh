@@ -4,7 +4,8 @@
 # the file), beside /bin/true, the cost of starting any process on this machine, measured in the
 # same run with the same clock.
 #
-#   bench/oneshot.sh 21        # after scripts/build; prints a Markdown table
+#   bench/oneshot.sh 21                        # after scripts/build; prints a Markdown table
+#   ROCKGEN=/tmp/old/build/bin/rockgen bench/oneshot.sh 21   # another build, for before/after
 #
 # It proves what it measured: every run must exit 0 and write the same bytes as the first run of
 # its case (SHA-256 of the file, checked after each run), and the triangle counts come from
@@ -12,7 +13,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-21}
-rockgen=build/bin/rockgen
+rockgen=${ROCKGEN:-build/bin/rockgen}  # ROCKGEN=… times another build (a before/after pair)
 [ -x "$rockgen" ] || { echo "oneshot: build first (scripts/build)" >&2; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

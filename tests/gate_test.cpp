@@ -113,6 +113,75 @@ TEST(Gate, KeepsAConnectionAliveBetweenRequests) {
   EXPECT_EQ(s.server().gate_stats().accepted, 1u);
 }
 
+// The gate answers cached rocks on its own thread: with the only worker busy making a rock (an
+// OBJ at 327,680 triangles, gzipped: a second or so), a cached one is answered at once, and the
+// rock being made is not. Requests are recorded once, where they are served.
+TEST(Gate, CachedHitsNeedNoWorker) {
+  ServiceConfig config;
+  config.threads = 1;
+  RunningServer s(config);
+  int status = 0;
+  answer_ms(s.port(), "/rock?seed=7&iterations=3", &status);  // cached from now on
+  ASSERT_EQ(status, 200);
+  const GateStats before = s.server().gate_stats();
+
+  Socket slow(s.port());
+  slow.send_all("GET /rock?seed=8&iterations=7&format=obj HTTP/1.1\r\nHost: x\r\nAccept-Encoding: gzip\r\n\r\n");
+  for (int i = 0; i < 400 && s.server().gate_stats().deferred == before.deferred; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_EQ(s.server().gate_stats().deferred, before.deferred + 1) << "the miss went to the worker";
+
+  Socket hit(s.port());
+  hit.send_all(get("/rock?seed=7&iterations=3"));
+  const std::string answer = hit.read_response();
+  EXPECT_EQ(status_of(answer), 200);
+  EXPECT_NE(answer.find("X-Cache: HIT"), std::string::npos);
+  EXPECT_FALSE(slow.has_bytes()) << "the rock being made was answered before the cached one";
+  // (counted just after its bytes left)
+  for (int i = 0; i < 400 && s.server().gate_stats().served_inline == before.served_inline; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(s.server().gate_stats().served_inline, before.served_inline + 1);
+
+  EXPECT_EQ(status_of(slow.read_response()), 200);
+  EXPECT_EQ(s.server().gate_stats().deferred, before.deferred + 1);
+  const std::string metrics = s.raw(get("/metrics"));
+  EXPECT_NE(metrics.find("rockd_requests_total{route=\"/rock\",status=\"200\"} 3\n"), std::string::npos)
+      << "each request counted once: " << metrics.substr(0, 2000);
+}
+
+// A client that reads a cached answer slowly gets all of it, in order, from a worker that sends
+// what its socket did not take at once; meanwhile the gate goes on answering everyone else.
+// (Small socket buffers on both sides, so that the gate's one send cannot take the answer.)
+TEST(Gate, ASlowReaderOfAHitGetsEveryByteAndHoldsNoOneUp) {
+  ServiceConfig config;
+  config.threads = 1;
+  RunningServer s(config, nullptr, [](GateConfig& g) { g.send_buffer_bytes = 8192; });
+  const std::string target = "/rock?seed=5&iterations=5&compress=quantize";  // 248,812 bytes, sent inline
+  const std::string expected = s.raw(get(target));
+  ASSERT_EQ(status_of(expected), 200);
+
+  const std::string small = "/rock?seed=5&iterations=1";  // fits the small socket buffer
+  ASSERT_EQ(status_of(s.raw(get(small))), 200);
+
+  Socket slow(s.port(), 10, 4096);
+  slow.send_all(get(target));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // it reads nothing yet
+  // The only worker now waits for the slow reader to take the rest; the gate still answers.
+  int status = 0;
+  EXPECT_LT(answer_ms(s.port(), "/healthz", &status), 1000.0);
+  EXPECT_EQ(status, 200);
+  EXPECT_LT(answer_ms(s.port(), small, &status), 1000.0);
+  EXPECT_EQ(status, 200);
+
+  std::string got = slow.read_response();
+  const auto body = [](const std::string& r) { return r.substr(r.find("\r\n\r\n") + 4); };
+  ASSERT_EQ(status_of(got), 200);
+  EXPECT_EQ(body(got).size(), body(expected).size());
+  EXPECT_TRUE(body(got) == body(expected)) << "the bytes of the slow answer differ";
+  slow.send_all(get("/healthz"));  // and the connection is still good for the next request
+  EXPECT_EQ(status_of(slow.read_response()), 200);
+}
+
 TEST(Gate, AnIncompleteHeadGets408AtTheDeadline) {
   ServiceConfig config;
   config.read_timeout_s = 1;

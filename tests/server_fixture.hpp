@@ -4,9 +4,11 @@
 #include <arpa/inet.h>
 #include <httplib.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -19,7 +21,9 @@ namespace rockd::test {
 // A client socket on loopback, closed on destruction.
 class Socket {
  public:
-  explicit Socket(int port, int timeout_s = 10) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+  // receive_buffer > 0: SO_RCVBUF before connecting, for a client that takes bytes slowly.
+  explicit Socket(int port, int timeout_s = 10, int receive_buffer = 0) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    if (receive_buffer > 0) setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<uint16_t>(port));
@@ -43,6 +47,11 @@ class Socket {
     return true;
   }
   void half_close() { shutdown(fd_, SHUT_WR); }
+  // Whether any answer has started to arrive, without waiting.
+  bool has_bytes() const {
+    pollfd p{fd_, POLLIN, 0};
+    return !pending_.empty() || (poll(&p, 1, 0) > 0 && (p.revents & POLLIN));
+  }
   // Everything until the server closes (or the timeout).
   std::string read_all() {
     std::string out;
@@ -82,9 +91,12 @@ class Socket {
 
 class RunningServer {
  public:
-  explicit RunningServer(ServiceConfig config = {}, std::shared_ptr<rock::render::RenderPool> renderer = nullptr) {
+  explicit RunningServer(ServiceConfig config = {}, std::shared_ptr<rock::render::RenderPool> renderer = nullptr,
+                         const std::function<void(GateConfig&)>& adjust_gate = {}) {
     config.access_log = false;
-    server_ = std::make_unique<GatedServer>(gate_config(config));
+    GateConfig gate = gate_config(config);
+    if (adjust_gate) adjust_gate(gate);
+    server_ = std::make_unique<GatedServer>(gate);
     service_ = std::make_unique<RockService>(config, std::move(renderer));
     service_->install(*server_);
     port_ = server_->bind_to_any_port("127.0.0.1");

@@ -12,9 +12,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -40,6 +42,17 @@ constexpr std::size_t kSmallWrite = 4096, kCoalesceBytes = 64 * 1024;
 constexpr std::size_t kHeaderLineBytes = 8192;
 // What an empty std::string holds without allocating (15 in libstdc++).
 const std::size_t kInlineCapacity = std::string().capacity();
+// Requests answered inline per readiness event of one connection (pipelined ones), so that one
+// client cannot keep the gate from the others.
+constexpr int kInlineRounds = 8;
+
+// The inline attempt running on this thread; only the gate's thread ever has one.
+struct InlineAttempt {
+  bool active = false;
+  bool deferred = false;
+  std::shared_ptr<const void> owner;  // keeps the body being sent alive (keep_until_sent)
+};
+thread_local InlineAttempt t_inline;
 
 // A complete answer written by the gate itself, for requests that never reach a worker.
 std::string canned_answer(int status, const std::string& detail, bool retry) {
@@ -61,6 +74,18 @@ bool wait_for(int fd, short events, std::chrono::milliseconds timeout) {
   do r = poll(&p, 1, static_cast<int>(timeout.count()));
   while (r < 0 && errno == EINTR);
   return r > 0 && (p.revents & (events | POLLHUP | POLLERR)) != 0 && (p.revents & POLLNVAL) == 0;
+}
+
+// Sends what the socket takes now, without waiting; the bytes sent, or -1 when the connection broke.
+ssize_t send_now(int fd, iovec* iov, int count) {
+  msghdr msg{};
+  msg.msg_iov = iov;
+  msg.msg_iovlen = static_cast<std::size_t>(count);
+  ssize_t n;
+  do n = sendmsg(fd, &msg, MSG_NOSIGNAL | MSG_DONTWAIT);
+  while (n < 0 && errno == EINTR);
+  if (n < 0) return errno == EAGAIN || errno == EWOULDBLOCK ? 0 : -1;
+  return n;
 }
 
 // Writes every byte of the iovecs, waiting for room up to `timeout` each time the socket is full.
@@ -135,6 +160,20 @@ struct Connection {
   bool lingering = false;  // answered by the gate; reading until the client closes, then closing
   std::size_t served = 0;
   std::size_t counted = 0;  // heap bytes of `in` that the gate counts for it while parked
+  // The tail of an answer made on the gate's thread that the socket did not take at once: copied
+  // bytes (the head), then a view of the body that `unsent_owner` keeps alive, so that a slow
+  // reader of a cached rock holds a reference, not a copy. A worker sends it, then closes the
+  // connection if close_after_unsent.
+  std::string unsent;
+  std::string_view unsent_body;
+  std::shared_ptr<const void> unsent_owner;
+  bool close_after_unsent = false;
+  bool has_unsent() const { return !unsent.empty() || !unsent_body.empty(); }
+  void drop_unsent() {
+    std::string().swap(unsent);
+    unsent_body = {};
+    unsent_owner.reset();
+  }
   std::string remote_ip, local_ip;
   int remote_port = 0, local_port = 0;
 
@@ -167,14 +206,21 @@ struct Connection {
 };
 
 // httplib's view of a connection while a worker serves it: reads come from the connection's
-// buffer first, writes gather in a response buffer and leave in as few sends as possible.
+// buffer first, writes gather in a response buffer and leave in as few sends as possible. On the
+// gate's thread (`on_gate`) it never waits: reads end with the buffer, and what the socket does
+// not take at once goes to the connection's `unsent` for a worker.
 class GateStream final : public httplib::Stream {
  public:
-  GateStream(Connection& c, const GateConfig& config) : c_(c), config_(config) {}
+  GateStream(Connection& c, const GateConfig& config, bool on_gate = false)
+      : c_(c), config_(config), on_gate_(on_gate) {}
 
   // A half-closed client (peer_done) is still writable: it waits for its answer.
-  bool is_readable() const override { return c_.buffered() > 0 || wait_for(c_.fd, POLLIN, config_.read_timeout); }
-  bool is_writable() const override { return !broken_ && wait_for(c_.fd, POLLOUT, config_.write_timeout); }
+  bool is_readable() const override {
+    return c_.buffered() > 0 || (!on_gate_ && wait_for(c_.fd, POLLIN, config_.read_timeout));
+  }
+  bool is_writable() const override {
+    return !broken_ && (on_gate_ || wait_for(c_.fd, POLLOUT, config_.write_timeout));
+  }
 
   ssize_t read(char* ptr, size_t size) override {
     if (c_.buffered() > 0) {
@@ -183,7 +229,7 @@ class GateStream final : public httplib::Stream {
       c_.pos += n;
       return static_cast<ssize_t>(n);
     }
-    if (c_.peer_done || !wait_for(c_.fd, POLLIN, config_.read_timeout)) return -1;
+    if (on_gate_ || c_.peer_done || !wait_for(c_.fd, POLLIN, config_.read_timeout)) return -1;
     ssize_t n;
     do n = recv(c_.fd, ptr, size, 0);
     while (n < 0 && errno == EINTR);
@@ -192,6 +238,7 @@ class GateStream final : public httplib::Stream {
   }
 
   ssize_t write(const char* ptr, size_t size) override {
+    if (t_inline.deferred) return static_cast<ssize_t>(size);  // a worker answers this request
     if (broken_) return -1;
     // Small writes (the head, chunk framing) gather; a body goes out from its own buffer, after
     // whatever gathered, in the same sendmsg: no copy of the body, one call for head and body.
@@ -200,8 +247,7 @@ class GateStream final : public httplib::Stream {
       return static_cast<ssize_t>(size);
     }
     iovec iov[2] = {{out_.data(), out_.size()}, {const_cast<char*>(ptr), size}};
-    const bool ok = out_.empty() ? send_all(c_.fd, iov + 1, 1, config_.write_timeout)
-                                 : send_all(c_.fd, iov, 2, config_.write_timeout);
+    const bool ok = on_gate_ ? send_or_keep(iov, 2) : send_all(c_.fd, iov, 2, config_.write_timeout);
     out_.clear();
     if (!ok) broken_ = true;
     return ok ? static_cast<ssize_t>(size) : -1;
@@ -209,9 +255,9 @@ class GateStream final : public httplib::Stream {
 
   // Sends what is still buffered; false when the client stopped taking bytes.
   bool flush() {
-    if (!out_.empty() && !broken_) {
+    if (!out_.empty() && !broken_ && !t_inline.deferred) {
       iovec iov{out_.data(), out_.size()};
-      if (!send_all(c_.fd, &iov, 1, config_.write_timeout)) broken_ = true;
+      if (!(on_gate_ ? send_or_keep(&iov, 1) : send_all(c_.fd, &iov, 1, config_.write_timeout))) broken_ = true;
       out_.clear();
     }
     return !broken_;
@@ -228,11 +274,70 @@ class GateStream final : public httplib::Stream {
   socket_t socket() const override { return c_.fd; }
 
  private:
+  // On the gate: sends what the socket takes now and keeps the rest, in order, for a worker. The
+  // body (the last, large part) is kept by reference when its owner is known, else copied.
+  bool send_or_keep(iovec* iov, int count) {
+    std::size_t sent = 0;
+    if (!c_.has_unsent()) {
+      const ssize_t n = send_now(c_.fd, iov, count);
+      if (n < 0) return false;
+      sent = static_cast<std::size_t>(n);
+    }
+    if (!c_.unsent_body.empty()) {  // something follows the body: keep it all as bytes
+      c_.unsent.append(c_.unsent_body);
+      c_.unsent_body = {};
+      c_.unsent_owner.reset();
+    }
+    for (int i = 0; i < count; ++i) {
+      const std::size_t skip = std::min(sent, iov[i].iov_len);
+      const std::string_view rest(static_cast<const char*>(iov[i].iov_base) + skip, iov[i].iov_len - skip);
+      sent -= skip;
+      if (rest.empty()) continue;
+      if (i == count - 1 && iov[i].iov_len > kSmallWrite && t_inline.owner) {
+        c_.unsent_body = rest;
+        c_.unsent_owner = t_inline.owner;
+      } else {
+        c_.unsent.append(rest);
+      }
+    }
+    return true;
+  }
+
   Connection& c_;
   const GateConfig& config_;
+  const bool on_gate_;
   std::string out_;
   bool broken_ = false;
 };
+
+// Whether a complete head may be answered on the gate's thread: a GET or HEAD that announces no
+// body, on a path the filter takes. Header names are matched without regard to case.
+bool inline_candidate(const Connection& c, const std::function<bool(std::string_view, std::string_view)>& filter) {
+  if (!filter) return false;
+  const std::string_view head(c.in.data() + c.pos, c.buffered());
+  const std::size_t line_end = head.find("\r\n");
+  if (line_end == std::string_view::npos) return false;
+  const std::string_view line = head.substr(0, line_end);
+  const std::size_t sp1 = line.find(' '), sp2 = line.rfind(' ');
+  if (sp1 == std::string_view::npos || sp2 <= sp1) return false;
+  const std::string_view method = line.substr(0, sp1), target = line.substr(sp1 + 1, sp2 - sp1 - 1);
+  if (method != "GET" && method != "HEAD") return false;
+  const std::size_t end = head.find("\r\n\r\n");
+  if (end == std::string_view::npos) return false;  // a bare-LF head: httplib's own path
+  for (std::size_t at = line_end + 2; at < end;) {
+    const std::size_t next = head.find("\r\n", at);
+    const std::string_view h = head.substr(at, next - at);
+    auto starts = [&](std::string_view name) {
+      if (h.size() < name.size()) return false;
+      for (std::size_t i = 0; i < name.size(); ++i)
+        if (std::tolower(static_cast<unsigned char>(h[i])) != name[i]) return false;
+      return true;
+    };
+    if (starts("content-length:") || starts("transfer-encoding:")) return false;
+    at = next + 2;
+  }
+  return filter(method, target.substr(0, target.find('?')));
+}
 
 }  // namespace
 
@@ -288,6 +393,8 @@ class GatedServer::Gate {
     fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
     const int one = 1;
     setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    if (config_.send_buffer_bytes > 0)
+      setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &config_.send_buffer_bytes, sizeof config_.send_buffer_bytes);
     auto c = std::make_unique<Connection>(fd);
     address_of(fd, true, c->remote_ip, c->remote_port);
     address_of(fd, false, c->local_ip, c->local_port);
@@ -309,6 +416,8 @@ class GatedServer::Gate {
     s.refused = refused_.load();
     s.head_timeouts = head_timeouts_.load();
     s.oversize_heads = oversize_.load();
+    s.served_inline = served_inline_.load();
+    s.deferred = deferred_.load();
     return s;
   }
 
@@ -463,6 +572,7 @@ class GatedServer::Gate {
     }
     if (c->head_complete()) {
       c->peer_done = eof;
+      if (inline_candidate(*c, server_.inline_filter_)) return serve_inline(c);
       return ready(take_parked(c));
     }
     if (c->buffered() > config_.max_head_bytes) {
@@ -477,6 +587,53 @@ class GatedServer::Gate {
       ++refused_;
       return answer_and_linger(c, canned_answer(503, "rockd holds too many unfinished request heads; retry", true));
     }
+  }
+
+  // Answers the complete heads of a parked connection on this thread while they are inline
+  // candidates; the first one a handler defers (or that is no candidate) goes to a worker. The
+  // connection stays registered with epoll throughout.
+  void serve_inline(Connection* c) {
+    for (int round = 0; round < kInlineRounds; ++round) {
+      if (c->has_long_header_line(kHeaderLineBytes) || !inline_candidate(*c, server_.inline_filter_)) break;
+      const std::size_t start = c->pos;
+      const bool last = draining_ || stopping_ || c->served + 1 >= config_.keep_alive_max;
+      bool closed = false, ok, sent, deferred;
+      {
+        t_inline = {true, false, nullptr};
+        GateStream stream(*c, config_, true);
+        ok = server_.process_request(stream, last, closed, nullptr);
+        sent = stream.flush();
+        deferred = t_inline.deferred;
+        t_inline = {};
+      }
+      if (deferred) {
+        ++deferred_;
+        c->pos = start;  // the request, untouched, for a worker
+        c->scanned = 0;
+        c->drop_unsent();
+        break;
+      }
+      ++served_inline_;
+      ++c->served;
+      c->compact();
+      const bool done = !ok || !sent || closed || last;
+      if (c->has_unsent()) {  // the socket is full: a worker sends the rest, then goes on
+        c->close_after_unsent = done;
+        return dispatch(take_parked(c));
+      }
+      if (done) return finish(take_parked(c));
+      if (c->peer_done && !(c->buffered() > 0 && c->head_complete())) return finish(take_parked(c));
+      c->idle = c->buffered() == 0;
+      c->deadline = Clock::now() + (c->idle ? config_.keep_alive_timeout : config_.head_timeout);
+      if (c->idle) {
+        std::string().swap(c->in);
+        recount(c);
+        return;  // parked, waiting for its next request
+      }
+      recount(c);
+      if (!c->head_complete()) return;  // the start of a pipelined request: parked until the rest
+    }
+    ready(take_parked(c));
   }
 
   // A connection with a complete head: to a worker, unless a header line is over httplib's limit.
@@ -544,6 +701,14 @@ class GatedServer::Gate {
   }
 
   void serve(std::unique_ptr<Connection> c) {
+    if (c->has_unsent()) {  // the end of an answer the gate made: first that, then the rest
+      iovec iov[2] = {{c->unsent.data(), c->unsent.size()},
+                      {const_cast<char*>(c->unsent_body.data()), c->unsent_body.size()}};
+      const bool sent = send_all(c->fd, iov, 2, config_.write_timeout);
+      c->drop_unsent();
+      if (!sent || c->close_after_unsent || stopping_) return finish(std::move(c));
+      if (!(c->buffered() > 0 && c->head_complete())) return keep_alive(std::move(c));
+    }
     GateStream stream(*c, config_);
     // A client that half-closed may have pipelined more requests: each is answered, then the
     // connection closes (its answers end at their Content-Length, so no Connection: close needed).
@@ -554,6 +719,12 @@ class GatedServer::Gate {
     ++c->served;
     c->compact();
     if (!ok || !sent || closed || last || stopping_) return finish(std::move(c));
+    keep_alive(std::move(c));
+  }
+
+  // After an answer on a connection that stays open: back to the gate, to wait for (or read the
+  // rest of) its next request.
+  void keep_alive(std::unique_ptr<Connection> c) {
     if (c->peer_done && !(c->buffered() > 0 && c->head_complete())) return finish(std::move(c));
     c->idle = c->buffered() == 0;
     if (c->idle) std::string().swap(c->in);  // an idle connection waits with no buffer at all
@@ -566,7 +737,8 @@ class GatedServer::Gate {
   int epoll_ = -1, wake_ = -1;
   std::atomic<bool> stopping_{false}, draining_{false};
   std::atomic<std::size_t> open_{0}, waiting_{0};
-  std::atomic<std::uint64_t> accepted_{0}, refused_{0}, head_timeouts_{0}, oversize_{0};
+  std::atomic<std::uint64_t> accepted_{0}, refused_{0}, head_timeouts_{0}, oversize_{0}, served_inline_{0},
+      deferred_{0};
 
   std::unordered_map<Connection*, std::unique_ptr<Connection>> parked_;  // gate thread only
   std::size_t parked_bytes_ = 0;               // gate thread only: capacity of the parked connections' buffers
@@ -602,6 +774,22 @@ void GatedServer::widen_listen_backlog(int backlog) {
 GateStats GatedServer::gate_stats() const { return gate_->stats(); }
 
 void GatedServer::begin_drain() { gate_->begin_drain(); }
+
+void GatedServer::set_inline_filter(std::function<bool(std::string_view, std::string_view)> filter) {
+  inline_filter_ = std::move(filter);
+}
+
+bool GatedServer::serving_inline() { return t_inline.active; }
+
+void GatedServer::defer_to_worker() {
+  if (t_inline.active) t_inline.deferred = true;
+}
+
+void GatedServer::keep_until_sent(std::shared_ptr<const void> owner) {
+  if (t_inline.active) t_inline.owner = std::move(owner);
+}
+
+bool GatedServer::deferred() { return t_inline.deferred; }
 
 bool GatedServer::process_and_close_socket(socket_t sock) {
   gate_->admit(sock);

@@ -105,6 +105,10 @@ std::string Metrics::prometheus_text(const Snapshot& s) const {
            std::to_string(s.gate->head_timeouts));
     metric("rockd_oversize_heads_total", "counter", "Request heads over the size limit (431).",
            std::to_string(s.gate->oversize_heads));
+    metric("rockd_gate_inline_total", "counter", "Requests answered on the gate's thread (cached hits, no worker).",
+           std::to_string(s.gate->served_inline));
+    metric("rockd_gate_deferred_total", "counter", "Requests tried on the gate's thread, then handed to a worker.",
+           std::to_string(s.gate->deferred));
   }
   metric("rockd_inflight_generations", "gauge", "Generations running now.", std::to_string(s.inflight));
   metric("rockd_queued_generations", "gauge", "Requests waiting for a generation slot.", std::to_string(s.queued));

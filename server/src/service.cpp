@@ -3,6 +3,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "rock/canonical_key.hpp"
@@ -28,6 +29,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 // Bytes handed to the socket per provider call: large, so a cached body goes out in few syscalls.
 constexpr std::size_t kChunk = 1 << 20;
+// Cached bodies up to this size are sent by the gate's own thread (GatedServer: inline
+// requests); larger ones by a worker, which can wait for a slow reader without copying.
+constexpr std::size_t kInlineBodyBytes = 256 << 10;
+// The routes whose handlers, run on the gate's thread, only parse, look up and send, deferring
+// to a worker (in obtain() and send_body()) whenever they would make something or wait.
+constexpr std::string_view kInlineRoutes[] = {
+    "/rock", "/rock.json", "/rock/preview.png", "/rock/collider.json", "/rock/collider.obj", "/healthz"};
 constexpr const char* kImmutable = "public, max-age=31536000, immutable";
 
 // The route table: exact paths for GET and HEAD, also the labels of the metrics and the paths
@@ -87,6 +95,10 @@ std::string canonical_query(const rock::Params& p) {
 
 // Sends an immutable cached body: headers, then the bytes in chunks from the shared buffer.
 void send_body(const httplib::Request& req, httplib::Response& res, const BodyPtr& body, bool hit) {
+  if (GatedServer::serving_inline()) {
+    if (body->bytes.size() > kInlineBodyBytes) return GatedServer::defer_to_worker();
+    GatedServer::keep_until_sent(body);
+  }
   res.set_header("ETag", body->etag);
   res.set_header("Cache-Control", kImmutable);
   res.set_header("X-Cache", hit ? "HIT" : "MISS");
@@ -170,6 +182,12 @@ RockService::Produced RockService::overloaded() {
 RockService::Produced RockService::obtain(LruCache<Body>& cache, const std::string& cache_key,
                                           const std::function<Produced()>& produce) {
   if (BodyPtr hit = cache.get(cache_key)) return {hit, 200, true};
+  if (GatedServer::serving_inline()) {  // making it takes a worker
+    GatedServer::defer_to_worker();
+    Produced deferred;
+    deferred.deferred = true;
+    return deferred;
+  }
   auto outcome = flights_.run(
       cache_key,
       [&] {
@@ -350,6 +368,7 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
       return {std::move(body), 200};
     });
   }
+  if (got.deferred) return;
   if (!got.body) {
     if (got.detail.empty()) return send_overloaded(res);
     if (got.status == 503) res.set_header("Retry-After", "1");
@@ -465,6 +484,7 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
     body->key = key.hex();
     return {std::move(body), 200};
   });
+  if (got.deferred) return;
   if (!got.body) return send_overloaded(res);
   res.set_header("Vary", "Host");
   send_body(req, res, got.body, got.hit);
@@ -524,6 +544,7 @@ void RockService::handle_collider(const httplib::Request& req, httplib::Response
     body->key = key.hex();
     return {std::move(body), 200};
   });
+  if (got.deferred) return;
   if (!got.body) return send_overloaded(res);
   send_body(req, res, got.body, got.hit);
 }
@@ -584,6 +605,8 @@ nlohmann::json RockService::connections_json() const {
           {"refused", g.refused},
           {"head_timeouts", g.head_timeouts},
           {"oversize_heads", g.oversize_heads},
+          {"served_inline", g.served_inline},
+          {"deferred", g.deferred},
           {"limit", gate_->gate_config().max_connections}};
 }
 
@@ -665,6 +688,7 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
     body->filename = "rock-" + cache_key;
     return {std::move(body), 200};
   });
+  if (got.deferred) return;
   if (!got.body) {
     if (got.status == 503) res.set_header("Retry-After", "1");
     return send_problem(res, got.status, got.detail.empty() ? "the preview queue is full; retry shortly" : got.detail);
@@ -696,10 +720,14 @@ GateConfig gate_config(const ServiceConfig& config) {
 
 void RockService::install(GatedServer& server) {
   gate_ = &server;
+  server.set_inline_filter([](std::string_view, std::string_view path) {
+    return std::find(std::begin(kInlineRoutes), std::end(kInlineRoutes), path) != std::end(kInlineRoutes);
+  });
   server.set_logger([this](const httplib::Request& q, const httplib::Response& r) {
     const double seconds = t_routed ? seconds_since(t_request_start) : 0.0;
     if (t_routed) --active_;
     t_routed = false;
+    if (GatedServer::deferred()) return;  // the worker that serves it records it
     record(q, r, seconds);
     if (config_.access_log) log_access(q, r, seconds);
   });

@@ -16,6 +16,15 @@
 //   - a connection cap: beyond `max_connections` open, a new connection gets 503 and is closed.
 // Answers are written from one buffer per response (head and body in one send where they fit),
 // and a client that half-closes after a complete request still gets its answer.
+//
+// Requests that are cheap to answer need no worker at all. For a GET or HEAD without a body whose
+// path the inline filter accepts, the gate runs httplib's request processing itself, on its own
+// thread, with a stream that never waits: reads come only from the buffered head, writes go out
+// with MSG_DONTWAIT. A handler that finds it would have to wait (generate a rock, render, send a
+// large body) calls defer_to_worker() and returns; the gate then drops whatever that attempt
+// produced and hands the untouched request to a worker, as for every other request. A cached
+// hit so costs no thread hand-off, no epoll re-registration and no copy; if the socket cannot
+// take the whole answer at once, a worker sends the rest.
 #pragma once
 
 #include <httplib.h>
@@ -23,7 +32,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <string_view>
 
 namespace rockd {
 
@@ -40,6 +51,8 @@ struct GateConfig {
   // past this, the connection whose bytes arrive is answered 503, so 10,000 connections that
   // each send 47 KiB and stop cannot take 470 MB.
   std::size_t max_waiting_bytes = 32u << 20;
+  // SO_SNDBUF of accepted sockets; 0 leaves the kernel's autotuning (loopback takes megabytes).
+  int send_buffer_bytes = 0;
 };
 
 struct GateStats {
@@ -50,6 +63,8 @@ struct GateStats {
   std::uint64_t refused = 0;      // turned away at max_connections or max_waiting_bytes
   std::uint64_t head_timeouts = 0;
   std::uint64_t oversize_heads = 0;
+  std::uint64_t served_inline = 0;  // answered on the gate's thread
+  std::uint64_t deferred = 0;       // tried there, then handed to a worker
 };
 
 class GatedServer : public httplib::Server {
@@ -69,6 +84,20 @@ class GatedServer : public httplib::Server {
   // From now on every answer closes its connection, and connections waiting in the gate close.
   void begin_drain();
 
+  // Which requests the gate may try on its own thread (method "GET" or "HEAD", the path without
+  // its query); none until this is set. Set before listening.
+  void set_inline_filter(std::function<bool(std::string_view method, std::string_view path)> filter);
+  // In a handler: whether this request runs on the gate's thread, where nothing may wait.
+  static bool serving_inline();
+  // In a handler running inline: give this request to a worker instead (the handler returns; its
+  // answer and its call of the logger are discarded).
+  static void defer_to_worker();
+  // In the logger: whether the request was deferred (a worker will serve and log it).
+  static bool deferred();
+  // In a handler running inline: the owner of the body it answers with, kept alive (instead of
+  // the body copied) should the socket not take the whole answer at once.
+  static void keep_until_sent(std::shared_ptr<const void> owner);
+
  private:
   // Called by httplib's accept loop (through an inline task queue) for each accepted socket:
   // parks it in the gate and returns at once.
@@ -77,6 +106,7 @@ class GatedServer : public httplib::Server {
   class Gate;
   friend class Gate;
   GateConfig config_;
+  std::function<bool(std::string_view, std::string_view)> inline_filter_;
   std::unique_ptr<Gate> gate_;
 };
 

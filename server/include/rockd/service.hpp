@@ -108,9 +108,10 @@ class RockService {
     Produced(BodyPtr b, int s, bool h = false, std::string d = {})
         : body(std::move(b)), status(s), hit(h), detail(std::move(d)) {}
     BodyPtr body;
-    int status = 200;    // 503 when no generation slot was free in time
-    bool hit = false;    // served from the cache without waiting for a generation
-    std::string detail;  // why there is no body; the same for every waiter of a flight
+    int status = 200;       // 503 when no generation slot was free in time
+    bool hit = false;       // served from the cache without waiting for a generation
+    std::string detail;     // why there is no body; the same for every waiter of a flight
+    bool deferred = false;  // not cached, and this request runs on the gate: a worker makes it
   };
   // The body under `cache_key`: from the cache, from a generation already running, or made now
   // by `produce` (which must not throw on bad input: that is checked before).
