@@ -41,6 +41,34 @@ TEST(Collider, HullsContainEveryVertexAreConvexAndKeepTheirBudget) {
       }
 }
 
+// A reduced hull stays close to the exact one (the hull of every vertex, built here only to
+// compare): rocks of 2,562 to 40,962 vertices, whose reduced hulls come from support points, not
+// from Qhull over every vertex. (Farthest-point sampling of the exact hull's vertices, before,
+// measured up to 1.43× at 64 vertices and 1.15× at 255 on these rocks.)
+TEST(Collider, AReducedHullStaysCloseToTheExactOne) {
+  for (const auto& raw : std::vector<std::vector<RawParam>>{{{"preset", "lumpy"}},
+                                                            {{"preset", "menhir"}},
+                                                            {{"method", "chip"}, {"unit", "0.03"}},
+                                                            {{"iterations", "5"}},
+                                                            {{"iterations", "6"}, {"shape", "blade"}}})
+    for (int seed = 0; seed < 3; ++seed) {
+      std::vector<RawParam> q = raw;
+      q.push_back({"seed", std::to_string(seed)});
+      const auto p = parse_params(q);
+      ASSERT_TRUE(p);
+      const Mesh m = generate(p.value());
+      ASSERT_GT(m.positions.size(), 1024u);
+      const double exact = make_collider(m, ColliderKind::hull, 1 << 30).volume;
+      for (const auto& [budget, bound] : {std::pair{64, 1.45}, std::pair{255, 1.12}}) {
+        const double reduced = make_collider(m, ColliderKind::hull, budget).volume;
+        SCOPED_TRACE(testing::Message() << q.front().first << "=" << q.front().second << " seed " << seed
+                                        << " hull_vertices " << budget);
+        EXPECT_GE(reduced, exact * (1 - 1e-12));
+        EXPECT_LE(reduced, exact * bound);
+      }
+    }
+}
+
 TEST(Collider, TheOrientedBoxContainsTheRockAlongItsPrincipalAxes) {
   for (const char* preset : {"boulder", "slab", "menhir"}) {
     auto p = parse_params(std::vector<RawParam>{{"preset", preset}, {"seed", "5"}});

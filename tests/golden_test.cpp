@@ -32,7 +32,7 @@ const Golden kGolden[] = {
     {{{"preset", "menhir"}, {"seed", "11"}}, 0x2ff112f64413c749ull},
     {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xa0131caa5735ea07ull},
     {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x9279496d56deb4c6ull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x9287cf5243788391ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xe41db0fa5e21774dull},
     {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x4035d31e6fd1e064ull},
     {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xe915e3ddfecd103full},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).

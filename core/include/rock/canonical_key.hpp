@@ -20,7 +20,7 @@
 namespace rock {
 
 // 3: shape, chip boxes by seed, creases, materials, physics, GPU order; 4: textures; 5: the FIFO
-// vertex cache order
+// vertex cache order, hulls of more than 1,024 points from support points
 inline constexpr int kGeneratorVersion = 5;
 inline constexpr const char* kRockdVersion = "0.1.0";
 

@@ -2,8 +2,9 @@
 // need not compute one (engines cap convex hulls at 255 vertices: PhysX's limit).
 //
 //  - hull: the convex hull of the render vertices (Qhull, Barber, Dobkin & Huhdanpaa 1996),
-//    reduced to at most `max_vertices` (farthest-point sampling of the hull's vertices, their
-//    hull, then scaled about its centroid just enough to contain every render vertex again);
+//    reduced to at most `max_vertices`: candidate vertices (the exact hull's for up to 1,024 points,
+//    else the support points of a few hundred directions), spread by farthest-point sampling, their
+//    hull, then scaled about its centroid just enough to contain every render vertex again;
 //  - box: the oriented bounding box along the solid's principal axes (rock/shape.hpp).
 // Both contain every vertex of the mesh; the hull is convex with outward triangles.
 #pragma once
