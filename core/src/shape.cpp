@@ -53,10 +53,14 @@ SolidMoments solid_moments(const Mesh& mesh) {
     m.volume += v;
     first = first + s * (v / 4);
     const double p[4][3] = {{a.x, a.y, a.z}, {b.x, b.y, b.z}, {c.x, c.y, c.z}, {s.x, s.y, s.z}};
+    const double w = v / 20;
+    // The upper triangle only: a product commutes exactly, so [j][i] would be the same bits.
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        second[i][j] += v / 20 * (p[0][i] * p[0][j] + p[1][i] * p[1][j] + p[2][i] * p[2][j] + p[3][i] * p[3][j]);
+      for (int j = i; j < 3; ++j)
+        second[i][j] += w * (p[0][i] * p[0][j] + p[1][i] * p[1][j] + p[2][i] * p[2][j] + p[3][i] * p[3][j]);
   }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < i; ++j) second[i][j] = second[j][i];
   if (m.volume <= 0) return m;
   m.centroid = first * (1 / m.volume);
   const double c[3] = {m.centroid.x, m.centroid.y, m.centroid.z};
