@@ -40,7 +40,7 @@ expect_error k --k inf
 expect_error bogus --bogus 1
 expect_error textures --textures 300
 expect_error textures --textures 256 --format obj
-expect_error textures --textures 256 --lods true
+expect_error textures --textures 256 --lods true --normals flat
 set +e; "$rockgen" --seed 1 -o "$dir/rock.stl" 2>/dev/null; rc=$?; set -e
 [ $rc -eq 2 ] || fail "unknown extension exit $rc"
 
@@ -56,4 +56,8 @@ grep -q -- "--textures" <<< "$help" || fail "--help lacks --textures"
 msg=$("$rockgen" --seed 2 --iterations 3 --textures 256 -o "$dir/textured.glb" 2>&1)
 [[ $msg == *"baked 256² maps"* ]] || fail "no bake line: $msg"
 [ "$(grep -ao 'image/png' "$dir/textured.glb" | wc -l)" -eq 3 ] || fail "the textured GLB does not hold 3 PNG images"
+# … and with --lods true, five levels that share them (one set of maps, TEXCOORD_0 on every level).
+"$rockgen" -q --seed 2 --iterations 3 --textures 256 --lods true -o "$dir/textured-lods.glb"
+[ "$(grep -ao 'image/png' "$dir/textured-lods.glb" | wc -l)" -eq 3 ] || fail "textured levels do not share 3 maps"
+[ "$(grep -ao 'TEXCOORD_0' "$dir/textured-lods.glb" | wc -l)" -eq 5 ] || fail "not every level has TEXCOORD_0"
 echo "rockgen CLI: all checks passed"

@@ -45,5 +45,6 @@ if "$rockgen" --help 2>&1 | grep -q -- --preview; then
   "$rockgen" -q --preset block --seed 2 --textures 256 --compress quantize -o "$dir/textures-quantize.gltf"
   "$rockgen" -q --preset eroded --seed 2 --textures 256 --compress meshopt --collider hull -o "$dir/textures-meshopt.glb"
   "$rockgen" -q --seed 2 --textures 256 --normals flat --lod 2 --material sandstone -o "$dir/textures-flat-lod.glb"
+  "$rockgen" -q --preset lumpy --seed 3 --textures 256 --lods true --collider hull -o "$dir/textures-lods.glb"
 fi
 node "$here/tools/validate_gltf.mjs" "$dir"/*.glb "$dir"/*.gltf

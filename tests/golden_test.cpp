@@ -38,6 +38,8 @@ const Golden kGolden[] = {
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
     {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x78844972901e9e77ull},
     {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xc2f848f60378cf2eull},
+    {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
+     0x91af607dd3de67f8ull},  // levels sharing one atlas
 };
 
 std::string hex(std::uint64_t h) {

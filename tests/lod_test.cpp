@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "mesh_check.hpp"
 #include "parsed.hpp"
 #include "rock/canonical_key.hpp"
@@ -48,6 +50,89 @@ TEST(Lod, EveryLevelKeepsTheInvariantsAndMostHalveTheTriangles) {
   std::printf("levels at ½ⁿ ± 10 %%: %zu of %zu (inflate %zu of %zu)\n", reached, levels, inflate_reached,
               inflate_levels);
   EXPECT_GE(inflate_reached * 10, inflate_levels * 9);  // at least 90 % of the inflated rocks' levels
+}
+
+// A textured rock's levels (lods=true with textures) are simplified over its textured vertex
+// buffer: every level keeps level 0's vertices as they are (position, normal, UV, tangent), no
+// triangle spans two charts (its corners' UVs lie in one chart's rectangle), the rock with its
+// seams closed keeps every invariant of an untextured level, and most inflated rocks' levels
+// halve: fewer than without textures (17 of 24 against 67 of 72), since meshoptimizer 0.18 at
+// times collapses one side of a seam only, which the checks refuse, and the level repeats.
+TEST(Lod, TexturedLevelsShareLevelZerosAtlasAndNeverCrossASeam) {
+  std::size_t levels = 0, reached = 0, triangles = 0, folded = 0;
+  for (const char* preset : {"boulder", "lumpy", "block", "eroded"})
+    for (int seed = 0; seed < 3; ++seed) {
+      SCOPED_TRACE(testing::Message() << preset << " seed " << seed);
+      const Params p = test::parsed({{"preset", preset},
+                                     {"seed", std::to_string(seed)},
+                                     {"iterations", "5"},
+                                     {"textures", "512"},
+                                     {"lods", "true"}});
+      const Mesh full = generate(p);
+      const PreparedRock rock = prepare_rock(full, p);
+      ASSERT_TRUE(rock.atlas);
+      ASSERT_EQ(rock.info.lods.size(), static_cast<std::size_t>(kMaxLod));
+      const VertexBuffer& vb0 = rock.vb;
+      // Each level-0 vertex as its attribute tuple, to find the level's vertices among them.
+      std::set<std::vector<float>> level0;
+      auto tuple = [](const VertexBuffer& vb, std::size_t v) {
+        std::vector<float> t(&vb.positions[3 * v], &vb.positions[3 * v] + 3);
+        t.insert(t.end(), &vb.normals[3 * v], &vb.normals[3 * v] + 3);
+        t.insert(t.end(), &vb.uvs[2 * v], &vb.uvs[2 * v] + 2);
+        t.insert(t.end(), &vb.tangents[4 * v], &vb.tangents[4 * v] + 4);
+        return t;
+      };
+      for (std::size_t v = 0; v < vb0.vertex_count(); ++v) level0.insert(tuple(vb0, v));
+      auto chart_of = [&](const float* uv) {
+        const int size = rock.atlas->texture_size;
+        for (std::size_t c = 0; c < rock.atlas->charts.size(); ++c) {
+          const auto& r = rock.atlas->charts[c].texels;
+          if (uv[0] * size >= r[0] && uv[0] * size <= r[0] + r[2] && uv[1] * size >= r[1] &&
+              uv[1] * size <= r[1] + r[3])
+            return static_cast<int>(c);
+        }
+        return -1;
+      };
+      std::size_t previous = vb0.indices.size() / 3;
+      for (int n = 1; n <= kMaxLod; ++n) {
+        const VertexBuffer& lod = rock.info.lods[static_cast<std::size_t>(n - 1)];
+        for (std::size_t v = 0; v < lod.vertex_count(); ++v)
+          ASSERT_TRUE(level0.count(tuple(lod, v))) << "level " << n << " made a vertex of its own";
+        for (std::size_t i = 0; i < lod.indices.size(); i += 3) {
+          const float* uv[3] = {&lod.uvs[2 * lod.indices[i]], &lod.uvs[2 * lod.indices[i + 1]],
+                                &lod.uvs[2 * lod.indices[i + 2]]};
+          const int chart = chart_of(uv[0]);
+          ASSERT_GE(chart, 0);
+          ASSERT_EQ(chart_of(uv[1]), chart) << "level " << n << " triangle " << i / 3 << " spans two charts";
+          ASSERT_EQ(chart_of(uv[2]), chart) << "level " << n << " triangle " << i / 3 << " spans two charts";
+          // Counted, not required: a collapse may tilt a triangle past its chart's direction.
+          const double area = (double(uv[1][0]) - uv[0][0]) * (double(uv[2][1]) - uv[0][1]) -
+                              (double(uv[2][0]) - uv[0][0]) * (double(uv[1][1]) - uv[0][1]);
+          folded += area >= 0;  // glTF's v runs down the image: a front face is clockwise in (u, v)
+          ++triangles;
+        }
+        // With the seams closed, the level is a rock like any untextured level.
+        Mesh closed;
+        closed.positions = full.positions;
+        for (std::size_t i = 0; i < lod.indices.size(); i += 3)
+          closed.triangles.push_back(
+              {lod.source[lod.indices[i]], lod.source[lod.indices[i + 1]], lod.source[lod.indices[i + 2]]});
+        EXPECT_EQ(check_closed_manifold(closed), "") << "level " << n;
+        EXPECT_EQ(check_no_self_intersections(closed), "") << "level " << n;
+        const std::size_t count = lod.indices.size() / 3;
+        EXPECT_LE(count, previous) << "level " << n;
+        previous = count;
+        if (p.method == Method::inflate) {
+          const double share = double(count) / double(vb0.indices.size() / 3);
+          reached += share <= 1.1 / (1 << n) && share >= 0.9 / (1 << n);
+          ++levels;
+        }
+      }
+    }
+  std::printf("textured inflated levels at ½ⁿ ± 10 %%: %zu of %zu; UV-folded triangles %zu of %zu\n", reached, levels,
+              folded, triangles);
+  EXPECT_GE(reached * 3, levels * 2);
+  EXPECT_LE(folded * 100, triangles);  // at most 1 % drawn with a mirrored texture
 }
 
 // lod=n asks for level n alone: the same mesh as the chain's, in the key, in any format.

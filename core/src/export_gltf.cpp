@@ -556,20 +556,25 @@ std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info
 PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
   PreparedRock out;
   out.info = export_info(params);
-  if (params.format != Format::obj) {  // OBJ carries neither physics, levels nor colliders
-    out.info.body = rigid_body(mesh, params.density);
-    if (params.lods) {
-      // Level 0 is `mesh` itself; the file carries the coarser ones beside it.
-      const std::vector<LodLevel> chain = rock_lods(mesh, params, kMaxLod - params.lod);
-      for (std::size_t i = 1; i < chain.size(); ++i)
-        out.info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix));
-    }
-    if (params.collider != ColliderKind::none)
-      out.info.collider =
-          make_vertex_buffer(make_collider(mesh, params.collider, params.hull_vertices).mesh, Normals::flat, 0);
-    if (texture_pixels(params.textures) > 0) out.atlas = make_uv_atlas(mesh, texture_pixels(params.textures));
-  }
+  const bool gltf = params.format != Format::obj;  // OBJ carries neither physics, levels nor colliders
+  if (gltf && texture_pixels(params.textures) > 0) out.atlas = make_uv_atlas(mesh, texture_pixels(params.textures));
   out.vb = make_vertex_buffer(mesh, params.normals, params.mix, out.atlas ? &*out.atlas : nullptr);
+  if (!gltf) return out;
+  out.info.body = rigid_body(mesh, params.density);
+  if (params.lods && out.atlas) {
+    // Level 0 is `mesh` itself; the coarser levels are simplified over its textured buffer, so
+    // they keep its UVs and share its maps.
+    const std::vector<BufferLod> chain = seam_preserving_lods(out.vb, mesh, kMaxLod - params.lod);
+    for (std::size_t i = 1; i < chain.size(); ++i) out.info.lods.push_back(sub_buffer(out.vb, chain[i].indices));
+  } else if (params.lods) {
+    // Level 0 is `mesh` itself; the file carries the coarser ones beside it.
+    const std::vector<LodLevel> chain = rock_lods(mesh, params, kMaxLod - params.lod);
+    for (std::size_t i = 1; i < chain.size(); ++i)
+      out.info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix));
+  }
+  if (params.collider != ColliderKind::none)
+    out.info.collider =
+        make_vertex_buffer(make_collider(mesh, params.collider, params.hull_vertices).mesh, Normals::flat, 0);
   return out;
 }
 

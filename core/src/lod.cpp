@@ -165,9 +165,33 @@ std::string check_no_self_intersections(const Mesh& m) {
 
 namespace {
 
-// Level `goal`/3 triangles of `from` (whose error from level 0 is `base_error`), or nothing when
-// no target within ±10 % gives a clean mesh. meshopt_simplify can fold a pair of triangles onto
-// each other near the end of a run; a slightly different target takes another sequence of collapses.
+// One level of `goal`/3 triangles from `indices` over `positions` (floats, `vertices` of them):
+// `accept(candidate, error)` checks a simplified index buffer (error relative to the positions'
+// extent) and keeps it if it is clean; false when no target within ±10 % gives one.
+// meshopt_simplify can fold a pair of triangles onto each other near the end of a run; a slightly
+// different target takes another sequence of collapses.
+template <class Accept>
+bool simplify_indices(const std::vector<float>& positions, std::size_t vertices,
+                      const std::vector<unsigned int>& indices, std::size_t goal, const Accept& accept) {
+  for (const double share : {1.0, 0.97, 1.03, 0.94, 1.06, 0.91, 1.09}) {
+    const auto target = static_cast<std::size_t>(static_cast<double>(goal / 3) * share) * 3;
+    if (target >= indices.size() || target < 12) continue;
+    std::vector<unsigned int> out(indices.size());
+    float error = 0;
+    out.resize(meshopt_simplify(out.data(), indices.data(), indices.size(), positions.data(), vertices,
+                                3 * sizeof(float), target, 1.0f, 0, &error));
+    if (accept(std::move(out), error)) return true;
+  }
+  return false;
+}
+
+// The checks every level passes (rock/lod.hpp).
+bool clean_level(const Mesh& m) {
+  return m.triangles.size() >= 4 && check_closed_manifold(m).empty() && without_slivers(m) &&
+         check_no_self_intersections(m).empty();
+}
+
+// Level `goal`/3 triangles of `from` (whose error from level 0 is `base_error`), or nothing.
 std::optional<LodLevel> simplify_to(const Mesh& from, double base_error, std::size_t goal, double extent,
                                     double crease_degrees) {
   std::vector<float> positions(3 * from.positions.size());
@@ -181,21 +205,15 @@ std::optional<LodLevel> simplify_to(const Mesh& from, double base_error, std::si
     for (int c = 0; c < 3; ++c) indices[3 * f + c] = from.triangles[f][c];
   // meshopt's error is relative to the extent of what it simplifies; ours to the rock's.
   const float scale = meshopt_simplifyScale(positions.data(), from.positions.size(), 3 * sizeof(float));
-  for (const double share : {1.0, 0.97, 1.03, 0.94, 1.06, 0.91, 1.09}) {
-    const auto target = static_cast<std::size_t>(static_cast<double>(goal / 3) * share) * 3;
-    if (target >= indices.size() || target < 12) continue;
-    std::vector<unsigned int> out(indices.size());
-    float error = 0;
-    out.resize(meshopt_simplify(out.data(), indices.data(), indices.size(), positions.data(), from.positions.size(),
-                                3 * sizeof(float), target, 1.0f, 0, &error));
+  std::optional<LodLevel> level;
+  simplify_indices(positions, from.positions.size(), indices, goal, [&](std::vector<unsigned int> out, float error) {
     Mesh candidate = compact(from, out);
-    if (candidate.triangles.size() < 4 || !check_closed_manifold(candidate).empty() || !without_slivers(candidate) ||
-        !check_no_self_intersections(candidate).empty())
-      continue;
+    if (!clean_level(candidate)) return false;
     candidate.creases = crease_edges(candidate, crease_degrees);
-    return LodLevel{std::move(candidate), base_error + static_cast<double>(error) * scale / (extent > 0 ? extent : 1)};
-  }
-  return std::nullopt;
+    level = LodLevel{std::move(candidate), base_error + static_cast<double>(error) * scale / (extent > 0 ? extent : 1)};
+    return true;
+  });
+  return level;
 }
 
 }  // namespace
@@ -211,6 +229,36 @@ std::vector<LodLevel> lod_chain(const Mesh& full, int levels, double crease_degr
     auto next = simplify_to(chain.back().mesh, chain.back().error, goal, extent, crease_degrees);
     if (!next && level > 1) next = simplify_to(full, 0, goal, extent, crease_degrees);
     if (next && next->error < chain.back().error) next->error = chain.back().error;  // an upper bound stays one
+    chain.push_back(next ? std::move(*next) : chain.back());
+  }
+  return chain;
+}
+
+std::vector<BufferLod> seam_preserving_lods(const VertexBuffer& vb, const Mesh& full, int levels) {
+  std::vector<BufferLod> chain;
+  chain.push_back({vb.indices, 0});
+  if (vb.source.size() != vb.vertex_count()) return chain;  // not split from `full`: nothing to check against
+  const double extent = longest_extent(full);
+  const float scale = meshopt_simplifyScale(vb.positions.data(), vb.vertex_count(), 3 * sizeof(float));
+  auto level_from = [&](const BufferLod& from, std::size_t goal) {
+    std::optional<BufferLod> level;
+    simplify_indices(
+        vb.positions, vb.vertex_count(), from.indices, goal, [&](std::vector<unsigned int> out, float error) {
+          // The checks see the seams closed: corners named by the rock's own vertices.
+          std::vector<unsigned int> merged(out.size());
+          for (std::size_t i = 0; i < out.size(); ++i) merged[i] = vb.source[out[i]];
+          if (!clean_level(compact(full, merged))) return false;
+          level =
+              BufferLod{std::move(out), from.error + static_cast<double>(error) * scale / (extent > 0 ? extent : 1)};
+          return true;
+        });
+    return level;
+  };
+  for (int n = 1; n <= levels; ++n) {
+    const std::size_t goal = (vb.indices.size() / 3 >> n) * 3;
+    auto next = level_from(chain.back(), goal);
+    if (!next && n > 1) next = level_from(chain.front(), goal);
+    if (next && next->error < chain.back().error) next->error = chain.back().error;
     chain.push_back(next ? std::move(*next) : chain.back());
   }
   return chain;

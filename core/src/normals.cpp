@@ -33,6 +33,19 @@ double cos_degrees(double degrees) {
 // meshopt_analyzeVertexCache has but Intel's 128-entry one (README, "GPU order").
 constexpr unsigned kVertexCacheSize = 16;
 
+// min and max of the stored positions, per axis.
+void set_bounds(VertexBuffer& vb) {
+  for (int a = 0; a < 3; ++a) {
+    vb.min[a] = vb.positions.empty() ? 0 : vb.positions[a];
+    vb.max[a] = vb.min[a];
+  }
+  for (std::size_t i = 0; i < vb.positions.size(); i += 3)
+    for (int a = 0; a < 3; ++a) {
+      vb.min[a] = std::min(vb.min[a], vb.positions[i + a]);
+      vb.max[a] = std::max(vb.max[a], vb.positions[i + a]);
+    }
+}
+
 void optimize_for_gpu(VertexBuffer& vb) {
   const std::size_t n = vb.vertex_count();
   if (n == 0) return;
@@ -273,16 +286,32 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix, cons
     }
   }
   optimize_for_gpu(vb);
-  for (int a = 0; a < 3; ++a) {
-    vb.min[a] = vb.positions.empty() ? 0 : vb.positions[a];
-    vb.max[a] = vb.min[a];
-  }
-  for (std::size_t i = 0; i < vb.positions.size(); i += 3)
-    for (int a = 0; a < 3; ++a) {
-      vb.min[a] = std::min(vb.min[a], vb.positions[i + a]);
-      vb.max[a] = std::max(vb.max[a], vb.positions[i + a]);
-    }
+  set_bounds(vb);
   return vb;
+}
+
+VertexBuffer sub_buffer(const VertexBuffer& vb, const std::vector<std::uint32_t>& indices) {
+  VertexBuffer out;
+  std::vector<std::uint32_t> remap(vb.vertex_count(), UINT32_MAX);
+  const bool textured = !vb.uvs.empty();
+  out.indices.reserve(indices.size());
+  for (std::uint32_t v : indices) {
+    std::uint32_t& r = remap[v];
+    if (r == UINT32_MAX) {
+      r = static_cast<std::uint32_t>(out.vertex_count());
+      out.positions.insert(out.positions.end(), &vb.positions[3 * v], &vb.positions[3 * v] + 3);
+      out.normals.insert(out.normals.end(), &vb.normals[3 * v], &vb.normals[3 * v] + 3);
+      if (textured) {
+        out.uvs.insert(out.uvs.end(), &vb.uvs[2 * v], &vb.uvs[2 * v] + 2);
+        out.tangents.insert(out.tangents.end(), &vb.tangents[4 * v], &vb.tangents[4 * v] + 4);
+        out.source.push_back(vb.source[v]);
+      }
+    }
+    out.indices.push_back(r);
+  }
+  optimize_for_gpu(out);
+  set_bounds(out);
+  return out;
 }
 
 }  // namespace rock

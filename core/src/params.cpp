@@ -275,10 +275,10 @@ std::optional<ParamError> validate(const Params& p) {
     const std::string given = "textures=" + std::string(to_string(p.textures));
     if (p.format == Format::obj)
       return ParamError{"textures", given + " needs format=glb or gltf: OBJ has no place for the baked maps"};
-    if (p.lods)
+    if (p.lods && p.normals != Normals::smooth)
       return ParamError{"textures", given +
-                                        " cannot be combined with lods=true (each level would need its own "
-                                        "atlas and maps): ask for each lod on its own"};
+                                        " with lods=true needs normals=smooth: flat and mixed normals give every "
+                                        "triangle its own vertices, which the levels could not share"};
   }
   return std::nullopt;
 }

@@ -36,7 +36,9 @@ try {
   }));
   await page.goto(base + '/side-by-side.html', { waitUntil: 'load' });
 
-  const compare = (rock) => page.evaluate(async ({ rock, size }) => {
+  // `level`: draw the node <name>_LOD<level> instead of the scene (three.js does not read
+  // MSFT_lod; the coarser nodes are reachable only through it, so the loader never adds them).
+  const compare = (rock, level = null) => page.evaluate(async ({ rock, size, level }) => {
     const THREE = await import('three');
     const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
     const { MeshoptDecoder } = await import('three/addons/libs/meshopt_decoder.module.js');
@@ -47,6 +49,10 @@ try {
     const gltf = await new GLTFLoader().setMeshoptDecoder(MeshoptDecoder).loadAsync('/rock?' + rock);
     const scene = new THREE.Scene();
     scene.background = new THREE.Color(0x1e2228);  // the preview's default background
+    if (level !== null) {
+      const index = gltf.parser.json.nodes.findIndex((n) => n.name.endsWith('_LOD' + level));
+      gltf.scene = await gltf.parser.getDependency('node', index);
+    }
     scene.add(gltf.scene);
     scene.updateMatrixWorld(true);
     // The preview's camera (render/src/mesh_renderer.cpp): the bounding sphere about the box
@@ -80,7 +86,7 @@ try {
     renderer.render(scene, camera);
 
     const preview = new Image();
-    preview.src = `/rock/preview.png?${rock.replace(/&compress=\w+/, '')}&width=${size}&height=${size}`;
+    preview.src = `/rock/preview.png?${rock.replace(/&compress=\w+/, '').replace(/&lods=\w+/, '')}&width=${size}&height=${size}`;
     await preview.decode();
     const pixels = (source) => {
       const c = document.createElement('canvas');
@@ -105,9 +111,11 @@ try {
     }
     renderer.domElement.remove();
     renderer.dispose();
+    let triangles = 0;
+    gltf.scene.traverse((o) => { if (o.isMesh) triangles += o.geometry.index.count / 3; });
     return { iou: both / either, difference: sum / both, threeLuma: lumaA / both, previewLuma: lumaB / both,
-             three: a.url, preview: b.url };
-  }, { rock, size });
+             three: a.url, preview: b.url, triangles };
+  }, { rock, size, level });
 
   const save = (name, url) => fs.writeFileSync(`${out}-${name}.png`, Buffer.from(url.split(',')[1], 'base64'));
   const lines = [];
@@ -132,6 +140,18 @@ try {
     const r = await compare(rock);
     console.log(`${rock}: silhouettes overlap ${(100 * r.iou).toFixed(1)} %, mean |ΔY| inside ${r.difference.toFixed(1)} levels`);
     if (r.iou < 0.95 || r.difference >= 12) fail(`${rock} does not look like its preview`);
+  }
+  // Levels of detail of a textured rock share its maps: a coarser level drawn with them still
+  // looks like the full rock's preview.
+  for (const level of [2, 4]) {
+    const rock = 'seed=5&iterations=5&textures=1024&lods=true';
+    const r = await compare(rock, level);
+    if (level === 4) save('lod4-three', r.three);
+    console.log(`${rock}, LOD${level} alone (${r.triangles} triangles): silhouettes overlap ${(100 * r.iou).toFixed(1)} %, ` +
+                `mean |ΔY| inside ${r.difference.toFixed(1)} levels`);
+    if (Math.abs(r.triangles - (20480 >> level)) > 0.1 * (20480 >> level))
+      fail(`LOD${level} drew ${r.triangles} triangles, not ${20480 >> level} ± 10 %`);
+    if (r.iou < 0.95 || r.difference >= 12) fail(`LOD${level} of ${rock} does not look like the rock's preview`);
   }
   if (errors.length) fail('console errors: ' + errors.join(' | '));
 } finally {

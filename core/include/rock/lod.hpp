@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rock/mesh.hpp"
+#include "rock/normals.hpp"
 
 namespace rock {
 
@@ -27,6 +28,18 @@ struct LodLevel {
 // Levels 0 … `levels` of `full` (level 0 is `full` itself). `crease_degrees` marks the creases of
 // each simplified level again (the full mesh's own creases do not survive collapses); 180: none.
 std::vector<LodLevel> lod_chain(const Mesh& full, int levels, double crease_degrees);
+
+// Levels 0 … `levels` of a vertex buffer split from `full` at chart seams and creases (a textured
+// rock's: vb.source names each vertex's vertex in `full`), as index buffers over vb's own
+// vertices, so that every level keeps level 0's UVs, tangents and normals and shares its atlas
+// and maps. meshoptimizer's simplifier keeps seams: a collapse along one moves both sides, none
+// crosses it. The same targets, checks (on the rock with its seams closed), retries and error as
+// lod_chain().
+struct BufferLod {
+  std::vector<std::uint32_t> indices;
+  double error = 0;
+};
+std::vector<BufferLod> seam_preserving_lods(const VertexBuffer& vb, const Mesh& full, int levels);
 
 // "" when the mesh is a closed, consistently oriented 2-manifold (every directed edge once, and
 // its reverse) with positive volume and no two triangles without a shared vertex intersecting

@@ -57,4 +57,9 @@ struct VertexBuffer {
 // With `atlas`, vertices are split along chart borders too, and carry UVs, tangents and sources.
 VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals normals, double mix, const UvAtlas* atlas = nullptr);
 
+// The vertices of `vb` that `indices` (into vb's vertices) use, with their attributes as they are,
+// in GPU order: a level of detail that keeps level 0's normals, UVs and tangents, so it shares
+// the textured rock's atlas and maps.
+VertexBuffer sub_buffer(const VertexBuffer& vb, const std::vector<std::uint32_t>& indices);
+
 }  // namespace rock
