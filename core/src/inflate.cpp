@@ -7,6 +7,7 @@
 // sequential memory access, and the twins of the children follow from the parents' by rule.
 #include "rock/inflate.hpp"
 
+#include <array>
 #include <cassert>
 
 #include "rock/random.hpp"
@@ -80,6 +81,11 @@ Mesh inflate(const Params& p) {
 
   std::vector<std::uint32_t> twin = find_twins(mesh.triangles);
   std::vector<std::uint32_t> mid;
+  // The new vertices of a step, as (a, b): first the topology pass names them, then one tight
+  // loop places them all. Apart, the placement's square roots and division overlap from one
+  // vertex to the next instead of waiting behind the topology's branches (the same arithmetic
+  // per vertex, so the same bits).
+  std::vector<std::array<std::uint32_t, 2>> ends;
   std::vector<Triangle> next_tris;
   std::vector<std::uint32_t> next_twin;
 
@@ -95,6 +101,8 @@ Mesh inflate(const Params& p) {
     next_tris.resize(4 * F);
     next_twin.resize(last ? 0 : 12 * F);
 
+    ends.clear();
+    const auto made = static_cast<std::uint32_t>(mesh.positions.size());  // the first new vertex
     for (std::uint32_t t = 0; t < F; ++t) {
       const Triangle& tri = mesh.triangles[t];
       std::uint32_t m[3];
@@ -103,8 +111,8 @@ Mesh inflate(const Params& p) {
         if (tw / 3 < t) {
           m[i] = mid[tw];  // the neighbour already made this edge's midpoint
         } else {
-          m[i] = static_cast<std::uint32_t>(mesh.positions.size());
-          mesh.positions.push_back(place(mesh.positions[tri[i]], mesh.positions[tri[(i + 1) % 3]], m[i]));
+          m[i] = made + static_cast<std::uint32_t>(ends.size());
+          ends.push_back({tri[i], tri[(i + 1) % 3]});
         }
         mid[h] = m[i];
       }
@@ -128,6 +136,9 @@ Mesh inflate(const Params& p) {
         next_twin[centre] = inner;
       }
     }
+    mesh.positions.resize(made + ends.size());
+    Vec3* out = mesh.positions.data();
+    for (std::uint32_t k = 0; k < ends.size(); ++k) out[made + k] = place(out[ends[k][0]], out[ends[k][1]], made + k);
     mesh.triangles.swap(next_tris);
     twin.swap(next_twin);
   }
