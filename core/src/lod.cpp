@@ -47,19 +47,33 @@ bool without_slivers(const Mesh& m) {
 }  // namespace
 
 std::string check_closed_manifold(const Mesh& m) {
-  std::vector<std::uint64_t> directed;
-  directed.reserve(3 * m.triangles.size());
+  // Every directed edge in an open-addressing set (a power of two at least twice their number,
+  // keys hashed by a multiply): a repeat is an edge used twice in one direction; then each edge's
+  // reverse must be there. Linear in the edges, where sorting them cost a third of a LOD chain.
+  const std::size_t E = 3 * m.triangles.size();
+  std::size_t capacity = 16;
+  while (capacity < 2 * E) capacity *= 2;
+  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::vector<std::uint64_t> table(capacity, kEmpty);
+  auto slot = [&](std::uint64_t key) {
+    std::size_t i = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ull) >> 20) & (capacity - 1);
+    while (table[i] != kEmpty && table[i] != key) i = (i + 1) & (capacity - 1);
+    return i;
+  };
   double volume = 0;
   for (const Triangle& t : m.triangles) {
     volume += dot(m.positions[t[0]], cross(m.positions[t[1]], m.positions[t[2]]));
-    for (int i = 0; i < 3; ++i) directed.push_back((std::uint64_t{t[i]} << 32) | t[(i + 1) % 3]);
+    for (int i = 0; i < 3; ++i) {
+      const std::uint64_t key = (std::uint64_t{t[i]} << 32) | t[(i + 1) % 3];
+      std::uint64_t& at = table[slot(key)];
+      if (at == key) return "an edge is used twice in one direction";
+      at = key;
+    }
   }
-  std::sort(directed.begin(), directed.end());
-  for (std::size_t i = 1; i < directed.size(); ++i)
-    if (directed[i] == directed[i - 1]) return "an edge is used twice in one direction";
-  for (std::uint64_t e : directed)
-    if (!std::binary_search(directed.begin(), directed.end(), (e << 32) | (e >> 32)))
-      return "an edge borders one triangle";
+  for (const Triangle& t : m.triangles)
+    for (int i = 0; i < 3; ++i)
+      if (const std::uint64_t reverse = (std::uint64_t{t[(i + 1) % 3]} << 32) | t[i]; table[slot(reverse)] != reverse)
+        return "an edge borders one triangle";
   if (!(volume > 0)) return "the surface faces inward";
   return {};
 }
@@ -99,13 +113,21 @@ bool apart(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
 std::string check_no_self_intersections(const Mesh& m) {
   const std::size_t F = m.triangles.size();
   if (F == 0) return {};
-  // A uniform grid of cells about twice the mean edge long, each triangle listed in every cell
-  // its box touches (counting sort, no hashing). A pair is tested only in the cell that holds
-  // the lowest corner of the overlap of their boxes, so each pair once, without a pair list.
-  const MeshStats s = mesh_stats(m);
+  // A uniform grid of cells as long as the mean edge (0.7× and 2× were slower), each triangle
+  // listed in every cell its box touches (counting sort, no hashing). A pair is tested only in
+  // the cell that holds the lowest corner of the overlap of their boxes, so each pair once,
+  // without a pair list.
+  Vec3 min = m.positions[m.triangles[0][0]], max = min;
+  for (const Triangle& t : m.triangles)
+    for (std::uint32_t v : t) {
+      const Vec3 p = m.positions[v];
+      min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
+      max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
+    }
+  const struct { Vec3 min, max; } s{min, max};
   double edges = 0;
   for (const Triangle& t : m.triangles) edges += length(m.positions[t[1]] - m.positions[t[0]]);
-  const double cell = std::max(2 * edges / static_cast<double>(F), 1e-12);
+  const double cell = std::max(edges / static_cast<double>(F), 1e-12);
   const Vec3 extent = s.max - s.min;
   const int nx = static_cast<int>(extent.x / cell) + 1, ny = static_cast<int>(extent.y / cell) + 1,
             nz = static_cast<int>(extent.z / cell) + 1;
@@ -145,14 +167,14 @@ std::string check_no_self_intersections(const Mesh& m) {
             const Vec3 low{std::max(lo[fa].x, lo[fb].x), std::max(lo[fa].y, lo[fb].y), std::max(lo[fa].z, lo[fb].z)};
             const Vec3 high{std::min(hi[fa].x, hi[fb].x), std::min(hi[fa].y, hi[fb].y), std::min(hi[fa].z, hi[fb].z)};
             if (low.x > high.x || low.y > high.y || low.z > high.z) continue;  // boxes apart
-            if (index(low.x, s.min.x, nx) != x || index(low.y, s.min.y, ny) != y || index(low.z, s.min.z, nz) != z)
-              continue;  // tested in another cell
             const Triangle& ta = m.triangles[fa];
             const Triangle& tb = m.triangles[fb];
             bool shared = false;
             for (std::uint32_t u : ta)
               for (std::uint32_t v : tb) shared |= u == v;
             if (shared) continue;  // neighbours touch by construction
+            if (index(low.x, s.min.x, nx) != x || index(low.y, s.min.y, ny) != y || index(low.z, s.min.z, nz) != z)
+              continue;  // tested in another cell
             const std::array<Vec3, 3> a = {m.positions[ta[0]], m.positions[ta[1]], m.positions[ta[2]]};
             const std::array<Vec3, 3> b = {m.positions[tb[0]], m.positions[tb[1]], m.positions[tb[2]]};
             if (!apart(a, b))
