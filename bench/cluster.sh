@@ -26,7 +26,7 @@ body=$(stat -c %s "$dir/rock.glb")
 write_miss_script "$dir/miss.lua"
 
 # The yardstick: nginx serving the rock as a file, with the same worker settings as the edge.
-static_port=$((20000 + RANDOM % 20000))
+static_port=$((20000 + RANDOM % 12000))  # below the ephemeral range (32768 …): see scripts/cluster
 static_nginx_conf "$dir" "$static_port" > "$dir/static.conf"
 nginx -c "$dir/static.conf" -p "$dir" & static_pid=$!
 
