@@ -240,26 +240,37 @@ std::optional<LodLevel> simplify_to(const Mesh& from, double base_error, std::si
 
 }  // namespace
 
-std::vector<LodLevel> lod_chain(const Mesh& full, int levels, double crease_degrees) {
-  std::vector<LodLevel> chain;
-  chain.push_back({full, 0});
-  const double extent = longest_extent(full);
-  for (int level = 1; level <= levels; ++level) {
-    const std::size_t goal = (full.triangles.size() >> level) * 3;  // ½ⁿ of level 0
-    // From level n − 1 (cheaper, and the errors add up), else from level 0 (another sequence of
-    // collapses), else the level repeats the one before.
-    auto next = simplify_to(chain.back().mesh, chain.back().error, goal, extent, crease_degrees);
-    if (!next && level > 1) next = simplify_to(full, 0, goal, extent, crease_degrees);
-    if (next && next->error < chain.back().error) next->error = chain.back().error;  // an upper bound stays one
+namespace {
+
+// The chain both kinds of levels follow: level n from level n − 1 (cheaper, and the errors add
+// up), else from level 0 (another sequence of collapses), else a repeat of the one before; the
+// error stays an upper bound. `simplify(from, goal)` gives a level of `goal` indices from `from`.
+template <class Level, class Simplify>
+std::vector<Level> chain_of(Level first, std::size_t triangles, int levels, const Simplify& simplify) {
+  std::vector<Level> chain;
+  chain.push_back(std::move(first));
+  for (int n = 1; n <= levels; ++n) {
+    const std::size_t goal = (triangles >> n) * 3;  // ½ⁿ of level 0
+    std::optional<Level> next = simplify(chain.back(), goal);
+    if (!next && n > 1) next = simplify(chain.front(), goal);
+    if (next && next->error < chain.back().error) next->error = chain.back().error;
     chain.push_back(next ? std::move(*next) : chain.back());
   }
   return chain;
 }
 
+}  // namespace
+
+std::vector<LodLevel> lod_chain(const Mesh& full, int levels, double crease_degrees) {
+  const double extent = longest_extent(full);
+  return chain_of(LodLevel{full, 0}, full.triangles.size(), levels, [&](const LodLevel& from, std::size_t goal) {
+    return simplify_to(from.mesh, from.error, goal, extent, crease_degrees);
+  });
+}
+
 std::vector<BufferLod> seam_preserving_lods(const VertexBuffer& vb, const Mesh& full, int levels) {
-  std::vector<BufferLod> chain;
-  chain.push_back({vb.indices, 0});
-  if (vb.source.size() != vb.vertex_count()) return chain;  // not split from `full`: nothing to check against
+  // Not split from `full`: nothing to check the levels against.
+  if (vb.source.size() != vb.vertex_count()) return {BufferLod{vb.indices, 0}};
   const double extent = longest_extent(full);
   const float scale = meshopt_simplifyScale(vb.positions.data(), vb.vertex_count(), 3 * sizeof(float));
   auto level_from = [&](const BufferLod& from, std::size_t goal) {
@@ -276,14 +287,7 @@ std::vector<BufferLod> seam_preserving_lods(const VertexBuffer& vb, const Mesh& 
         });
     return level;
   };
-  for (int n = 1; n <= levels; ++n) {
-    const std::size_t goal = (vb.indices.size() / 3 >> n) * 3;
-    auto next = level_from(chain.back(), goal);
-    if (!next && n > 1) next = level_from(chain.front(), goal);
-    if (next && next->error < chain.back().error) next->error = chain.back().error;
-    chain.push_back(next ? std::move(*next) : chain.back());
-  }
-  return chain;
+  return chain_of(BufferLod{vb.indices, 0}, vb.indices.size() / 3, levels, level_from);
 }
 
 }  // namespace rock

@@ -183,15 +183,8 @@ class AtlasBuilder {
     for (std::uint32_t seed = 0; seed < F_; ++seed) {
       if (chart_[seed] != kNone || label[seed] == kNoLabel) continue;
       const auto id = static_cast<std::uint32_t>(members_.size());
-      std::vector<std::uint32_t> tris{seed};
-      chart_[seed] = id;
-      for (std::size_t head = 0; head < tris.size(); ++head)
-        for (int e = 0; e < 3; ++e) {
-          const std::uint32_t k = next_[3 * tris[head] + e];
-          if (k == kNone || chart_[k / 3] != kNone || label[k / 3] != label[seed]) continue;
-          chart_[k / 3] = id;
-          tris.push_back(k / 3);
-        }
+      std::vector<std::uint32_t> tris;
+      flood(seed, label, chart_, id, tris);
       if (unfolded(tris, id, directions[label[seed]])) {
         members_.push_back(std::move(tris));
         axis_.push_back(directions[label[seed]]);
@@ -218,6 +211,21 @@ class AtlasBuilder {
     }
   }
 
+  // The connected piece of `seed`'s direction label: the triangles reached from it across edges,
+  // through triangles of the same label not yet marked, each marked `id` (`tris`, breadth-first).
+  void flood(std::uint32_t seed, const std::vector<std::uint8_t>& label, std::vector<std::uint32_t>& mark,
+             std::uint32_t id, std::vector<std::uint32_t>& tris) const {
+    tris.assign(1, seed);
+    mark[seed] = id;
+    for (std::size_t head = 0; head < tris.size(); ++head)
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t k = next_[3 * tris[head] + e];
+        if (k == kNone || mark[k / 3] != kNone || label[k / 3] != label[seed]) continue;
+        mark[k / 3] = id;
+        tris.push_back(k / 3);
+      }
+  }
+
   // A piece of one direction smaller than kSmallPiece of the triangles goes over, whole, to the
   // direction most of its border neighbours have, if every one of its triangles is within 60° of
   // it (cos ≥ 0.5: stretch ≤ 2, density ≥ half the flat value). Speckle along the cube edges of a
@@ -227,15 +235,7 @@ class AtlasBuilder {
     std::vector<std::uint32_t> piece(F_, kNone), tris;
     for (std::uint32_t seed = 0; seed < F_; ++seed) {
       if (piece[seed] != kNone || label[seed] == kNoLabel) continue;
-      tris.assign(1, seed);
-      piece[seed] = seed;
-      for (std::size_t head = 0; head < tris.size(); ++head)
-        for (int e = 0; e < 3; ++e) {
-          const std::uint32_t k = next_[3 * tris[head] + e];
-          if (k == kNone || piece[k / 3] != kNone || label[k / 3] != label[seed]) continue;
-          piece[k / 3] = seed;
-          tris.push_back(k / 3);
-        }
+      flood(seed, label, piece, seed, tris);
       if (tris.size() >= small) continue;
       std::size_t votes[6] = {0, 0, 0, 0, 0, 0};
       for (std::uint32_t t : tris)

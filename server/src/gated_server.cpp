@@ -594,7 +594,8 @@ class GatedServer::Gate {
   // connection stays registered with epoll throughout.
   void serve_inline(Connection* c) {
     for (int round = 0; round < kInlineRounds; ++round) {
-      if (c->has_long_header_line(kHeaderLineBytes) || !inline_candidate(*c, server_.inline_filter_)) break;
+      if (c->has_long_header_line(kHeaderLineBytes)) break;
+      if (round > 0 && !inline_candidate(*c, server_.inline_filter_)) break;  // the first: the caller's check
       const std::size_t start = c->pos;
       const bool last = draining_ || stopping_ || c->served + 1 >= config_.keep_alive_max;
       bool closed = false, ok, sent, deferred;

@@ -32,29 +32,28 @@ constexpr std::size_t kChunk = 1 << 20;
 // Cached bodies up to this size are sent by the gate's own thread (GatedServer: inline
 // requests); larger ones by a worker, which can wait for a slow reader without copying.
 constexpr std::size_t kInlineBodyBytes = 256 << 10;
-// The routes whose handlers, run on the gate's thread, only parse, look up and send, deferring
-// to a worker (in obtain() and send_body()) whenever they would make something or wait.
-constexpr std::string_view kInlineRoutes[] = {
-    "/rock", "/rock.json", "/rock/preview.png", "/rock/collider.json", "/rock/collider.obj", "/healthz"};
 constexpr const char* kImmutable = "public, max-age=31536000, immutable";
 
 // The route table: exact paths for GET and HEAD, also the labels of the metrics and the paths
 // where other methods get 405 instead of 404. It is served from the pre-routing handler:
 // httplib's own routing tries a std::regex per route on every request, which cost a fifth of a
-// cached hit.
+// cached hit. `inline_ok`: the handler, run on the gate's thread, only parses, looks up and
+// sends, deferring to a worker (in obtain() and send_body()) whenever it would make something or
+// wait (GatedServer: inline requests).
 using Handler = void (RockService::*)(const httplib::Request&, httplib::Response&);
 struct Route {
   const char* path;
   Handler handler;
+  bool inline_ok = false;
 };
 constexpr Route kRoutes[] = {
-    {"/rock", &RockService::handle_rock},
-    {"/rock.json", &RockService::handle_rock_json},
-    {"/rock/preview.png", &RockService::handle_preview},
-    {"/rock/collider.json", &RockService::handle_collider},
-    {"/rock/collider.obj", &RockService::handle_collider},
+    {"/rock", &RockService::handle_rock, true},
+    {"/rock.json", &RockService::handle_rock_json, true},
+    {"/rock/preview.png", &RockService::handle_preview, true},
+    {"/rock/collider.json", &RockService::handle_collider, true},
+    {"/rock/collider.obj", &RockService::handle_collider, true},
     {"/", &RockService::handle_gallery},
-    {"/healthz", &RockService::handle_healthz},
+    {"/healthz", &RockService::handle_healthz, true},
     {"/metrics", &RockService::handle_metrics},
     {"/openapi.yaml", &RockService::handle_openapi},
     {"/params.json", &RockService::handle_params},
@@ -721,7 +720,8 @@ GateConfig gate_config(const ServiceConfig& config) {
 void RockService::install(GatedServer& server) {
   gate_ = &server;
   server.set_inline_filter([](std::string_view, std::string_view path) {
-    return std::find(std::begin(kInlineRoutes), std::end(kInlineRoutes), path) != std::end(kInlineRoutes);
+    return std::any_of(std::begin(kRoutes), std::end(kRoutes),
+                       [&](const Route& r) { return r.inline_ok && path == r.path; });
   });
   server.set_logger([this](const httplib::Request& q, const httplib::Response& r) {
     const double seconds = t_routed ? seconds_since(t_request_start) : 0.0;
@@ -793,9 +793,9 @@ void RockService::install(GatedServer& server) {
       return httplib::Server::HandlerResponse::Handled;
     }
     if (q.method == "GET" || q.method == "HEAD")
-      for (const auto& [path, handler] : kRoutes)
-        if (q.path == path) {
-          (this->*handler)(q, r);
+      for (const Route& route : kRoutes)
+        if (q.path == route.path) {
+          (this->*route.handler)(q, r);
           return httplib::Server::HandlerResponse::Handled;
         }
     return httplib::Server::HandlerResponse::Unhandled;

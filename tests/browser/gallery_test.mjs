@@ -2,22 +2,12 @@
 //   node tests/browser/gallery_test.mjs http://127.0.0.1:PORT SCREENSHOT.png
 // Checks: no console errors; every preview image decodes; changing a control changes the
 // images (and the URL); a tile opens the three.js view, which loads the GLB through GLTFLoader.
-import { createRequire } from 'node:module';
-import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-
-const here = path.dirname(fileURLToPath(import.meta.url));
-const require = createRequire(path.join(here, '../../tools/package.json'));
-const { chromium } = require('playwright-core');
+import { launchChromium } from './chromium.mjs';
 
 const [base, screenshot] = process.argv.slice(2);
 const fail = (message) => { console.error('FAIL: ' + message); process.exit(1); };
 
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-         '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launchChromium();
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 4000 } });  // tall: every lazy tile loads
   const errors = [];

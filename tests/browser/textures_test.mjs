@@ -4,24 +4,14 @@
 // difference inside the rock is < 12 levels. The same rock without textures (one flat PBR colour)
 // is measured beside it, to show what the maps add.
 //   node tests/browser/textures_test.mjs http://127.0.0.1:PORT OUT_PREFIX [SIZE]   (images SIZE², 512)
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
-import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-
-const here = path.dirname(fileURLToPath(import.meta.url));
-const require = createRequire(path.join(here, '../../tools/package.json'));
-const { chromium } = require('playwright-core');
+import { launchChromium } from './chromium.mjs';
 
 const [base, out, sizeArg] = process.argv.slice(2);
 const size = Number(sizeArg || 512);
 const fail = (message) => { console.error('FAIL: ' + message); process.exit(1); };
 
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-         '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launchChromium();
 try {
   const page = await browser.newPage({ viewport: { width: 1200, height: 700 } });
   const errors = [];
