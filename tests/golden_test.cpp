@@ -14,32 +14,32 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 5;
+constexpr int kGoldenGeneratorVersion = 6;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0xed4bd64684353423ull},
+    {{{"seed", "42"}}, 0x9d2132ea0d6f732eull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0x4d114352cacb0745ull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xd469b5a1f2eaa2e9ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0xe20d44f43db16811ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x8aa208bf46b156b3ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x132cfed3e9ceb127ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xcdb9a5eb57fc8ca7ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x2ff112f64413c749ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xa0131caa5735ea07ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x9279496d56deb4c6ull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xe41db0fa5e21774dull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x4035d31e6fd1e064ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xe915e3ddfecd103full},
+     0xd5d1c6078c42fecdull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xc0746ad9fb1df10dull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x74ce15c375d931d6ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xc90464bfb4c1cb70ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x18a1562f1dbd5061ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x3c9fa26de5a5846ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x105f932334c7551bull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xfb13dda02beaa832ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x9db3dce15233a159ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x864f572163f9f43full},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x7e3fe07386b572cull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x160f247e3dcddbf7ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x78844972901e9e77ull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xc2f848f60378cf2eull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xe5b1aa8c3be3204dull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xb55cf02c2b8868c2ull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0x91af607dd3de67f8ull},  // levels sharing one atlas
+     0xe7b7254135108b1dull},  // levels sharing one atlas
 };
 
 std::string hex(std::uint64_t h) {

@@ -43,15 +43,16 @@ std::vector<std::vector<RawParam>> cases() {
   return out;
 }
 
-// The issue's target is 60 %. Over the 29 ordinary rocks above the atlas reaches 57.7 … 87.4 %
-// (mean 70.7 %, 3 below 60 %); at the edges of the parameter space it falls lower: a rock
-// squashed to a disc is two round charts (two discs side by side fill at most 39 % of a square)
-// and roughness 0.25 at iterations 6 breaks the surface into many small charts (36 %). These
-// floors are what the atlas holds, not the target (the note on the textures issue).
+// The issue's target is 60 %. Over the 29 ordinary rocks above the atlas reaches 61.2 … 89.1 %
+// (mean 73.4 %), and the edges of the parameter space too, but for two: a rock squashed to a
+// disc is two round charts, cut into ten (56.5 %; two discs side by side fill at most 39 % of a
+// square), and roughness 0.25 at iterations 6 breaks the surface into hundreds of small charts
+// (38 %). These floors are what the atlas holds (the note on the textures issue has a wider
+// sample).
 double utilisation_floor(const std::vector<RawParam>& raw) {
   for (const auto& [name, value] : raw)
     if (name == "squash_y" || (name == "roughness" && value == "0.25")) return 0.3;
-  return 0.5;
+  return 0.6;
 }
 
 // How many triangles cover each texel centre (a texel whose centre is on an edge counts for the

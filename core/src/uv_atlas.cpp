@@ -12,12 +12,17 @@
 namespace rock {
 namespace {
 
-constexpr double kMinCos = 0.6;           // a triangle joins a chart within acos(0.6) ≈ 53° of its normal
-constexpr int kPad = kPaddingTexels / 2;  // per side of a chart's rectangle
-constexpr double kMergeCos = 0.5;         // a small piece may join a direction within 60° (stretch ≤ 2)
-constexpr std::size_t kSmallPiece = 50;   // "small": under 1/50 of the triangles
-constexpr std::size_t kTinyChart = 16;    // charts below this many triangles try to join a neighbour
-constexpr int kShuffles = 24;             // packing orders tried beyond the three sorted ones
+constexpr double kMinCos = 0.6;              // a triangle joins a chart within acos(0.6) ≈ 53° of its normal
+constexpr int kPad = kPaddingTexels / 2;     // per side of a chart's rectangle
+constexpr double kMergeCos = 0.5;            // a small piece may join a direction within 60° (stretch ≤ 2)
+constexpr std::size_t kSmallPiece = 50;      // "small": under 1/50 of the triangles
+constexpr std::size_t kTinyChart = 16;       // charts below this many triangles try to join a neighbour
+constexpr int kShuffles = 24;                // packing orders tried beyond the three sorted ones
+constexpr int kMaxSplits = 6;                // charts halved for a denser packing, at most
+constexpr std::size_t kSplitCandidates = 3;  // the largest rectangles tried for each halving
+constexpr double kSplitGain = 0.01;
+constexpr double kTrialFloor = 0.9;  // a trial looks for densities above this share of the best         // the least
+                                     // density gain a halving must bring
 
 struct P2 {
   double x, y;
@@ -118,9 +123,8 @@ bool skyline_pack(const std::vector<std::array<int, 2>>& rects, int width, int h
 }
 
 // Andrew's monotone chain: the convex hull, counter-clockwise, without collinear points.
-std::vector<P2> convex_hull(std::vector<P2> p) {
-  std::sort(p.begin(), p.end(), [](P2 a, P2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
-  p.erase(std::unique(p.begin(), p.end(), [](P2 a, P2 b) { return a.x == b.x && a.y == b.y; }), p.end());
+// `p` is sorted by x, then y, without repeats.
+std::vector<P2> convex_hull(const std::vector<P2>& p) {
   if (p.size() < 3) return p;
   std::vector<P2> h(2 * p.size());
   std::size_t k = 0;
@@ -134,13 +138,6 @@ std::vector<P2> convex_hull(std::vector<P2> p) {
   }
   h.resize(k - 1);
   return h;
-}
-
-// A quarter turn of a chart about its normal: its u and v extents trade places.
-void quarter_turn(UvChart& chart) {
-  const Vec3 turned = chart.up_axis;
-  chart.up_axis = chart.u_axis * -1.0;
-  chart.u_axis = turned;
 }
 
 class AtlasBuilder {
@@ -305,77 +302,263 @@ class AtlasBuilder {
     for (std::uint32_t& c : chart_) c = id[c];
   }
 
+  // Charts are laid out at one common density, the largest at which the skyline packs them all.
+  // Six pillow-shaped charts of similar size (a rounded rock) leave a third of any square empty,
+  // however they are ordered: so charts are cut in two, one cut at a time (kCuts), up to
+  // kMaxSplits times, and the densest state seen is kept where it gains at least kSplitGain. A
+  // part of a chart that does not fold over does not either, and keeps its direction, stretch
+  // and density; it only costs a seam along the cut.
   UvAtlas pack(int size) {
-    UvAtlas atlas;
-    atlas.texture_size = size;
-    atlas.chart = chart_;
-    atlas.corner_uv.resize(3 * F_);
-    const std::size_t C = members_.size();
-    atlas.charts.resize(C);
-    // Each chart's frame: the projection direction and its principal axes in the plane.
-    std::vector<double> min_u(C), max_u(C), min_v(C), max_v(C);
-    for (std::size_t c = 0; c < C; ++c) {
-      UvChart& chart = atlas.charts[c];
-      chart.normal = axis_[c];
-      chart.triangles = static_cast<std::uint32_t>(members_[c].size());
-      Vec3 u, v;
-      basis(axis_[c], u, v);
-      // The direction of the smallest bounding rectangle lies along an edge of the convex hull
-      // (rotating calipers); the hull's corners are boundary vertices of the chart.
-      std::vector<P2> points;
-      for (std::uint32_t t : members_[c])
-        for (int e = 0; e < 3; ++e) {
-          const std::uint32_t k = next_[3 * t + e];
-          if (k != kNone && chart_[k / 3] == c) continue;
-          const Vec3 q = mesh_.positions[mesh_.triangles[t][e]];
-          points.push_back({dot(q, u), dot(q, v)});
-        }
-      const std::vector<P2> hull = convex_hull(std::move(points));
-      double ex = 1, ey = 0, best = INFINITY;
-      for (std::size_t h = 0; h < hull.size(); ++h) {
-        const P2 a = hull[h], b = hull[(h + 1) % hull.size()];
-        const double dx = b.x - a.x, dy = b.y - a.y, l = std::sqrt(dx * dx + dy * dy);
-        if (!(l > 0)) continue;
-        const double cx = dx / l, cy = dy / l;
-        double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
-        for (const P2& q : hull) {
-          const double x = q.x * cx + q.y * cy, y = q.y * cx - q.x * cy;
-          lo_x = std::min(lo_x, x);
-          hi_x = std::max(hi_x, x);
-          lo_y = std::min(lo_y, y);
-          hi_y = std::max(hi_y, y);
-        }
-        if ((hi_x - lo_x) * (hi_y - lo_y) < best) {
-          best = (hi_x - lo_x) * (hi_y - lo_y);
-          ex = cx;
-          ey = cy;
+    rims_.assign(members_.size(), {});
+    std::vector<Frame> frames(members_.size());
+    for (std::size_t c = 0; c < frames.size(); ++c) frames[c] = frame_of(c);
+    Layout best = densest_layout(frames, size, 0);
+    // Greedy, with look-ahead: each step makes the cut that packs densest, even when that
+    // is no denser yet (two cuts of six squares can gain where one cannot); the densest
+    // state seen is kept.
+    auto kept_members = members_;
+    auto kept_axes = axis_;
+    auto kept_frames = frames;
+    for (int split = 0; split < kMaxSplits && best.pad == kPad; ++split) {
+      // The largest rectangles are the candidates: cutting a small one frees little.
+      std::vector<std::uint32_t> by_area(frames.size());
+      std::iota(by_area.begin(), by_area.end(), 0u);
+      std::stable_sort(by_area.begin(), by_area.end(),
+                       [&](std::uint32_t a, std::uint32_t b) { return frames[a].area() > frames[b].area(); });
+      std::uint32_t chosen = kNone;
+      Cut chosen_cut{};
+      double densest = 0;
+      for (std::size_t i = 0; i < by_area.size() && i < kSplitCandidates; ++i) {
+        const std::uint32_t c = by_area[i];
+        if (members_[c].size() < 2 * kTinyChart) continue;
+        const std::vector<std::uint32_t>& rim = rim_of(c);
+        for (const Cut cut : kCuts) {
+          std::vector<Frame> trial = frames;
+          trial.emplace_back();
+          if (!cut_frames(c, frames[c], cut, rim, trial[c], trial.back())) continue;
+          const double density =
+              densest_layout(trial, size, 0, std::max(densest, kTrialFloor * best.density), 8).density;
+          if (density > densest) {
+            densest = density;
+            chosen = c;
+            chosen_cut = cut;
+          }
         }
       }
-      chart.u_axis = normalize(u * ex + v * ey);
-      chart.up_axis = cross(axis_[c], chart.u_axis);
-      bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
-      if (max_v[c] - min_v[c] > max_u[c] - min_u[c]) {  // lying down: the longer side along u
-        quarter_turn(chart);
-        bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
+      if (chosen == kNone || !cut_chart(chosen, frames[chosen], chosen_cut)) break;
+      frames[chosen] = frame_of(chosen);
+      frames.push_back(frame_of(members_.size() - 1));
+      // The trial packed estimated frames; the chart's own may pack a little differently.
+      const double density = densest_layout(frames, size, 0).density;
+      if (density > best.density * (1 + kSplitGain)) {
+        best.density = density;
+        kept_members = members_;
+        kept_axes = axis_;
+        kept_frames = frames;
       }
     }
+    members_ = std::move(kept_members);
+    axis_ = std::move(kept_axes);
+    rims_.assign(members_.size(), {});
+    frames = std::move(kept_frames);
+    for (std::uint32_t c = 0; c < members_.size(); ++c)
+      for (std::uint32_t t : members_[c]) chart_[t] = c;
+    best = densest_layout(frames, size, kShuffles);
+    return place(frames, best, size);
+  }
 
-    // The largest density at which the skyline packs every chart: at most the one where the bare
-    // rectangles would fill the square.
+ private:
+  static constexpr std::uint32_t kNone = UINT32_MAX, kRegrow = UINT32_MAX - 1;
+  static constexpr std::uint8_t kNoLabel = 255;
+
+  struct Cut {
+    bool along_v;
+    double fraction;
+  };
+  // Across the length or the width, at the middle, a third or a quarter.
+  static constexpr Cut kCuts[] = {{false, 0.5}, {true, 0.5}, {false, 1.0 / 3}, {true, 1.0 / 3}, {false, 0.25}};
+
+  // A chart's frame: the projection direction's plane turned to the chart's smallest bounding
+  // rectangle, the longer side along u, and the chart's extent in it.
+  struct Frame {
+    Vec3 u_axis, up_axis;
+    double min_u, max_u, min_v, max_v;
+    double side_u() const { return max_u - min_u; }
+    double side_v() const { return max_v - min_v; }
+    double area() const { return side_u() * side_v(); }
+  };
+
+  // The chart's boundary vertices. Its extreme points in its plane are among them: an interior
+  // vertex is surrounded by its triangles, which do not fold over.
+  //
+  // Sorted by their place in the plane of basis(axis) (x, then y, without repeats), so that the
+  // points of any subset, in order, are ready for convex_hull.
+  const std::vector<std::uint32_t>& rim_of(std::size_t c) {
+    std::vector<std::uint32_t>& rim = rims_[c];
+    if (!rim.empty()) return rim;
+    Vec3 u, v;
+    basis(axis_[c], u, v);
+    std::vector<std::pair<P2, std::uint32_t>> at;
+    for (std::uint32_t t : members_[c])
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t k = next_[3 * t + e];
+        if (k != kNone && chart_[k / 3] == c) continue;
+        const std::uint32_t i = mesh_.triangles[t][e];
+        at.push_back({{dot(mesh_.positions[i], u), dot(mesh_.positions[i], v)}, i});
+      }
+    std::sort(at.begin(), at.end(), [](const auto& a, const auto& b) {
+      return a.first.x != b.first.x ? a.first.x < b.first.x : a.first.y < b.first.y;
+    });
+    at.erase(std::unique(at.begin(), at.end(),
+                         [](const auto& a, const auto& b) { return a.first.x == b.first.x && a.first.y == b.first.y; }),
+             at.end());
+    rim.resize(at.size());
+    for (std::size_t i = 0; i < at.size(); ++i) rim[i] = at[i].second;
+    return rim;
+  }
+
+  Frame frame_of(std::size_t c) { return frame_of(axis_[c], rim_of(c)); }
+
+  // The frame of a chart projected along `axis` whose boundary vertices are `rim` (in rim_of's
+  // order, or a subset of it): their convex hull's edges hold the direction of the smallest
+  // bounding rectangle (rotating calipers).
+  Frame frame_of(Vec3 axis, const std::vector<std::uint32_t>& rim) const {
+    Vec3 u, v;
+    basis(axis, u, v);
+    std::vector<P2> points(rim.size());
+    for (std::size_t i = 0; i < rim.size(); ++i) {
+      const Vec3 q = mesh_.positions[rim[i]];
+      points[i] = {dot(q, u), dot(q, v)};
+    }
+    const std::vector<P2> hull = convex_hull(points);
+    // For each hull edge, the farthest points along it, against it and across it: three calipers
+    // that only ever move forward around the counter-clockwise hull (its edge's own corners lie
+    // lowest across it).
+    const std::size_t n = hull.size();
+    double ex = 1, ey = 0, best = INFINITY;
+    std::size_t ahead = 1, across = 1, behind = 1;  // counters, taken modulo n
+    for (std::size_t h = 0; h < n; ++h) {
+      const P2 a = hull[h], b = hull[(h + 1) % n];
+      const double dx = b.x - a.x, dy = b.y - a.y, l = std::sqrt(dx * dx + dy * dy);
+      if (!(l > 0)) continue;
+      const double cx = dx / l, cy = dy / l;
+      auto along = [&](std::size_t k) { return hull[k % n].x * cx + hull[k % n].y * cy; };
+      auto up = [&](std::size_t k) { return hull[k % n].y * cx - hull[k % n].x * cy; };
+      ahead = std::max(ahead, h + 1);
+      while (ahead < h + n && along(ahead + 1) >= along(ahead)) ++ahead;
+      across = std::max(across, ahead);
+      while (across < h + n && up(across + 1) >= up(across)) ++across;
+      behind = std::max(behind, across);
+      while (behind < h + n && along(behind + 1) <= along(behind)) ++behind;
+      const double area = (along(ahead) - along(behind)) * (up(across) - up(h));
+      if (area < best) {
+        best = area;
+        ex = cx;
+        ey = cy;
+      }
+    }
+    Frame f;
+    f.u_axis = normalize(u * ex + v * ey);
+    f.up_axis = cross(axis, f.u_axis);
+    f.min_u = f.min_v = INFINITY;
+    f.max_u = f.max_v = -INFINITY;
+    for (std::uint32_t i : rim) {
+      const double x = dot(mesh_.positions[i], f.u_axis), y = dot(mesh_.positions[i], f.up_axis);
+      f.min_u = std::min(f.min_u, x);
+      f.max_u = std::max(f.max_u, x);
+      f.min_v = std::min(f.min_v, y);
+      f.max_v = std::max(f.max_v, y);
+    }
+    if (f.side_v() > f.side_u()) quarter_turn(f);  // lying down: the longer side along u
+    return f;
+  }
+
+  // A quarter turn of a chart about its normal: its u and v extents trade places (exactly: the
+  // new v is the old u negated, and a negated dot product is the dot product of a negated axis).
+  static void quarter_turn(Frame& f) {
+    const Vec3 turned = f.up_axis;
+    f.up_axis = f.u_axis * -1.0;
+    f.u_axis = turned;
+    const double min_u = f.min_u, max_u = f.max_u;
+    f.min_u = f.min_v;
+    f.max_u = f.max_v;
+    f.min_v = -max_u;
+    f.max_v = -min_u;
+  }
+
+  // Where a cut of a chart with frame f falls along `axis`, times three: a triangle's side is
+  // that of the sum of its corners (three times its centre).
+  static double cut_position(const Frame& f, Cut cut, Vec3& axis) {
+    axis = cut.along_v ? f.up_axis : f.u_axis;
+    const double lo = cut.along_v ? f.min_v : f.min_u, hi = cut.along_v ? f.max_v : f.max_u;
+    return 3 * (lo + cut.fraction * (hi - lo));
+  }
+
+  // The frames of the two sides of a cut, estimated from the chart's boundary vertices on each
+  // side (the cut's own ends are within an edge of them): what a trial packs, at a cost of the
+  // boundary rather than the chart. False when a side has none.
+  bool cut_frames(std::uint32_t c, const Frame& f, Cut cut, const std::vector<std::uint32_t>& rim, Frame& after,
+                  Frame& before) const {
+    Vec3 axis;
+    const double at = cut_position(f, cut, axis) / 3;  // a vertex against the cut itself
+    std::vector<std::uint32_t> sides[2];
+    for (std::uint32_t i : rim) sides[dot(mesh_.positions[i], axis) < at].push_back(i);
+    if (sides[0].empty() || sides[1].empty()) return false;
+    after = frame_of(axis_[c], sides[0]);
+    before = frame_of(axis_[c], sides[1]);
+    return true;
+  }
+
+  // Cuts chart c in two: the triangles whose centre lies before the cut become a new chart, the
+  // last one. False, and nothing changed, when a side would be empty.
+  bool cut_chart(std::uint32_t c, const Frame& f, Cut cut) {
+    Vec3 axis;
+    const double at = cut_position(f, cut, axis);
+    std::vector<std::uint32_t> before, after;
+    for (std::uint32_t t : members_[c]) {
+      const Triangle& tri = mesh_.triangles[t];
+      const Vec3 p[3] = {mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]};
+      (dot(p[0] + p[1] + p[2], axis) < at ? before : after).push_back(t);
+    }
+    if (before.empty() || after.empty()) return false;
+    const auto id = static_cast<std::uint32_t>(members_.size());
+    for (std::uint32_t t : before) chart_[t] = id;
+    members_[c] = std::move(after);
+    members_.push_back(std::move(before));
+    axis_.push_back(axis_[c]);
+    rims_[c].clear();
+    rims_.emplace_back();
+    return true;
+  }
+
+  // The densest layout found: its texels per metre, the padding per side and the order the
+  // skyline placed the charts in.
+  struct Layout {
+    double density = 0;
+    int pad = kPad;
+    std::vector<std::uint32_t> order;
+  };
+
+  // Three sorted orders (longer side, shorter side, area: each first), then `shuffles` random
+  // neighbour swaps of the best so far (a fixed stream: the same rock packs the same way
+  // everywhere); for each the largest density that packs, by bisection.
+  //
+  // A trial passes the density to beat as `floor` and fewer bisection `steps`: it only ranks
+  // cuts, and an order that does not pack at the floor is dropped after one try. Its result
+  // is density 0 when nothing beats the floor.
+  Layout densest_layout(const std::vector<Frame>& frames, int size, int shuffles, double floor = 0,
+                        int steps = 14) const {
+    const std::size_t C = frames.size();
+    // At most the density where the bare rectangles would fill the square.
     double area = 0;
-    for (std::size_t c = 0; c < C; ++c) area += (max_u[c] - min_u[c]) * (max_v[c] - min_v[c]);
-    // Three orders to place them in (longer side, shorter side, area: each first); the one that
-    // packs at the highest density wins.
-    auto side_u = [&](std::uint32_t c) { return max_u[c] - min_u[c]; };
-    auto side_v = [&](std::uint32_t c) { return max_v[c] - min_v[c]; };
+    for (const Frame& f : frames) area += f.area();
     std::vector<std::uint32_t> order(C);
-    // Rules 0 … 2 sort; later ones swap neighbours of the best order so far, at random (a fixed
-    // stream: the same rock packs the same way everywhere).
-    std::vector<std::uint32_t> best_order;
+    Layout best;
+    best.density = floor;
     Rng shuffle(0x7061636bull /* "pack" */);
     auto sort_by = [&](int rule) {
       if (rule >= 3) {
-        order = best_order;
+        order = best.order;
         for (int swaps = 0; swaps < 2 && C > 1; ++swaps) {
           const std::uint32_t i = shuffle.below(static_cast<std::uint32_t>(C - 1));
           std::swap(order[i], order[i + 1]);
@@ -384,77 +567,84 @@ class AtlasBuilder {
       }
       std::iota(order.begin(), order.end(), 0u);
       std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        if (rule == 0) return side_u(a) > side_u(b);
-        if (rule == 1) return side_v(a) > side_v(b);
-        return side_u(a) * side_v(a) > side_u(b) * side_v(b);
+        if (rule == 0) return frames[a].side_u() > frames[b].side_u();
+        if (rule == 1) return frames[a].side_v() > frames[b].side_v();
+        return frames[a].area() > frames[b].area();
       });
     };
     // The padding is kPad texels on each side of every chart; only when so many charts do not fit
     // even at a vanishing density (thousands of them on a very rough rock at 256²) does it shrink,
     // to what fits, and stats.padding_texels says so.
-    int pad = kPad;
-    std::vector<std::array<int, 2>> rects(C);
-    auto pack_at = [&](double k, std::vector<Placement>* placed) {
-      for (std::size_t r = 0; r < C; ++r) {
-        const std::uint32_t c = order[r];
-        rects[r] = {static_cast<int>(std::ceil(side_u(c) * k)) + 2 * pad,
-                    static_cast<int>(std::ceil(side_v(c) * k)) + 2 * pad};
-      }
-      const int room = size - 2 * pad;  // the border keeps pad besides each chart's own
-      return skyline_pack(rects, room, room, placed);
-    };
-    double lo = 0;
-    for (;; --pad) {
-      for (int rule = 0; rule < 3 + kShuffles; ++rule) {
+    for (int pad = kPad;; --pad) {
+      for (int rule = 0; rule < 3 + shuffles; ++rule) {
         sort_by(rule);
-        double a = lo, b = area > 0 ? size / std::sqrt(area) : 1;
+        double a = best.density, b = area > 0 ? size / std::sqrt(area) : 1;
         if (a == 0) a = b * 1e-6;  // the least density tried: below it every chart is a point
-        if (!pack_at(a, nullptr)) continue;
-        for (int i = 0; i < 14; ++i) {  // to 1/16384 of the bound: a fraction of a texel
+        if (!skyline_at(frames, order, a, pad, size, nullptr)) continue;
+        for (int i = 0; i < steps; ++i) {  // 14: to 1/16384 of the bound, a fraction of a texel
           const double mid = 0.5 * (a + b);
-          (pack_at(mid, nullptr) ? a : b) = mid;
+          (skyline_at(frames, order, mid, pad, size, nullptr) ? a : b) = mid;
         }
-        if (a > lo || best_order.empty()) {
-          lo = a;
-          best_order = order;
-        }
+        if (a > best.density || best.order.empty()) best = {a, pad, order};
       }
-      if (!best_order.empty() || pad == 0) break;
+      if (!best.order.empty() || pad == 0 || floor > 0) break;
     }
-    if (best_order.empty()) best_order = order;  // nothing fits even unpadded: all UVs collapse
-    order = best_order;
-    std::vector<Placement> placed;
-    pack_at(lo, &placed);
-    for (std::size_t r = 0; r < C; ++r) {
-      const std::uint32_t c = order[r];
-      UvChart& chart = atlas.charts[c];
-      if (placed[r].turned) {
-        quarter_turn(chart);
-        bounds(c, chart, min_u[c], max_u[c], min_v[c], max_v[c]);
-      }
-      const int w = placed[r].turned ? rects[r][1] : rects[r][0], h = placed[r].turned ? rects[r][0] : rects[r][1];
-      chart.texels = {pad + placed[r].x, pad + placed[r].y, w, h};
-    }
+    if (floor > 0 && best.order.empty()) return {};
+    if (best.order.empty()) best = {0, 0, order};  // nothing fits even unpadded: all UVs collapse
+    return best;
+  }
 
+  // Each chart's padded rectangle at density k, in `order`, skyline-packed into the square less
+  // its border (which keeps pad beside each chart's own).
+  static bool skyline_at(const std::vector<Frame>& frames, const std::vector<std::uint32_t>& order, double k, int pad,
+                         int size, std::vector<Placement>* placed) {
+    std::vector<std::array<int, 2>> rects(order.size());
+    for (std::size_t r = 0; r < order.size(); ++r)
+      rects[r] = {static_cast<int>(std::ceil(frames[order[r]].side_u() * k)) + 2 * pad,
+                  static_cast<int>(std::ceil(frames[order[r]].side_v() * k)) + 2 * pad};
+    return skyline_pack(rects, size - 2 * pad, size - 2 * pad, placed);
+  }
+
+  UvAtlas place(std::vector<Frame>& frames, const Layout& layout, int size) const {
+    UvAtlas atlas;
+    atlas.texture_size = size;
+    atlas.chart = chart_;
+    atlas.corner_uv.resize(3 * F_);
+    const std::size_t C = members_.size();
+    atlas.charts.resize(C);
+    const int pad = layout.pad;
+    const double k = layout.density;
+    std::vector<Placement> placed;
+    skyline_at(frames, layout.order, k, pad, size, &placed);
+    for (std::size_t r = 0; r < C; ++r) {
+      const std::uint32_t c = layout.order[r];
+      Frame& f = frames[c];
+      const int w = static_cast<int>(std::ceil(f.side_u() * k)) + 2 * pad,
+                h = static_cast<int>(std::ceil(f.side_v() * k)) + 2 * pad;
+      if (placed[r].turned) quarter_turn(f);
+      UvChart& chart = atlas.charts[c];
+      chart.normal = axis_[c];
+      chart.triangles = static_cast<std::uint32_t>(members_[c].size());
+      chart.u_axis = f.u_axis;
+      chart.up_axis = f.up_axis;
+      chart.texels = {pad + placed[r].x, pad + placed[r].y, placed[r].turned ? h : w, placed[r].turned ? w : h};
+    }
     const double inv = 1.0 / size;
     for (std::size_t c = 0; c < C; ++c) {
       const UvChart& chart = atlas.charts[c];
+      const Frame& f = frames[c];
       for (std::uint32_t t : members_[c])
         for (int i = 0; i < 3; ++i) {
           const Vec3 p = mesh_.positions[mesh_.triangles[t][i]];
-          const double u = chart.texels[0] + pad + (dot(p, chart.u_axis) - min_u[c]) * lo;
-          const double v = chart.texels[1] + pad + (max_v[c] - dot(p, chart.up_axis)) * lo;
+          const double u = chart.texels[0] + pad + (dot(p, f.u_axis) - f.min_u) * k;
+          const double v = chart.texels[1] + pad + (f.max_v - dot(p, f.up_axis)) * k;
           atlas.corner_uv[3 * t + i] = {static_cast<float>(u * inv), static_cast<float>(v * inv)};
         }
     }
-    atlas.texels_per_metre = lo;
+    atlas.texels_per_metre = k;
     atlas.padding_texels = 2 * pad;
     return atlas;
   }
-
- private:
-  static constexpr std::uint32_t kNone = UINT32_MAX, kRegrow = UINT32_MAX - 1;
-  static constexpr std::uint8_t kNoLabel = 255;
 
   // Breadth first from the seed over edges, up to `limit` triangles.
   std::vector<std::uint32_t> grow(std::uint32_t seed, std::uint32_t id, std::size_t limit) {
@@ -538,24 +728,12 @@ class AtlasBuilder {
     return outer == 1;
   }
 
-  void bounds(std::size_t c, const UvChart& chart, double& min_u, double& max_u, double& min_v, double& max_v) const {
-    min_u = min_v = INFINITY;
-    max_u = max_v = -INFINITY;
-    for (std::uint32_t t : members_[c])
-      for (std::uint32_t i : mesh_.triangles[t]) {
-        const double u = dot(mesh_.positions[i], chart.u_axis), w = dot(mesh_.positions[i], chart.up_axis);
-        min_u = std::min(min_u, u);
-        max_u = std::max(max_u, u);
-        min_v = std::min(min_v, w);
-        max_v = std::max(max_v, w);
-      }
-  }
-
   const Mesh& mesh_;
   const std::size_t F_;
   std::vector<Vec3> normal_;
   std::vector<std::uint32_t> next_, chart_;
   std::vector<std::vector<std::uint32_t>> members_;
+  std::vector<std::vector<std::uint32_t>> rims_;  // each chart's boundary vertices, once asked for
   std::vector<Vec3> axis_;
 };
 

@@ -20,8 +20,9 @@
 namespace rock {
 
 // 3: shape, chip boxes by seed, creases, materials, physics, GPU order; 4: textures; 5: the FIFO
-// vertex cache order, hulls of more than 1,024 points from support points
-inline constexpr int kGeneratorVersion = 5;
+// vertex cache order, hulls of more than 1,024 points from support points; 6: atlas charts halved
+// where that packs denser
+inline constexpr int kGeneratorVersion = 6;
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,

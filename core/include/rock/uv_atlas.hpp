@@ -22,11 +22,15 @@
 //
 // Charts are turned to their smallest bounding rectangle (an edge of the convex hull: rotating
 // calipers), scaled to one common texel density and skyline-packed (three sorted orders, then
-// random neighbour swaps of the best, from a fixed stream) into the unit square with a
-// gap of at least 4 texels (kPaddingTexels) between any two charts and 2 to the border at
-// `texture_size`, at the largest density that fits. (Only if that many charts do not fit at
-// any density does the gap shrink, to what fits: padding_texels.) Deterministic: additions,
-// multiplications, divisions and sqrt only.
+// random neighbour swaps of the best, from a fixed stream) into the unit square with a gap of at
+// least 4 texels (kPaddingTexels) between any two charts and 2 to the border at `texture_size`,
+// at the largest density that fits. (Only if that many charts do not fit at any density does the
+// gap shrink, to what fits: padding_texels.) Six pillows of about one size leave a third of any
+// square empty however they are placed, so before the final packing up to six charts are cut in
+// two (across their length or width, at a half, a third or a quarter), each time the cut of one
+// of the three largest that packs densest, and the densest state seen is kept if it gains at
+// least 1 %. A part of a chart keeps its direction, stretch and density and cannot fold over.
+// Deterministic: additions, multiplications, divisions and sqrt only.
 #pragma once
 
 #include <array>
