@@ -16,7 +16,7 @@ target_link_libraries(rockd_tests PRIVATE rockd_service GTest::gtest_main nlohma
 target_compile_definitions(rockd_tests PRIVATE ROCKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(render_tests render_test.cpp schema_test.cpp cli_schema_test.cpp)
-target_link_libraries(render_tests PRIVATE rock_render GTest::gtest_main PkgConfig::SPNG)
+target_link_libraries(render_tests PRIVATE rock_render GTest::gtest_main PkgConfig::SPNG PkgConfig::XXHASH)
 target_compile_definitions(render_tests PRIVATE ROCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden" ROCKGEN_PATH="$<TARGET_FILE:rockgen>")
 add_dependencies(render_tests rockgen)
 

@@ -4,6 +4,7 @@
 // Regenerate the references on purpose with:  ROCK_UPDATE_GOLDEN=1 build/bin/render_tests
 #include <gtest/gtest.h>
 #include <spng.h>
+#include <xxhash.h>
 
 #include <algorithm>
 #include <array>
@@ -13,6 +14,7 @@
 #include <memory>
 #include <sstream>
 
+#include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/occlusion.hpp"
@@ -361,9 +363,9 @@ TEST_F(Render, BakeCoversEveryTexelOfEveryTriangleAndDilationFillsTheRest) {
     ASSERT_NEAR(nx * nx + ny * ny + nz * nz, 1.0, 0.05);
     ASSERT_GT(nz, 0.5);  // bump detail tilts, never flips
   }
-  // Golden figures of the maps: each channel's mean over the covered texels, within 1.5 levels.
-  // Not exact hashes: llvmpipe compiles the shader for the CPU it runs on (FMA or not), so the
-  // last bit of a texel may differ between machines; a changed material or bake moves these.
+  // Golden figures of the maps: each channel's mean over the covered texels, within 1.5 levels,
+  // which hold on a GPU too (TexturedGlbBytesAreGoldenOnLlvmpipe pins llvmpipe's exact bytes);
+  // a changed material or bake moves these.
   const double golden[3][3] = {{152.59, 148.14, 143.58}, {127.49, 127.47, 255.00}, {255.00, 216.96, 0.00}};
   const Image* golden_maps[3] = {&maps.base_color, &maps.normal, &maps.orm};
   for (int m = 0; m < 3; ++m) {
@@ -385,6 +387,58 @@ TEST_F(Render, BakeCoversEveryTexelOfEveryTriangleAndDilationFillsTheRest) {
   const TextureMaps files = encode_maps(maps, &timing);
   EXPECT_EQ(files.size, n);
   for (const std::string* f : {&files.base_color, &files.normal, &files.orm}) EXPECT_EQ(f->substr(1, 3), "PNG");
+}
+
+}  // namespace
+}  // namespace rock::render
+
+namespace rock::render {
+namespace {
+
+// The generator version the texture hashes below were recorded with (as in golden_test.cpp).
+constexpr int kGoldenTextureVersion = 6;
+
+// A textured GLB made as rockgen and rockd make it: atlas, bake, PNG maps, export.
+std::string textured_glb(const std::vector<RawParam>& raw, MeshRenderer& renderer) {
+  const auto p = parse_params(raw);
+  EXPECT_TRUE(p) << p.error().detail;
+  const Mesh mesh = generate(p.value());
+  PreparedRock rock = prepare_rock(mesh, p.value());
+  std::string gl_error;
+  const BakedMaps maps =
+      renderer.bake(mesh, rock.vb, vertex_occlusion(mesh), bake_params(p.value()), nullptr, &gl_error);
+  EXPECT_EQ(gl_error, "");
+  rock.info.textures = encode_maps(maps);
+  return encode(rock.vb, p.value().format, rock.info);
+}
+
+// On llvmpipe the baked maps are exact bytes, the same on every x86-64 machine: the renderer
+// pins llvmpipe's code generation to SSE4.1 (gl_context.cpp), so FMA and vector width no longer
+// follow the CPU. On a GPU, or with the pin overridden, bytes differ and this test skips.
+TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
+  if (context_->renderer().find("llvmpipe") == std::string::npos) GTEST_SKIP() << "not llvmpipe";
+  const char* caps = std::getenv("GALLIUM_OVERRIDE_CPU_CAPS");
+  if (!caps || std::string(caps) != "sse4.1") GTEST_SKIP() << "llvmpipe is not pinned to sse4.1";
+  struct Case {
+    std::vector<RawParam> raw;
+    std::uint64_t hash;
+  };
+  const Case cases[] = {
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x50668cdfd8bbec7dull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x8fceac8fd6eff848ull},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x5d09a1da95a17c1aull},
+  };
+  for (const Case& c : cases) {
+    const std::string glb = textured_glb(c.raw, *renderer_);
+    const std::uint64_t h = XXH3_64bits(glb.data(), glb.size());
+    if (h == c.hash) continue;
+    std::ostringstream hex;
+    hex << "0x" << std::hex << h << "ull";
+    ADD_FAILURE() << "the textured bytes of " << canonical_key(parse_params(c.raw).value()).text << " are " << hex.str()
+                  << (kGeneratorVersion != kGoldenTextureVersion
+                          ? ": kGeneratorVersion moved, record them and kGoldenTextureVersion"
+                          : ", not the recorded ones: the bake, the maps or llvmpipe changed");
+  }
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 #define GL_GLEXT_PROTOTYPES
 #include <GL/glcorearb.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <vector>
 
 namespace rock::render {
@@ -43,9 +45,23 @@ bool make_context(EGLDisplay display, EGLContext* out) {
   return true;
 }
 
+// llvmpipe compiles shaders for the CPU it runs on: with FMA and AVX2 on one machine, without on
+// another, and a texel's last bit (so a baked map's or a preview's bytes) follows. Mesa's own
+// override pins it to SSE4.1 (no FMA, four lanes), which every x86-64 machine of the last
+// decade has, so replicas on different CPUs bake the same bytes. Mesa reads it once, when the
+// driver loads: before the first display. A value set by the user wins ("native", or any value
+// Mesa does not know, keeps the CPU's own instructions). A GPU driver ignores it.
+void pin_llvmpipe_arithmetic() {
+#if defined(__x86_64__) || defined(__i386__)
+  static std::once_flag once;
+  std::call_once(once, [] { setenv("GALLIUM_OVERRIDE_CPU_CAPS", "sse4.1", 0); });
+#endif
+}
+
 }  // namespace
 
 std::unique_ptr<GlContext> GlContext::create(std::string* error) {
+  pin_llvmpipe_arithmetic();
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   auto get_platform_display =
       reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
