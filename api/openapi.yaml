@@ -855,14 +855,19 @@ components:
             sphericity: {type: number, description: "Wadell's π^⅓(6V)^⅔/A, 1 for a ball"}
         lods:
           type: array
-          description: Levels of detail 0 … 4 of this rock (lod=0 is the full mesh), made with meshopt_simplify and checked closed, oriented and free of self-intersections.
+          description: >-
+            Levels of detail 0 … 4 of this rock (lod=0 is the full mesh), made with meshopt_simplify and checked closed,
+            oriented and free of self-intersections; each links to its own file (lod=n). With textures > 0 and
+            lods=true the list is instead the levels that file carries (from its lod up), simplified over its textured
+            vertex buffer so that all share its atlas and maps: each names its node in that file, and links to the file.
           items:
             type: object
             required: [lod, triangles, error, glb]
             properties:
               lod: {type: integer}
               triangles: {type: integer}
-              error: {type: number, description: Upper bound of the deformation from level 0, relative to the size.}
+              error: {type: number, description: "Upper bound of the deformation from level 0 (for a textured file's levels, from the file's own first level), relative to the size."}
+              node: {type: string, description: "Only for a textured file's levels: the node that holds the level, <name>_LOD0 … <name>_LOD4."}
               glb: {type: string, format: uri}
         physics:
           type: object

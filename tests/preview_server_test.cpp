@@ -192,6 +192,43 @@ TEST(Textures, ATexturedRockIsBakedOnceAndServedFromTheCache) {
   EXPECT_FALSE(info["links"].contains("obj"));
 }
 
+// With lods=true a textured file carries levels simplified over its own textured buffer (they
+// share its atlas), so /rock.json lists those: each node of the file with the triangles the
+// file's own accessors hold, not the full rock's chain that lod=n links to.
+TEST(Textures, RockJsonListsTheLevelsATexturedFileCarries) {
+  RunningServer s({}, pool());
+  auto c = s.client();
+  const std::string q = "seed=5&iterations=4&textures=256&lods=true";
+  auto file = c.Get("/rock?" + q);
+  ASSERT_EQ(file->status, 200) << file->body;
+  const nlohmann::json doc = glb_json(file->body);
+  const auto info = nlohmann::json::parse(c.Get("/rock.json?" + q)->body);
+  const auto& lods = info["lods"];
+  ASSERT_EQ(lods.size(), 5u);
+  std::size_t before = SIZE_MAX;
+  for (std::size_t n = 0; n < lods.size(); ++n) {
+    EXPECT_EQ(lods[n]["lod"], n);
+    const std::string node = "rock-" + file->get_header_value("X-Rock-Key") + "_LOD" + std::to_string(n);
+    EXPECT_EQ(lods[n]["node"], node);
+    // The file's node of that name, its mesh, and the count of its indices.
+    std::size_t mesh = SIZE_MAX;
+    for (const auto& x : doc["nodes"])
+      if (x["name"] == node) mesh = x.contains("mesh") ? x["mesh"].get<std::size_t>() : SIZE_MAX;
+    ASSERT_NE(mesh, SIZE_MAX) << node;
+    const std::size_t indices =
+        doc["accessors"][doc["meshes"][mesh]["primitives"][0]["indices"].get<std::size_t>()]["count"];
+    EXPECT_EQ(lods[n]["triangles"], indices / 3) << node;
+    EXPECT_LT(lods[n]["triangles"].get<std::size_t>(), before);
+    before = lods[n]["triangles"];
+    EXPECT_NE(lods[n]["glb"].get<std::string>().find("lods=true"), std::string::npos);
+    EXPECT_NE(lods[n]["glb"].get<std::string>().find("textures=256"), std::string::npos);
+  }
+  // Without textures the list is the full rock's chain, each level its own file.
+  const auto plain = nlohmann::json::parse(c.Get("/rock.json?seed=5&iterations=4&lods=true")->body);
+  EXPECT_NE(plain["lods"][2]["glb"].get<std::string>().find("lod=2"), std::string::npos);
+  EXPECT_FALSE(plain["lods"][2].contains("node"));
+}
+
 TEST(Textures, SizesBeyondTheServersLimitAreRefusedNamingTextures) {
   ServiceConfig config;
   config.max_texture_pixels = 512;

@@ -565,12 +565,17 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
     // Level 0 is `mesh` itself; the coarser levels are simplified over its textured buffer, so
     // they keep its UVs and share its maps.
     const std::vector<BufferLod> chain = seam_preserving_lods(out.vb, mesh, kMaxLod - params.lod);
-    for (std::size_t i = 1; i < chain.size(); ++i) out.info.lods.push_back(sub_buffer(out.vb, chain[i].indices));
+    for (std::size_t i = 1; i < chain.size(); ++i) {
+      out.info.lods.push_back(sub_buffer(out.vb, chain[i].indices));
+      out.lod_errors.push_back(chain[i].error);
+    }
   } else if (params.lods) {
     // Level 0 is `mesh` itself; the file carries the coarser ones beside it.
     const std::vector<LodLevel> chain = rock_lods(mesh, params, kMaxLod - params.lod);
-    for (std::size_t i = 1; i < chain.size(); ++i)
+    for (std::size_t i = 1; i < chain.size(); ++i) {
       out.info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix));
+      out.lod_errors.push_back(chain[i].error);
+    }
   }
   if (params.collider != ColliderKind::none)
     out.info.collider =

@@ -404,6 +404,7 @@ nlohmann::json physics_json(const rock::RigidBody& b) {
 }  // namespace
 
 nlohmann::json RockService::lods_json(const rock::Params& params, const std::string& host) {
+  if (params.lods && rock::texture_pixels(params.textures) > 0) return embedded_lods_json(params, host);
   rock::Params full = params;
   full.lod = 0;
   nlohmann::json out = nlohmann::json::array();
@@ -420,6 +421,32 @@ nlohmann::json RockService::lods_json(const rock::Params& params, const std::str
                    {"error", chain[level].error},
                    {"glb", "http://" + host + "/rock?" + canonical_query(at) + "&format=glb"}});
   }
+  return out;
+}
+
+// A textured file with lods=true carries levels of its own: simplified over its textured vertex
+// buffer so that all share its atlas and maps (seam_preserving_lods), not the full rock's chain
+// that lod=n links to. So these are listed as the file has them: its nodes, the triangles and
+// error of each, and the file itself as the link.
+nlohmann::json RockService::embedded_lods_json(const rock::Params& params, const std::string& host) {
+  nlohmann::json out = nlohmann::json::array();
+  const rock::CanonicalKey key = rock::canonical_key(params);
+  const auto mesh = mesh_for(params, key.hex());
+  if (!mesh) return out;
+  const rock::PreparedRock rock = rock::prepare_rock(*mesh, params);
+  const std::string glb = "http://" + host + "/rock?" + canonical_query(params) + "&format=glb";
+  const std::string node = "rock-" + key.hex() + "_LOD";
+  out.push_back({{"lod", params.lod},
+                 {"node", node + "0"},
+                 {"triangles", rock.vb.indices.size() / 3},
+                 {"error", 0.0},
+                 {"glb", glb}});
+  for (std::size_t i = 0; i < rock.info.lods.size(); ++i)
+    out.push_back({{"lod", params.lod + static_cast<int>(i) + 1},
+                   {"node", node + std::to_string(i + 1)},
+                   {"triangles", rock.info.lods[i].indices.size() / 3},
+                   {"error", rock.lod_errors[i]},
+                   {"glb", glb}});
   return out;
 }
 

@@ -52,6 +52,7 @@ struct PreparedRock {
   VertexBuffer vb;
   ExportInfo info;
   std::optional<UvAtlas> atlas;
+  std::vector<double> lod_errors;  // of info.lods, each relative to the longest extent of vb's rock
 };
 PreparedRock prepare_rock(const Mesh& mesh, const Params& params);
 

@@ -124,6 +124,7 @@ class RockService {
   std::shared_ptr<const std::vector<float>> occlusion_for(const rock::Mesh& mesh, const std::string& key);
   // /rock.json's "lods": every level's triangles, error (relative to the size) and link.
   nlohmann::json lods_json(const rock::Params& params, const std::string& host);
+  nlohmann::json embedded_lods_json(const rock::Params& params, const std::string& host);
   // The rock's parameters, or nullopt after answering 400: malformed, out of range, or over
   // --max-triangles (naming iterations, or unit for method=chip).
   std::optional<rock::Params> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;
