@@ -172,6 +172,28 @@ void BM_GameReady(benchmark::State& state) {
 }
 BENCHMARK(BM_GameReady)->Arg(4)->Arg(5)->Iterations(15)->Unit(benchmark::kMillisecond);
 
+// The hull (64 vertices) and the rigid body alone, warm, at icosa iterations range(0): what a
+// collider.json costs once the mesh is cached. BM_GameReady times them after the LOD chain, with
+// cold caches.
+void BM_HullAndPhysics(benchmark::State& state) {
+  const rock::Params p = icosa(static_cast<int>(state.range(0)));
+  const rock::Mesh mesh = rock::generate(p);
+  std::vector<double> hull, body;
+  for (auto _ : state) {
+    auto t = Clock::now();
+    benchmark::DoNotOptimize(rock::make_collider(mesh, rock::ColliderKind::hull, 64).volume);
+    hull.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    t = Clock::now();
+    benchmark::DoNotOptimize(rock::rigid_body(mesh, 2700).mass);
+    body.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+  }
+  state.counters["hull64_ms"] = p50(hull);
+  state.counters["physics_ms"] = p50(body);
+  state.counters["sum_ms"] = p50(hull) + p50(body);
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+}
+BENCHMARK(BM_HullAndPhysics)->Arg(5)->Iterations(300)->Unit(benchmark::kMillisecond);
+
 // GLB encoding of a vertex buffer: the JSON and the container around one copy of the data.
 void BM_EncodeGlb(benchmark::State& state) {
   const rock::Params p = icosa(static_cast<int>(state.range(0)));

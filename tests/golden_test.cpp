@@ -21,25 +21,25 @@ struct Golden {
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x9d2132ea0d6f732eull},
+    {{{"seed", "42"}}, 0x80669cbc659f80a8ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
      0xd5d1c6078c42fecdull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xc0746ad9fb1df10dull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x74ce15c375d931d6ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xc90464bfb4c1cb70ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x18e4fe1b055376bfull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x188019282eb63fa7ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x209e0268e106d6ccull},
     {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x18a1562f1dbd5061ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x3c9fa26de5a5846ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x105f932334c7551bull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x995e151adb1e6225ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0xe3bb7cf12bb96d47ull},
     {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xfb13dda02beaa832ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x9db3dce15233a159ull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x864f572163f9f43full},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x7e3fe07386b572cull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x160f247e3dcddbf7ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x3b5edb733a36c4cfull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x97566debccbb4219ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xd3b9be63e1098ae2ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xf523e9b2ee917d06ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xe5b1aa8c3be3204dull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xb55cf02c2b8868c2ull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x75d5dc973a99aaabull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xdba56c3fd2dbe71cull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0xe7b7254135108b1dull},  // levels sharing one atlas
+     0x6f53ed779aeac445ull},  // levels sharing one atlas
 };
 
 std::string hex(std::uint64_t h) {

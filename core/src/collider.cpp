@@ -104,6 +104,16 @@ class SupportIndex {
     order_.resize(points.size());
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (std::uint32_t i = 0; i < points.size(); ++i) order_[fill[cell_of(points[i])]++] = i;
+    // The points themselves in that order, coordinate by coordinate: a cell's scan reads three
+    // runs of memory instead of gathering through order_.
+    px_.resize(points.size());
+    py_.resize(points.size());
+    pz_.resize(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      px_[k] = points[order_[k]].x;
+      py_[k] = points[order_[k]].y;
+      pz_[k] = points[order_[k]].z;
+    }
     // Rounding in the dot products cannot hide a point behind its cell's bound.
     const double slack = 1e-12 * (size.x + size.y + size.z);
     for (std::size_t c = 0; c + 1 < start.size(); ++c) {
@@ -114,16 +124,13 @@ class SupportIndex {
         a = {std::min(a.x, p.x), std::min(a.y, p.y), std::min(a.z, p.z)};
         b = {std::max(b.x, p.x), std::max(b.y, p.y), std::max(b.z, p.z)};
       }
-      const Vec3 centre = (a + b) * 0.5;
-      double r2 = 0;
-      for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
-        const Vec3 d = points[order_[k]] - centre;
-        r2 = std::max(r2, dot(d, d));
-      }
+      const Vec3 centre = (a + b) * 0.5, half = (b - a) * 0.5;
       cx_.push_back(centre.x);
       cy_.push_back(centre.y);
       cz_.push_back(centre.z);
-      radius_.push_back(std::sqrt(r2) * (1 + 1e-9) + slack);
+      hx_.push_back(half.x * (1 + 1e-9) + slack);
+      hy_.push_back(half.y * (1 + 1e-9) + slack);
+      hz_.push_back(half.z * (1 + 1e-9) + slack);
       begin_.push_back(start[c]);
       end_.push_back(start[c + 1]);
     }
@@ -138,14 +145,15 @@ class SupportIndex {
   std::pair<std::uint32_t, double> support(const Vec3& d, std::uint32_t hint) {
     std::uint32_t best = hint;
     double best_dot = dot(d, points_[hint]);
+    const double ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
     for (std::size_t c = 0; c < bound_.size(); ++c)  // plain arrays: the compiler vectorizes this
-      bound_[c] = d.x * cx_[c] + d.y * cy_[c] + d.z * cz_[c] + radius_[c];
+      bound_[c] = d.x * cx_[c] + d.y * cy_[c] + d.z * cz_[c] + (ax * hx_[c] + ay * hy_[c] + az * hz_[c]);
     for (std::size_t c = 0; c < bound_.size(); ++c) {
       if (bound_[c] < best_dot) continue;
       for (std::uint32_t k = begin_[c]; k < end_[c]; ++k) {
-        const std::uint32_t i = order_[k];
-        const double v = dot(d, points_[i]);
-        if (v > best_dot || (v == best_dot && i < best)) best = i, best_dot = v;
+        // The same sum as dot(d, p), term by term, so the same bits.
+        const double v = d.x * px_[k] + d.y * py_[k] + d.z * pz_[k];
+        if (v > best_dot || (v == best_dot && order_[k] < best)) best = order_[k], best_dot = v;
       }
     }
     return {best, best_dot};
@@ -155,8 +163,9 @@ class SupportIndex {
   static constexpr int kGrid = 8;
   const std::vector<Vec3>& points_;
   Vec3 extent_;
-  std::vector<std::uint32_t> order_;                   // point indices, cell by cell
-  std::vector<double> cx_, cy_, cz_, radius_, bound_;  // per non-empty cell
+  std::vector<std::uint32_t> order_;                         // point indices, cell by cell
+  std::vector<double> px_, py_, pz_;                         // their coordinates, in that order
+  std::vector<double> cx_, cy_, cz_, hx_, hy_, hz_, bound_;  // per non-empty cell: centre, half size
   std::vector<std::uint32_t> begin_, end_;
 };
 

@@ -43,22 +43,27 @@ double lerp(double lo, double hi, double t) { return lo + (hi - lo) * t; }
 SolidMoments solid_moments(const Mesh& mesh) {
   // Per tetrahedron (0, a, b, c) of signed volume V: ∫x dV = V(a+b+c)/4 and
   // ∫xxᵀ dV = V/20 · (aaᵀ + bbᵀ + ccᵀ + (a+b+c)(a+b+c)ᵀ).
+  // The sums run over 6V (no division per tetrahedron); the constants divide once at the end.
   SolidMoments m;
+  double six_volume = 0;
   Vec3 first;
   Matrix3 second{};
   for (const auto& t : mesh.triangles) {
     const Vec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-    const double v = dot(a, cross(b, c)) / 6.0;
+    const double v6 = dot(a, cross(b, c));
     const Vec3 s = a + b + c;
-    m.volume += v;
-    first = first + s * (v / 4);
+    six_volume += v6;
+    first = first + s * v6;
     const double p[4][3] = {{a.x, a.y, a.z}, {b.x, b.y, b.z}, {c.x, c.y, c.z}, {s.x, s.y, s.z}};
-    const double w = v / 20;
     // The upper triangle only: a product commutes exactly, so [j][i] would be the same bits.
     for (int i = 0; i < 3; ++i)
       for (int j = i; j < 3; ++j)
-        second[i][j] += w * (p[0][i] * p[0][j] + p[1][i] * p[1][j] + p[2][i] * p[2][j] + p[3][i] * p[3][j]);
+        second[i][j] += v6 * (p[0][i] * p[0][j] + p[1][i] * p[1][j] + p[2][i] * p[2][j] + p[3][i] * p[3][j]);
   }
+  m.volume = six_volume / 6;
+  first = {first.x / 24, first.y / 24, first.z / 24};
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) second[i][j] /= 120;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < i; ++j) second[i][j] = second[j][i];
   if (m.volume <= 0) return m;
