@@ -36,10 +36,10 @@ const Golden kGolden[] = {
     {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xd3b9be63e1098ae2ull},
     {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xf523e9b2ee917d06ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x75d5dc973a99aaabull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xdba56c3fd2dbe71cull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xc2f8499724032d6ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x1038e1b9216f229eull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0x6f53ed779aeac445ull},  // levels sharing one atlas
+     0x35122e8089414e06ull},  // levels sharing one atlas
 };
 
 std::string hex(std::uint64_t h) {

@@ -56,7 +56,7 @@ TEST(Lod, EveryLevelKeepsTheInvariantsAndMostHalveTheTriangles) {
 // buffer: every level keeps level 0's vertices as they are (position, normal, UV, tangent), no
 // triangle spans two charts (its corners' UVs lie in one chart's rectangle), the rock with its
 // seams closed keeps every invariant of an untextured level, and most inflated rocks' levels
-// halve: fewer than without textures (16 of 24 against 67 of 72), since meshoptimizer 0.18 at
+// halve: fewer than without textures (19 of 24 against 67 of 72), since meshoptimizer 0.18 at
 // times collapses one side of a seam only, which the checks refuse, and the level repeats.
 TEST(Lod, TexturedLevelsShareLevelZerosAtlasAndNeverCrossASeam) {
   std::size_t levels = 0, reached = 0, triangles = 0, folded = 0;

@@ -43,11 +43,11 @@ std::vector<std::vector<RawParam>> cases() {
   return out;
 }
 
-// The issue's target is 60 %. Over the 29 ordinary rocks above the atlas reaches 61.2 … 89.1 %
+// The issue's target is 60 %. Over the 29 ordinary rocks above the atlas reaches 60.7 … 87.4 %
 // (mean 73.4 %), and the edges of the parameter space too, but for two: a rock squashed to a
-// disc is two round charts, cut into ten (56.5 %; two discs side by side fill at most 39 % of a
+// disc is two round charts, cut into ten (56.7 %; two discs side by side fill at most 39 % of a
 // square), and roughness 0.25 at iterations 6 breaks the surface into hundreds of small charts
-// (38 %). These floors are what the atlas holds (the note on the textures issue has a wider
+// (40 %). These floors are what the atlas holds (the note on the textures issue has a wider
 // sample).
 double utilisation_floor(const std::vector<RawParam>& raw) {
   for (const auto& [name, value] : raw)

@@ -155,7 +155,7 @@ class AtlasBuilder {
 
   // First the six cube directions: each triangle to the one nearest its normal (cos ≥ 1/√3), the
   // odd triangle whose neighbours mostly chose another direction over to theirs (within
-  // kMinCos), and each connected piece of one direction a chart. On a rounded rock these are six
+  // kMergeCos), and each connected piece of one direction a chart. On a rounded rock these are six
   // pillow-shaped charts that fill their rectangles well. What fails the fold-over check, and
   // what is left of the pieces, is grown from seeds as the header says.
   void grow_all() {
@@ -167,13 +167,16 @@ class AtlasBuilder {
       // A triangle without area has no direction: it becomes a chart of its own below.
       label[f] = dot(n, n) > 0 ? static_cast<std::uint8_t>(std::max_element(c, c + 6) - c) : kNoLabel;
     }
-    for (int pass = 0; pass < 2; ++pass)
+    // Within 60° (stretch ≤ 2, as for small pieces below): the ragged cube-edge borders of a
+    // lumpy or low-poly rock straighten, and a straighter chart fills more of its rectangle.
+    // Three passes: a triangle that went over can tip its neighbour in the next.
+    for (int pass = 0; pass < 3; ++pass)
       for (std::size_t f = 0; f < F_; ++f) {
         std::uint8_t l[3];
         for (int e = 0; e < 3; ++e) l[e] = next_[3 * f + e] == kNone ? label[f] : label[next_[3 * f + e] / 3];
         const std::uint8_t other = l[0] == l[1] || l[0] == l[2] ? l[0] : l[1] == l[2] ? l[1] : label[f];
         if (other != label[f] && other != kNoLabel && label[f] != kNoLabel &&
-            dot(normal_[f], directions[other]) >= kMinCos)
+            dot(normal_[f], directions[other]) >= kMergeCos)
           label[f] = other;
       }
     merge_small_pieces(label, directions);

@@ -1,11 +1,14 @@
 // rock/uv_atlas.hpp — texture coordinates for a closed mesh: charts, flattened and packed.
 //
-// Each triangle goes to the one of the six cube directions nearest its normal (a lone triangle
-// whose neighbours chose another direction within 53° of its normal goes over to theirs), and
-// each connected piece of one direction is a chart, flattened by orthographic projection along
-// it. Projection keeps every triangle's shape up to its tilt θ: the map's singular values are 1
-// and cos θ ≥ 1/√3, so the stretch (their ratio) is at most √3 ≈ 1.73 and every triangle's texel
-// density lies within 0.58 … 1 of the flat value — by construction, not by tuning. A piece under
+// Each triangle goes to the one of the six cube directions nearest its normal, and each
+// connected piece of one direction is a chart, flattened by orthographic projection along it.
+// Projection keeps every triangle's shape up to its tilt θ: the map's singular values are 1 and
+// cos θ, so in its nearest direction (cos θ ≥ 1/√3) a triangle's stretch (their ratio) is at most
+// √3 ≈ 1.73 and its texel density within 0.58 … 1 of the flat value — by construction, not by
+// tuning. A triangle two of whose neighbours chose another direction within 60° of its normal
+// goes over to theirs (three passes; stretch ≤ 2, density ≥ 0.5 of flat): the ragged borders
+// between directions on a lumpy or low-poly rock straighten, and straighter charts fill more of
+// their rectangles. A piece under
 // 1/50 of the triangles joins, whole, the direction most of its border has when every one of its
 // triangles is within 60° of it (stretch ≤ 2, density ≥ 0.5 of flat), so the speckle along the
 // cube edges of a rough rock does not become dozens of tiny charts. A rounded rock gets six
