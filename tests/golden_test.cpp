@@ -21,25 +21,25 @@ struct Golden {
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x80669cbc659f80a8ull},
+    {{{"seed", "42"}}, 0xa2ffb094758fa641ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
      0xd5d1c6078c42fecdull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x18e4fe1b055376bfull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x188019282eb63fa7ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x209e0268e106d6ccull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x89bfedf960a561ceull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xcbfbfd3a374e01b2ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x66451bc1a0ce32d7ull},
     {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x18a1562f1dbd5061ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x995e151adb1e6225ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0xe3bb7cf12bb96d47ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x31b77df267c1ed49ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x1d9b2d6fa3413301ull},
     {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xfb13dda02beaa832ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x3b5edb733a36c4cfull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x97566debccbb4219ull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xd3b9be63e1098ae2ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xf523e9b2ee917d06ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x1a3162ab4ac23e7bull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xcb713bb62477423cull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x4ce15d9c343743ecull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xefaa145d8e7090cdull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xc2f8499724032d6ull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x1038e1b9216f229eull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xd933e59e5b1e208bull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xf115818791899899ull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0x35122e8089414e06ull},  // levels sharing one atlas
+     0x51729657bea66a90ull},  // levels sharing one atlas
 };
 
 std::string hex(std::uint64_t h) {

@@ -110,5 +110,17 @@ TEST(Physics, PrincipalAxesAreRightHandedAndTheOrientationRotatesOntoThem) {
   EXPECT_GE(b.principal_moments[1], b.principal_moments[2]);
 }
 
+// A physics engine takes the tensor as given: it must be symmetric to the last bit, whatever the
+// rounding of the centre's products (the server test that found this compared [0][1] with [1][0]).
+TEST(Physics, TheInertiaTensorIsExactlySymmetric) {
+  for (const char* preset : {"boulder", "lumpy", "block", "shard", "eroded", "slab"})
+    for (int seed = 0; seed < 8; ++seed) {
+      auto p = parse_params(std::vector<RawParam>{{"preset", preset}, {"seed", std::to_string(seed)}}).value();
+      const RigidBody b = rigid_body(generate(p), p.density);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) ASSERT_EQ(b.inertia[i][j], b.inertia[j][i]) << preset << " seed " << seed;
+    }
+}
+
 }  // namespace
 }  // namespace rock

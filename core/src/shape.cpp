@@ -44,22 +44,46 @@ SolidMoments solid_moments(const Mesh& mesh) {
   // Per tetrahedron (0, a, b, c) of signed volume V: ∫x dV = V(a+b+c)/4 and
   // ∫xxᵀ dV = V/20 · (aaᵀ + bbᵀ + ccᵀ + (a+b+c)(a+b+c)ᵀ).
   // The sums run over 6V (no division per tetrahedron); the constants divide once at the end.
+  // Two triangles at a time, side by side in a pair of lanes (even and odd triangles, summed
+  // apart and added at the end): GCC's and Clang's vector types do IEEE arithmetic lane by lane
+  // on every target (SSE2 here, plain scalar code where there is none), so the bits are the
+  // same everywhere, and on x86-64 the pair costs one instruction.
+  using Pair = double __attribute__((vector_size(16)));
   SolidMoments m;
-  double six_volume = 0;
-  Vec3 first;
-  Matrix3 second{};
-  for (const auto& t : mesh.triangles) {
-    const Vec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-    const double v6 = dot(a, cross(b, c));
-    const Vec3 s = a + b + c;
-    six_volume += v6;
-    first = first + s * v6;
-    const double p[4][3] = {{a.x, a.y, a.z}, {b.x, b.y, b.z}, {c.x, c.y, c.z}, {s.x, s.y, s.z}};
+  Pair six = {0, 0}, first_pairs[3] = {}, second_pairs[6] = {};  // second: xx, xy, xz, yy, yz, zz
+  const std::size_t F = mesh.triangles.size();
+  for (std::size_t t = 0; t < F; t += 2) {
+    const Triangle& t0 = mesh.triangles[t];
+    const Vec3 a0 = mesh.positions[t0[0]], b0 = mesh.positions[t0[1]], c0 = mesh.positions[t0[2]];
+    // An odd last triangle pairs with a degenerate one, whose 6V is 0.
+    Vec3 a1, b1, c1;
+    if (t + 1 < F) {
+      const Triangle& t1 = mesh.triangles[t + 1];
+      a1 = mesh.positions[t1[0]], b1 = mesh.positions[t1[1]], c1 = mesh.positions[t1[2]];
+    }
+    const Pair ax = {a0.x, a1.x}, ay = {a0.y, a1.y}, az = {a0.z, a1.z};
+    const Pair bx = {b0.x, b1.x}, by = {b0.y, b1.y}, bz = {b0.z, b1.z};
+    const Pair cx = {c0.x, c1.x}, cy = {c0.y, c1.y}, cz = {c0.z, c1.z};
+    const Pair v6 = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);  // a · (b × c)
+    const Pair sx = ax + bx + cx, sy = ay + by + cy, sz = az + bz + cz;
+    six += v6;
+    first_pairs[0] += sx * v6;
+    first_pairs[1] += sy * v6;
+    first_pairs[2] += sz * v6;
+    const Pair* p[3][4] = {{&ax, &bx, &cx, &sx}, {&ay, &by, &cy, &sy}, {&az, &bz, &cz, &sz}};
+    int k = 0;
     // The upper triangle only: a product commutes exactly, so [j][i] would be the same bits.
     for (int i = 0; i < 3; ++i)
-      for (int j = i; j < 3; ++j)
-        second[i][j] += v6 * (p[0][i] * p[0][j] + p[1][i] * p[1][j] + p[2][i] * p[2][j] + p[3][i] * p[3][j]);
+      for (int j = i; j < 3; ++j, ++k)
+        second_pairs[k] += v6 * (*p[i][0] * *p[j][0] + *p[i][1] * *p[j][1] + *p[i][2] * *p[j][2] + *p[i][3] * *p[j][3]);
   }
+  const double six_volume = six[0] + six[1];
+  Vec3 first = {first_pairs[0][0] + first_pairs[0][1], first_pairs[1][0] + first_pairs[1][1],
+                first_pairs[2][0] + first_pairs[2][1]};
+  Matrix3 second{};
+  int k = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j, ++k) second[i][j] = second_pairs[k][0] + second_pairs[k][1];
   m.volume = six_volume / 6;
   first = {first.x / 24, first.y / 24, first.z / 24};
   for (int i = 0; i < 3; ++i)
@@ -69,8 +93,10 @@ SolidMoments solid_moments(const Mesh& mesh) {
   if (m.volume <= 0) return m;
   m.centroid = first * (1 / m.volume);
   const double c[3] = {m.centroid.x, m.centroid.y, m.centroid.z};
+  // The upper triangle, mirrored: (V·cᵢ)·cⱼ and (V·cⱼ)·cᵢ may round apart, and the tensor must be
+  // exactly symmetric.
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m.covariance[i][j] = second[i][j] - m.volume * c[i] * c[j];
+    for (int j = i; j < 3; ++j) m.covariance[i][j] = m.covariance[j][i] = second[i][j] - m.volume * c[i] * c[j];
   return m;
 }
 
