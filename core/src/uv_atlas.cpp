@@ -18,11 +18,10 @@ constexpr double kMergeCos = 0.5;            // a small piece may join a directi
 constexpr std::size_t kSmallPiece = 50;      // "small": under 1/50 of the triangles
 constexpr std::size_t kTinyChart = 16;       // charts below this many triangles try to join a neighbour
 constexpr int kShuffles = 24;                // packing orders tried beyond the three sorted ones
-constexpr int kMaxSplits = 6;                // charts halved for a denser packing, at most
-constexpr std::size_t kSplitCandidates = 3;  // the largest rectangles tried for each halving
-constexpr double kSplitGain = 0.01;
-constexpr double kTrialFloor = 0.9;  // a trial looks for densities above this share of the best         // the least
-                                     // density gain a halving must bring
+constexpr int kMaxSplits = 6;                // cuts of charts for a denser packing, at most
+constexpr std::size_t kSplitCandidates = 3;  // the largest rectangles tried for each cut
+constexpr double kSplitGain = 0.01;          // the least density gain that keeps the cuts
+constexpr double kTrialFloor = 0.9;          // a trial looks for densities above this share of the best
 
 struct P2 {
   double x, y;
