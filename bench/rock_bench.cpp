@@ -141,6 +141,15 @@ double p50(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
+// Runs `work`, appends its wall time in ms to `into`, and hands back what it made.
+template <class Work>
+auto timed(std::vector<double>& into, Work&& work) {
+  const auto t = Clock::now();
+  auto made = work();
+  into.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+  return made;
+}
+
 // What a game asks for beside the mesh, at icosa iterations range(0): the whole LOD chain (levels
 // 1 … 4, each checked), the convex hull reduced to 64 vertices, and the rigid body, each as a
 // ratio to generating level 0 in the same run.
@@ -149,19 +158,11 @@ void BM_GameReady(benchmark::State& state) {
   std::vector<double> gen, lods, hull, body;
   std::size_t lod4 = 0;
   for (auto _ : state) {
-    auto t = Clock::now();
-    const rock::Mesh mesh = rock::generate(p);
-    gen.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
-    t = Clock::now();
-    const auto chain = rock::rock_lods(mesh, p, rock::kMaxLod);
-    lods.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
-    lod4 = chain.back().mesh.triangles.size();
-    t = Clock::now();
-    benchmark::DoNotOptimize(rock::make_collider(mesh, rock::ColliderKind::hull, 64).volume);
-    hull.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
-    t = Clock::now();
-    benchmark::DoNotOptimize(rock::rigid_body(mesh, 2700).mass);
-    body.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    const rock::Mesh mesh = timed(gen, [&] { return rock::generate(p); });
+    lod4 = timed(lods, [&] { return rock::rock_lods(mesh, p, rock::kMaxLod); }).back().mesh.triangles.size();
+    benchmark::DoNotOptimize(
+        timed(hull, [&] { return rock::make_collider(mesh, rock::ColliderKind::hull, 64); }).volume);
+    benchmark::DoNotOptimize(timed(body, [&] { return rock::rigid_body(mesh, 2700); }).mass);
   }
   state.counters["generate_ms"] = p50(gen);
   state.counters["lod_chain_ms"] = p50(lods);
@@ -180,12 +181,9 @@ void BM_HullAndPhysics(benchmark::State& state) {
   const rock::Mesh mesh = rock::generate(p);
   std::vector<double> hull, body;
   for (auto _ : state) {
-    auto t = Clock::now();
-    benchmark::DoNotOptimize(rock::make_collider(mesh, rock::ColliderKind::hull, 64).volume);
-    hull.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
-    t = Clock::now();
-    benchmark::DoNotOptimize(rock::rigid_body(mesh, 2700).mass);
-    body.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    benchmark::DoNotOptimize(
+        timed(hull, [&] { return rock::make_collider(mesh, rock::ColliderKind::hull, 64); }).volume);
+    benchmark::DoNotOptimize(timed(body, [&] { return rock::rigid_body(mesh, 2700); }).mass);
   }
   state.counters["hull64_ms"] = p50(hull);
   state.counters["physics_ms"] = p50(body);
