@@ -188,6 +188,9 @@ void BM_HullAndPhysics(benchmark::State& state) {
   state.counters["hull64_ms"] = p50(hull);
   state.counters["physics_ms"] = p50(body);
   state.counters["sum_ms"] = p50(hull) + p50(body);
+  // The fastest run of each, for A/B comparisons on a shared machine where the median wanders.
+  state.counters["hull64_best_ms"] = *std::min_element(hull.begin(), hull.end());
+  state.counters["physics_best_ms"] = *std::min_element(body.begin(), body.end());
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
 }
 BENCHMARK(BM_HullAndPhysics)->Arg(5)->Iterations(300)->Unit(benchmark::kMillisecond);

@@ -8,6 +8,7 @@ extern "C" {
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <optional>
 
 #include "rock/shape.hpp"
@@ -74,9 +75,16 @@ std::optional<Mesh> qhull(const std::vector<Vec3>& points, std::vector<std::uint
   return hull;
 }
 
-// The points bucketed in a coarse grid, each cell with a bounding sphere, so that the support of
-// a direction (the largest dot(d, p) over the points) skips every cell that cannot hold it: on a
-// rock's surface a query reads a few hundred bounds and a few cells instead of every vertex.
+// The points bucketed in a coarse grid, each cell with its support in the 26 directions of a
+// cube's faces, edges and corners (a 26-DOP), so that the support of a direction (the largest
+// dot(d, p) over the points) skips every cell that cannot hold it. d lies in the cone of one face,
+// one edge and one corner direction, d = a·F + b·E + c·C with a, b, c ≥ 0, so no point of a cell
+// has a dot above a·S(F) + b·S(E) + c·S(C): three numbers per cell, and much tighter than a box
+// (which is the same bound from the 6 face directions). On a rock's surface a query reads those
+// bounds and a few cells instead of every vertex. The answer does not depend on the grid: it is
+// the largest dot, the lowest index among equals. Bounds and scans run two lanes at a time in GCC
+// vector types (SSE2 on x86-64, NEON on Arm), each lane the same sum as dot() term by term, so
+// the same bits as a scalar loop.
 class SupportIndex {
  public:
   explicit SupportIndex(const std::vector<Vec3>& points) : points_(points) {
@@ -89,21 +97,21 @@ class SupportIndex {
     // Never zero: a flat set of points still has a direction across it.
     const double floor = 1e-9 * (size.x + size.y + size.z) + 1e-300;
     extent_ = {std::max(size.x, floor), std::max(size.y, floor), std::max(size.z, floor)};
-    auto cell_of = [&](const Vec3& p) {
-      auto axis = [](double v, double l, double extent) {
-        const int c = extent > 0 ? static_cast<int>((v - l) / extent * kGrid) : 0;
-        return std::clamp(c, 0, kGrid - 1);
-      };
-      return static_cast<std::size_t>((axis(p.z, lo.z, size.z) * kGrid + axis(p.y, lo.y, size.y)) * kGrid +
-                                      axis(p.x, lo.x, size.x));
-    };
+    // Each point's cell, once (a multiply, not a division: any bucketing gives the same answers).
+    const Vec3 scale = {kGrid / extent_.x, kGrid / extent_.y, kGrid / extent_.z};
+    auto axis = [](double v, double l, double s) { return std::clamp(static_cast<int>((v - l) * s), 0, kGrid - 1); };
+    std::vector<std::uint16_t> cell(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+      cell[i] = static_cast<std::uint16_t>(
+          (axis(points[i].z, lo.z, scale.z) * kGrid + axis(points[i].y, lo.y, scale.y)) * kGrid +
+          axis(points[i].x, lo.x, scale.x));
     // Counting sort by cell: each cell's points in index order, contiguous.
     std::vector<std::uint32_t> start(kGrid * kGrid * kGrid + 1, 0);
-    for (const Vec3& p : points) ++start[cell_of(p) + 1];
+    for (std::uint16_t c : cell) ++start[c + 1];
     for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
     order_.resize(points.size());
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::uint32_t i = 0; i < points.size(); ++i) order_[fill[cell_of(points[i])]++] = i;
+    for (std::uint32_t i = 0; i < points.size(); ++i) order_[fill[cell[i]]++] = i;
     // The points themselves in that order, coordinate by coordinate: a cell's scan reads three
     // runs of memory instead of gathering through order_.
     px_.resize(points.size());
@@ -115,26 +123,32 @@ class SupportIndex {
       pz_[k] = points[order_[k]].z;
     }
     // Rounding in the dot products cannot hide a point behind its cell's bound.
-    const double slack = 1e-12 * (size.x + size.y + size.z);
+    double magnitude = 0;
+    for (const Vec3& p : points) magnitude = std::max(magnitude, std::abs(p.x) + std::abs(p.y) + std::abs(p.z));
+    const double slack = 1e-12 * magnitude + 1e-300;
     for (std::size_t c = 0; c + 1 < start.size(); ++c) {
       if (start[c] == start[c + 1]) continue;
-      Vec3 a = points[order_[start[c]]], b = a;
-      for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
-        const Vec3& p = points[order_[k]];
-        a = {std::min(a.x, p.x), std::min(a.y, p.y), std::min(a.z, p.z)};
-        b = {std::max(b.x, p.x), std::max(b.y, p.y), std::max(b.z, p.z)};
-      }
-      const Vec3 centre = (a + b) * 0.5, half = (b - a) * 0.5;
-      cx_.push_back(centre.x);
-      cy_.push_back(centre.y);
-      cz_.push_back(centre.z);
-      hx_.push_back(half.x * (1 + 1e-9) + slack);
-      hy_.push_back(half.y * (1 + 1e-9) + slack);
-      hz_.push_back(half.z * (1 + 1e-9) + slack);
+      double most[26];
+      // The 13 forms in three passes over the cell, each a few pairs of lanes that stay in
+      // registers: the axes, then the sums and differences of two, then of three coordinates.
+      extremes<3>(start[c], start[c + 1], most, [](Pair x, Pair y, Pair z, Pair* f) { f[0] = x, f[1] = y, f[2] = z; });
+      extremes<6>(start[c], start[c + 1], most + 6, [](Pair x, Pair y, Pair z, Pair* f) {
+        f[0] = x + y, f[1] = x - y, f[2] = y + z, f[3] = y - z, f[4] = x + z, f[5] = x - z;
+      });
+      extremes<4>(start[c], start[c + 1], most + 18, [](Pair x, Pair y, Pair z, Pair* f) {
+        f[0] = x + y + z, f[1] = x + y - z, f[2] = x - y + z, f[3] = x - y - z;
+      });
+      for (int i = 0; i < 26; ++i) dop_[i].push_back(most[i] + slack);
       begin_.push_back(start[c]);
       end_.push_back(start[c + 1]);
     }
-    bound_.resize(cx_.size());
+    // An even number of cells for the pairs of lanes; the padding cell is empty.
+    if (begin_.size() % 2 != 0) {
+      for (std::vector<double>& v : dop_) v.push_back(0);
+      begin_.push_back(0);
+      end_.push_back(0);
+    }
+    bound_.resize(begin_.size());
   }
 
   // The size of the points' bounding box along x, y and z (each above zero).
@@ -143,30 +157,130 @@ class SupportIndex {
   // The point with the largest dot(d, p) (the lowest index among equals) and that dot; d unit.
   // `hint`, a point near the answer, starts the bar that a cell's bound must reach.
   std::pair<std::uint32_t, double> support(const Vec3& d, std::uint32_t hint) {
-    std::uint32_t best = hint;
-    double best_dot = dot(d, points_[hint]);
-    const double ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
-    for (std::size_t c = 0; c < bound_.size(); ++c)  // plain arrays: the compiler vectorizes this
-      bound_[c] = d.x * cx_[c] + d.y * cy_[c] + d.z * cz_[c] + (ax * hx_[c] + ay * hy_[c] + az * hz_[c]);
+    return support_above(d, hint, dot(d, points_[hint]));
+  }
+
+  // The largest dot(d, p) where it is above `bar`, else `bar` (and no point is read for a cell
+  // whose bound stays below it): all a containment test needs to know.
+  double largest_above(const Vec3& d, double bar) { return support_above(d, UINT32_MAX, bar).second; }
+
+ private:
+  // support() from a bar: the best point and its dot among those at or above `bar`, else
+  // (`best`, `bar`).
+  std::pair<std::uint32_t, double> support_above(const Vec3& d, std::uint32_t best, double best_dot) {
+    const Cone cone = cone_of(d);
+    const std::vector<double>&sf = dop_[cone.face], &se = dop_[cone.edge], &sc = dop_[cone.corner];
+    const Pair ca = {cone.a, cone.a}, cb = {cone.b, cone.b}, cc = {cone.c, cone.c};  // all ≥ 0
+    for (std::size_t i = 0; i < bound_.size(); i += 2) {
+      const Pair bound = ca * load(sf, i) + cb * load(se, i) + cc * load(sc, i);
+      std::memcpy(&bound_[i], &bound, sizeof bound);
+    }
     for (std::size_t c = 0; c < bound_.size(); ++c) {
-      if (bound_[c] < best_dot) continue;
-      for (std::uint32_t k = begin_[c]; k < end_[c]; ++k) {
-        // The same sum as dot(d, p), term by term, so the same bits.
-        const double v = d.x * px_[k] + d.y * py_[k] + d.z * pz_[k];
-        if (v > best_dot || (v == best_dot && order_[k] < best)) best = order_[k], best_dot = v;
-      }
+      if (bound_[c] < best_dot || begin_[c] == end_[c]) continue;
+      // The cell's largest dot first, without a branch per point; only a cell that reaches the
+      // bar is read again for the point that gives it.
+      const double top = largest_dot(d, begin_[c], end_[c]);
+      if (top < best_dot) continue;
+      for (std::uint32_t k = begin_[c]; k < end_[c]; ++k)
+        if (dot_at(d, k) == top && (top > best_dot || order_[k] < best)) {
+          best = order_[k];
+          best_dot = top;
+        }
     }
     return {best, best_dot};
   }
 
- private:
-  static constexpr int kGrid = 8;
+  using Pair = double __attribute__((vector_size(16)));
+  static Pair load(const std::vector<double>& v, std::size_t at) {
+    Pair p;
+    std::memcpy(&p, &v[at], sizeof p);
+    return p;
+  }
+
+  // For each of N forms of a point (`forms(x, y, z, out)`), its largest value and its largest
+  // negated value over the points [begin, end), into most[2i] and most[2i + 1]; two points a step.
+  template <int N, class Forms>
+  void extremes(std::uint32_t begin, std::uint32_t end, double* most, const Forms& forms) const {
+    const Pair x0 = {px_[begin], px_[begin]}, y0 = {py_[begin], py_[begin]}, z0 = {pz_[begin], pz_[begin]};
+    Pair hi[N], lo[N];
+    forms(x0, y0, z0, hi);
+    for (int i = 0; i < N; ++i) lo[i] = hi[i];
+    auto take = [&](Pair x, Pair y, Pair z) {
+      Pair f[N];
+      forms(x, y, z, f);
+      for (int i = 0; i < N; ++i) {
+        hi[i] = f[i] > hi[i] ? f[i] : hi[i];
+        lo[i] = f[i] < lo[i] ? f[i] : lo[i];
+      }
+    };
+    std::uint32_t k = begin;
+    for (; k + 2 <= end; k += 2) take(load(px_, k), load(py_, k), load(pz_, k));
+    if (k < end) take(Pair{px_[k], px_[k]}, Pair{py_[k], py_[k]}, Pair{pz_[k], pz_[k]});
+    for (int i = 0; i < N; ++i) {
+      most[2 * i] = std::max(hi[i][0], hi[i][1]);
+      most[2 * i + 1] = -std::min(lo[i][0], lo[i][1]);
+    }
+  }
+
+  // dot(d, p) for the k-th point in order_: the same sum, term by term, as dot(), so the same bits.
+  double dot_at(const Vec3& d, std::uint32_t k) const { return d.x * px_[k] + d.y * py_[k] + d.z * pz_[k]; }
+
+  // The largest dot_at(d, k) for k in [begin, end), not empty: four points a step in two pairs
+  // of lanes.
+  double largest_dot(const Vec3& d, std::uint32_t begin, std::uint32_t end) const {
+    double top = dot_at(d, begin);
+    std::uint32_t k = begin + 1;
+    if (end - k >= 4) {
+      const Pair dx = {d.x, d.x}, dy = {d.y, d.y}, dz = {d.z, d.z};
+      Pair most[2] = {{top, top}, {top, top}};
+      for (; k + 4 <= end; k += 4)
+        for (int h = 0; h < 2; ++h) {
+          const Pair v = dx * load(px_, k + 2 * h) + dy * load(py_, k + 2 * h) + dz * load(pz_, k + 2 * h);
+          most[h] = v > most[h] ? v : most[h];
+        }
+      top = std::max(std::max(most[0][0], most[0][1]), std::max(most[1][0], most[1][1]));
+    }
+    for (; k < end; ++k) top = std::max(top, dot_at(d, k));
+    return top;
+  }
+
+  // d as a·F + b·E + c·C over one face, edge and corner direction (unnormalized: F = ±e_i,
+  // E = F ± e_j, C = E ± e_k, for |d_i| ≥ |d_j| ≥ |d_k|), named by their index in dop_.
+  struct Cone {
+    int face, edge, corner;
+    double a, b, c;
+  };
+  static Cone cone_of(const Vec3& d) {
+    const double v[3] = {d.x, d.y, d.z};
+    int i = 0, j = 1, k = 2;  // axes by |d| descending
+    if (std::abs(v[j]) > std::abs(v[i])) std::swap(i, j);
+    if (std::abs(v[k]) > std::abs(v[j])) std::swap(j, k);
+    if (std::abs(v[j]) > std::abs(v[i])) std::swap(i, j);
+    // dop_ follows `along` in the constructor: x, y, z, x±y, y±z, x±z, x±y±z, each then negated.
+    auto sign = [&](int axis) { return v[axis] < 0 ? -1 : 1; };
+    auto single = [&](int axis) { return 2 * axis + (sign(axis) < 0); };
+    auto pair = [&](int p, int q) {  // the form ±(e_p ± e_q), p < q
+      if (p > q) std::swap(p, q);
+      const int base = p == 0 && q == 1 ? 3 : p == 1 && q == 2 ? 5 : 7;
+      const int form = base + (sign(p) != sign(q));  // x + y or x − y
+      return 2 * form + (sign(p) < 0);
+    };
+    const int form = 9 + 2 * (sign(0) != sign(1)) + (sign(0) != sign(2));  // x ± y ± z
+    return {single(i),
+            pair(i, j),
+            2 * form + (sign(0) < 0),
+            std::abs(v[i]) - std::abs(v[j]),
+            std::abs(v[j]) - std::abs(v[k]),
+            std::abs(v[k])};
+  }
+
+  static constexpr int kGrid = 6;
   const std::vector<Vec3>& points_;
   Vec3 extent_;
-  std::vector<std::uint32_t> order_;                         // point indices, cell by cell
-  std::vector<double> px_, py_, pz_;                         // their coordinates, in that order
-  std::vector<double> cx_, cy_, cz_, hx_, hy_, hz_, bound_;  // per non-empty cell: centre, half size
-  std::vector<std::uint32_t> begin_, end_;
+  std::vector<std::uint32_t> order_;        // point indices, cell by cell
+  std::vector<double> px_, py_, pz_;        // their coordinates, in that order
+  std::vector<double> dop_[26], bound_;     // per non-empty cell: its support in 26 directions
+  std::vector<std::uint32_t> begin_, end_;  // and its points in order_
 };
 
 // Directions over the sphere without trigonometry (the same bits under every libm): an m × m grid
@@ -254,8 +368,11 @@ std::optional<Mesh> bounded_hull(const std::vector<Vec3>& points, std::size_t ma
     const Vec3 n = normalize(cross(hull->positions[t[1]] - a, hull->positions[t[2]] - a));
     const double plane = dot(n, a - centre);
     if (plane <= 0) continue;
-    const double support = index.support(n, sample_ids[source[t[0]]]).second;  // its corner: near the top
-    factor = std::max(factor, (support - dot(n, centre)) / plane);
+    // Only a point above 1 − 1e-9 of the present factor can raise it, so the others are not
+    // read; the factor is the same, bit for bit, as from every face's whole support.
+    const double bar = dot(n, centre) + factor * plane * (1 - 1e-9);
+    const double support = index.largest_above(n, bar);
+    if (support > bar) factor = std::max(factor, (support - dot(n, centre)) / plane);
   }
   if (factor > 1) {
     factor *= 1 + 1e-12;  // on the plane counts as inside, after rounding too
