@@ -14,6 +14,7 @@
 #include "rock/collider.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/lod.hpp"
 #include "rock/normals.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
@@ -172,6 +173,23 @@ void BM_GameReady(benchmark::State& state) {
   state.counters["lod4_triangles"] = static_cast<double>(lod4);
 }
 BENCHMARK(BM_GameReady)->Arg(4)->Arg(5)->Iterations(15)->Unit(benchmark::kMillisecond);
+
+// The checks every level of detail passes, on level 1 of an icosa rock at iterations range(0)
+// (10,240 triangles at 5): what each simplified candidate costs beside meshopt_simplify itself.
+void BM_LodChecks(benchmark::State& state) {
+  const rock::Params p = icosa(static_cast<int>(state.range(0)));
+  const rock::Mesh level1 = rock::rock_lods(rock::generate(p), p, 1).back().mesh;
+  std::vector<double> manifold, intersections;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(timed(manifold, [&] { return rock::check_closed_manifold(level1); }));
+    benchmark::DoNotOptimize(timed(intersections, [&] { return rock::check_no_self_intersections(level1); }));
+  }
+  state.counters["manifold_ms"] = p50(manifold);
+  state.counters["intersections_ms"] = p50(intersections);
+  state.counters["intersections_best_ms"] = *std::min_element(intersections.begin(), intersections.end());
+  state.counters["triangles"] = static_cast<double>(level1.triangles.size());
+}
+BENCHMARK(BM_LodChecks)->Arg(5)->Iterations(100)->Unit(benchmark::kMillisecond);
 
 // The hull (64 vertices) and the rigid body alone, warm, at icosa iterations range(0): what a
 // collider.json costs once the mesh is cached. BM_GameReady times them after the LOD chain, with

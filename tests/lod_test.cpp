@@ -167,5 +167,19 @@ TEST(Lod, TheChecksFindAFlippedTriangleAHoleAndAnIntersection) {
   EXPECT_EQ(check_no_self_intersections(generate(test::parsed({{"preset", "eroded"}}))), "");
 }
 
+// On a rock of 20,480 triangles (thousands of grid cells), any one vertex pulled through the rock
+// to just beyond its antipode makes its fan cross the far side, whichever cells that spans.
+TEST(Lod, TheIntersectionCheckFindsOneVertexPulledThroughARock) {
+  const Mesh rock = generate(test::parsed({{"seed", "3"}, {"iterations", "5"}}));
+  ASSERT_EQ(check_no_self_intersections(rock), "");
+  Vec3 centre{};
+  for (const Vec3& p : rock.positions) centre = centre + p * (1.0 / static_cast<double>(rock.positions.size()));
+  for (std::uint32_t v : {0u, 17u, 4321u, 10241u}) {
+    Mesh pulled = rock;
+    pulled.positions[v] = centre + (centre - rock.positions[v]) * 1.5;
+    EXPECT_NE(check_no_self_intersections(pulled), "") << "vertex " << v;
+  }
+}
+
 }  // namespace
 }  // namespace rock
