@@ -363,6 +363,21 @@ TEST(Determinism, ConcurrentGenerationGivesTheSameBytes) {
   EXPECT_EQ(serial, parallel);
 }
 
+// The subdivision every rock of a base and depth shares is made by whichever thread first needs
+// it; rocks made at that moment on many threads equal the ones made after it (each test runs in
+// its own process, so these are first uses).
+TEST(Determinism, RocksMadeWhileTheirSharedSubdivisionIsFirstMadeAgree) {
+  std::vector<Params> ps;
+  for (int s = 0; s < 8; ++s)
+    ps.push_back(params({{"seed", std::to_string(s)}, {"base", s % 2 ? "tetra" : "cube"}, {"iterations", "6"}}));
+  std::vector<std::string> parallel(ps.size());
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    threads.emplace_back([&, i] { parallel[i] = encode_rock(generate(ps[i]), ps[i]); });
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_EQ(encode_rock(generate(ps[i]), ps[i]), parallel[i]) << i;
+}
+
 }  // namespace
 }  // namespace rock
 

@@ -5,10 +5,17 @@
 // triangle). That makes "one midpoint per edge" (section 4.1: doubled vertices with different
 // random values tear holes) an array lookup instead of a hash map, so a step costs O(F) with
 // sequential memory access, and the twins of the children follow from the parents' by rule.
+//
+// That topology (which edge each new vertex halves, and the final triangles) depends only on
+// the base solid and the number of steps, never on the seed or on how vertices move; so it is
+// made once per (base, iterations) up to kSharedIterations and shared by every rock after it,
+// which then only places its vertices.
 #include "rock/inflate.hpp"
 
 #include <array>
 #include <cassert>
+#include <memory>
+#include <mutex>
 
 #include "rock/random.hpp"
 
@@ -71,48 +78,43 @@ class MidpointPlacer {
 
 }  // namespace
 
-Mesh inflate(const Params& p) {
-  Mesh mesh = base_solid(p.base);
-  for (std::uint32_t v = 0; v < mesh.positions.size(); ++v) {
-    Vec3& q = mesh.positions[v];
-    q.y *= p.squash_y.lo + (p.squash_y.hi - p.squash_y.lo) * unit_at(p.seed, kBaseY, v);
-    q.z *= p.squash_z.lo + (p.squash_z.hi - p.squash_z.lo) * unit_at(p.seed, kBaseZ, v);
-  }
+namespace {
 
-  std::vector<std::uint32_t> twin = find_twins(mesh.triangles);
-  std::vector<std::uint32_t> mid;
-  // The new vertices of a step, as (a, b): first the topology pass names them, then one tight
-  // loop places them all. Apart, the placement's square roots and division overlap from one
-  // vertex to the next instead of waiting behind the topology's branches (the same arithmetic
-  // per vertex, so the same bits).
+// What subdividing a base solid `iterations` times makes, apart from positions: for the i-th new
+// vertex (vertex base_vertices + i), the two ends of the edge it halves, step by step; where each
+// step's vertices end; and the final triangles.
+struct Subdivision {
   std::vector<std::array<std::uint32_t, 2>> ends;
+  std::vector<std::size_t> made_by;  // made_by[s]: new vertices after step s (made_by[0] = 0)
+  std::vector<Triangle> triangles;
+};
+
+Subdivision subdivide(const Mesh& base, int iterations) {
+  Subdivision out;
+  out.triangles = base.triangles;
+  out.made_by.push_back(0);
+  const auto base_vertices = static_cast<std::uint32_t>(base.positions.size());
+  std::vector<std::uint32_t> twin = find_twins(out.triangles);
+  std::vector<std::uint32_t> mid;
   std::vector<Triangle> next_tris;
   std::vector<std::uint32_t> next_twin;
-
-  const std::size_t final_vertices =
-      mesh.positions.size() + (mesh.triangles.size() * 3 / 2) * ((std::size_t{1} << (2 * p.iterations)) - 1) / 3;
-  mesh.positions.reserve(final_vertices);
-
-  for (int s = 1; s <= p.iterations; ++s) {
-    const MidpointPlacer place(p, s);
-    const bool last = s == p.iterations;  // the last step needs no twins for a next one
-    const std::size_t F = mesh.triangles.size();
+  out.ends.reserve((out.triangles.size() * 3 / 2) * ((std::size_t{1} << (2 * iterations)) - 1) / 3);
+  for (int s = 1; s <= iterations; ++s) {
+    const bool last = s == iterations;  // the last step needs no twins for a next one
+    const std::size_t F = out.triangles.size();
     mid.assign(3 * F, 0);
     next_tris.resize(4 * F);
     next_twin.resize(last ? 0 : 12 * F);
-
-    ends.clear();
-    const auto made = static_cast<std::uint32_t>(mesh.positions.size());  // the first new vertex
     for (std::uint32_t t = 0; t < F; ++t) {
-      const Triangle& tri = mesh.triangles[t];
+      const Triangle& tri = out.triangles[t];
       std::uint32_t m[3];
       for (std::uint32_t i = 0; i < 3; ++i) {
         const std::uint32_t h = 3 * t + i, tw = twin[h];
         if (tw / 3 < t) {
           m[i] = mid[tw];  // the neighbour already made this edge's midpoint
         } else {
-          m[i] = made + static_cast<std::uint32_t>(ends.size());
-          ends.push_back({tri[i], tri[(i + 1) % 3]});
+          m[i] = base_vertices + static_cast<std::uint32_t>(out.ends.size());
+          out.ends.push_back({tri[i], tri[(i + 1) % 3]});
         }
         mid[h] = m[i];
       }
@@ -136,13 +138,55 @@ Mesh inflate(const Params& p) {
         next_twin[centre] = inner;
       }
     }
-    mesh.positions.resize(made + ends.size());
-    Vec3* out = mesh.positions.data();
-    for (std::uint32_t k = 0; k < ends.size(); ++k) out[made + k] = place(out[ends[k][0]], out[ends[k][1]], made + k);
-    mesh.triangles.swap(next_tris);
+    out.made_by.push_back(out.ends.size());
+    out.triangles.swap(next_tris);
     twin.swap(next_twin);
   }
-  assert(mesh.positions.size() == final_vertices);
+  return out;
+}
+
+// Shared subdivisions, made on first use (thread-safe) and kept for the process: up to 6 steps,
+// all four bases, 7 MB at most (icosa at 6 steps: 81,920 triangles, 40,950 new vertices, 1.3 MB).
+// Deeper ones are made per rock: they are large, and their own vertex placement dwarfs it.
+constexpr int kSharedIterations = 6;
+
+std::shared_ptr<const Subdivision> subdivision(Base base, int iterations) {
+  if (iterations > kSharedIterations)
+    return std::make_shared<const Subdivision>(subdivide(base_solid(base), iterations));
+  struct Slot {
+    std::once_flag made;
+    std::shared_ptr<const Subdivision> value;
+  };
+  static Slot slots[4][kSharedIterations + 1];
+  Slot& slot = slots[static_cast<int>(base)][iterations];
+  std::call_once(slot.made,
+                 [&] { slot.value = std::make_shared<const Subdivision>(subdivide(base_solid(base), iterations)); });
+  return slot.value;
+}
+
+}  // namespace
+
+Mesh inflate(const Params& p) {
+  Mesh mesh = base_solid(p.base);
+  for (std::uint32_t v = 0; v < mesh.positions.size(); ++v) {
+    Vec3& q = mesh.positions[v];
+    q.y *= p.squash_y.lo + (p.squash_y.hi - p.squash_y.lo) * unit_at(p.seed, kBaseY, v);
+    q.z *= p.squash_z.lo + (p.squash_z.hi - p.squash_z.lo) * unit_at(p.seed, kBaseZ, v);
+  }
+  const std::shared_ptr<const Subdivision> sub = subdivision(p.base, p.iterations);
+  const std::size_t base_vertices = mesh.positions.size();
+  mesh.positions.resize(base_vertices + sub->ends.size());
+  Vec3* out = mesh.positions.data();
+  // One tight loop per step over its new vertices; a step reads only vertices made before it.
+  for (int s = 1; s <= p.iterations; ++s) {
+    const MidpointPlacer place(p, s);
+    for (std::size_t i = sub->made_by[s - 1]; i < sub->made_by[s]; ++i) {
+      const auto id = static_cast<std::uint32_t>(base_vertices + i);
+      out[id] = place(out[sub->ends[i][0]], out[sub->ends[i][1]], id);
+    }
+  }
+  assert(sub->triangles.size() == mesh.triangles.size() << (2 * p.iterations));
+  mesh.triangles = sub->triangles;
   return mesh;
 }
 
