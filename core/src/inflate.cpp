@@ -76,10 +76,6 @@ class MidpointPlacer {
   double factor_;
 };
 
-}  // namespace
-
-namespace {
-
 // What subdividing a base solid `iterations` times makes, apart from positions: for the i-th new
 // vertex (vertex base_vertices + i), the two ends of the edge it halves, step by step; where each
 // step's vertices end; and the final triangles.
@@ -147,21 +143,21 @@ Subdivision subdivide(const Mesh& base, int iterations) {
 
 // Shared subdivisions, made on first use (thread-safe) and kept for the process: up to 6 steps,
 // all four bases, 7 MB at most (icosa at 6 steps: 81,920 triangles, 40,950 new vertices, 1.3 MB).
-// Deeper ones are made per rock: they are large, and their own vertex placement dwarfs it.
+// Deeper ones are made per rock (nothing here): they are large, and the rest of such a rock's
+// work dwarfs them.
 constexpr int kSharedIterations = 6;
 
-std::shared_ptr<const Subdivision> subdivision(Base base, int iterations) {
-  if (iterations > kSharedIterations)
-    return std::make_shared<const Subdivision>(subdivide(base_solid(base), iterations));
+const Subdivision* shared_subdivision(Base base, int iterations) {
+  if (iterations > kSharedIterations) return nullptr;
   struct Slot {
     std::once_flag made;
-    std::shared_ptr<const Subdivision> value;
+    std::unique_ptr<const Subdivision> value;
   };
   static Slot slots[4][kSharedIterations + 1];
   Slot& slot = slots[static_cast<int>(base)][iterations];
   std::call_once(slot.made,
-                 [&] { slot.value = std::make_shared<const Subdivision>(subdivide(base_solid(base), iterations)); });
-  return slot.value;
+                 [&] { slot.value = std::make_unique<const Subdivision>(subdivide(base_solid(base), iterations)); });
+  return slot.value.get();
 }
 
 }  // namespace
@@ -173,20 +169,23 @@ Mesh inflate(const Params& p) {
     q.y *= p.squash_y.lo + (p.squash_y.hi - p.squash_y.lo) * unit_at(p.seed, kBaseY, v);
     q.z *= p.squash_z.lo + (p.squash_z.hi - p.squash_z.lo) * unit_at(p.seed, kBaseZ, v);
   }
-  const std::shared_ptr<const Subdivision> sub = subdivision(p.base, p.iterations);
+  const Subdivision* shared = shared_subdivision(p.base, p.iterations);
+  Subdivision own;  // a deeper rock's own, whose triangles it then takes instead of copying
+  if (!shared) own = subdivide(mesh, p.iterations);
+  const Subdivision& sub = shared ? *shared : own;
   const std::size_t base_vertices = mesh.positions.size();
-  mesh.positions.resize(base_vertices + sub->ends.size());
+  mesh.positions.resize(base_vertices + sub.ends.size());
   Vec3* out = mesh.positions.data();
   // One tight loop per step over its new vertices; a step reads only vertices made before it.
   for (int s = 1; s <= p.iterations; ++s) {
     const MidpointPlacer place(p, s);
-    for (std::size_t i = sub->made_by[s - 1]; i < sub->made_by[s]; ++i) {
+    for (std::size_t i = sub.made_by[s - 1]; i < sub.made_by[s]; ++i) {
       const auto id = static_cast<std::uint32_t>(base_vertices + i);
-      out[id] = place(out[sub->ends[i][0]], out[sub->ends[i][1]], id);
+      out[id] = place(out[sub.ends[i][0]], out[sub.ends[i][1]], id);
     }
   }
-  assert(sub->triangles.size() == mesh.triangles.size() << (2 * p.iterations));
-  mesh.triangles = sub->triangles;
+  assert(sub.triangles.size() == mesh.triangles.size() << (2 * p.iterations));
+  mesh.triangles = shared ? shared->triangles : std::move(own.triangles);
   return mesh;
 }
 

@@ -285,6 +285,10 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix, cons
       }
     }
   }
+  // The split vertices' normals and sources are in the buffer now: their memory goes back before
+  // the GPU order's own large temporaries are made, not after (a one-shot rockgen at 327,680
+  // triangles touched 3.9 MB less of fresh memory).
+  smooth = CreasedVertices{};
   optimize_for_gpu(vb);
   set_bounds(vb);
   return vb;
