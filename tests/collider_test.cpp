@@ -69,6 +69,31 @@ TEST(Collider, AReducedHullStaysCloseToTheExactOne) {
     }
 }
 
+// Above 1,024 vertices the hull comes from support points found through bounded grid cells;
+// however thin, rough, large or small the rock, and however the directions fall between a cell's
+// bounds, it still contains every vertex: 5 shapes × 2 sizes × 2 roughnesses × 3 budgets.
+TEST(Collider, SampledHullsContainEveryVertexOfThinRoughLargeAndSmallRocks) {
+  int rocks = 0;
+  for (const char* shape : {"equant", "disc", "rod", "blade", "any"})
+    for (const char* size : {"0.01", "1000"})
+      for (const char* roughness : {"0", "0.25"})
+        for (int budget : {4, 64, 255}) {
+          const auto p = parse_params(std::vector<RawParam>{{"shape", shape},
+                                                            {"size", size},
+                                                            {"roughness", roughness},
+                                                            {"iterations", "5"},
+                                                            {"seed", std::to_string(++rocks)}});
+          ASSERT_TRUE(p);
+          const Mesh m = generate(p.value());
+          ASSERT_GT(m.positions.size(), 1024u);
+          const Collider c = make_collider(m, ColliderKind::hull, budget);
+          SCOPED_TRACE(testing::Message()
+                       << shape << " size " << size << " roughness " << roughness << " hull_vertices " << budget);
+          EXPECT_LE(c.mesh.positions.size(), static_cast<std::size_t>(budget));
+          EXPECT_LE(farthest_outside(c.mesh, m.positions), 1e-9 * p.value().size);
+        }
+}
+
 TEST(Collider, TheOrientedBoxContainsTheRockAlongItsPrincipalAxes) {
   for (const char* preset : {"boulder", "slab", "menhir"}) {
     auto p = parse_params(std::vector<RawParam>{{"preset", preset}, {"seed", "5"}});
