@@ -12,6 +12,7 @@
 // which then only places its vertices.
 #include "rock/inflate.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <memory>
@@ -169,22 +170,23 @@ Mesh inflate(const Params& p) {
     q.y *= p.squash_y.lo + (p.squash_y.hi - p.squash_y.lo) * unit_at(p.seed, kBaseY, v);
     q.z *= p.squash_z.lo + (p.squash_z.hi - p.squash_z.lo) * unit_at(p.seed, kBaseZ, v);
   }
-  const Subdivision* shared = shared_subdivision(p.base, p.iterations);
+  const int steps = std::max(p.iterations, 0);  // Params from validate() have 0 … 8
+  const Subdivision* shared = shared_subdivision(p.base, steps);
   Subdivision own;  // a deeper rock's own, whose triangles it then takes instead of copying
-  if (!shared) own = subdivide(mesh, p.iterations);
+  if (!shared) own = subdivide(mesh, steps);
   const Subdivision& sub = shared ? *shared : own;
   const std::size_t base_vertices = mesh.positions.size();
   mesh.positions.resize(base_vertices + sub.ends.size());
   Vec3* out = mesh.positions.data();
   // One tight loop per step over its new vertices; a step reads only vertices made before it.
-  for (int s = 1; s <= p.iterations; ++s) {
+  for (int s = 1; s <= steps; ++s) {
     const MidpointPlacer place(p, s);
     for (std::size_t i = sub.made_by[s - 1]; i < sub.made_by[s]; ++i) {
       const auto id = static_cast<std::uint32_t>(base_vertices + i);
       out[id] = place(out[sub.ends[i][0]], out[sub.ends[i][1]], id);
     }
   }
-  assert(sub.triangles.size() == mesh.triangles.size() << (2 * p.iterations));
+  assert(sub.triangles.size() == mesh.triangles.size() << (2 * steps));
   mesh.triangles = shared ? shared->triangles : std::move(own.triangles);
   return mesh;
 }
