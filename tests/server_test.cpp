@@ -12,6 +12,7 @@
 #include "rock/generate.hpp"
 #include "rock/render/preview_params.hpp"
 #include "rock/shape.hpp"
+#include "rockd/gzip.hpp"
 #include "rockd/negotiation.hpp"
 #include "rockd/query.hpp"
 #include "schema_cases.hpp"
@@ -28,18 +29,23 @@ std::string expected_body(std::vector<rock::RawParam> raw) {
   return rock::encode_rock(rock::generate(p.value()), p.value());
 }
 
+// The whole of a gzip stream, at any compression ratio; "(not gzip)" where zlib refuses it.
 std::string gunzip(const std::string& in) {
   z_stream z{};
   inflateInit2(&z, 15 + 16);
-  std::string out(in.size() * 20 + 1024, '\0');
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
   z.avail_in = static_cast<uInt>(in.size());
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = static_cast<uInt>(out.size());
-  inflate(&z, Z_FINISH);
-  out.resize(z.total_out);
+  std::string out;
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    char piece[1 << 16];
+    z.next_out = reinterpret_cast<Bytef*>(piece);
+    z.avail_out = sizeof piece;
+    rc = inflate(&z, Z_NO_FLUSH);
+    out.append(piece, sizeof piece - z.avail_out);
+  }
   inflateEnd(&z);
-  return out;
+  return rc == Z_STREAM_END ? out : "(not gzip)";
 }
 
 TEST(Server, EveryFormatIsTheCoresBytesWithTheContractsHeaders) {
@@ -154,6 +160,26 @@ TEST(Server, AcceptChoosesTheFormatAndFormatWins) {
   auto none = c.Get("/rock?seed=1", {{"Accept", "image/png"}});
   EXPECT_EQ(none->status, 406);
   EXPECT_EQ(none->get_header_value("Content-Type"), "application/problem+json");
+}
+
+// gzip() writes 256 KiB pieces and joins them: empty, tiny, incompressible bodies that span
+// several pieces and large compressible ones all come back whole, in a string of about the
+// compressed size (not the input's).
+TEST(Gzip, BodiesOfEverySizeComeBackWhole) {
+  std::string noise(700 << 10, '\0');
+  std::uint64_t x = 42;
+  for (char& c : noise) {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    c = static_cast<char>(x >> 56);
+  }
+  std::string text;
+  while (text.size() < (3u << 20)) text += "v 0.125000 -0.500000 0.250000\nvn 0.000000 1.000000 0.000000\n";
+  for (const std::string& body : {std::string(), std::string("x"), noise, text}) {
+    const std::string z = gzip(body);
+    EXPECT_EQ(gunzip(z), body) << body.size() << " bytes";
+    EXPECT_LT(z.capacity(), z.size() + 32) << body.size() << " bytes";  // not deflateBound's
+  }
+  EXPECT_GT(gzip(noise).size(), 2 * (256u << 10));  // three pieces
 }
 
 TEST(Server, GzipForTextFormatsOnlyWhenAsked) {

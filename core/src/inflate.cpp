@@ -143,7 +143,7 @@ Subdivision subdivide(const Mesh& base, int iterations) {
 }
 
 // Shared subdivisions, made on first use (thread-safe) and kept for the process: up to 6 steps,
-// all four bases, 7 MB at most (icosa at 6 steps: 81,920 triangles, 40,950 new vertices, 1.3 MB).
+// all four bases, 3.7 MiB at most (icosa at 6 steps: 81,920 triangles, 40,950 new vertices, 1.3 MB).
 // Deeper ones are made per rock (nothing here): they are large, and the rest of such a rock's
 // work dwarfs them.
 constexpr int kSharedIterations = 6;

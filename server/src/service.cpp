@@ -360,7 +360,15 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
     got = obtain(cache_, identity_key + ".gz", [&]() -> Produced {
       Produced identity = obtain(cache_, identity_key, generate_identity);
       if (!identity.body) return identity;
-      auto body = std::make_shared<Body>(*identity.body);
+      // Compressing is work too: admitted by its memory (the compressed bytes twice at most, and
+      // zlib's 256 KiB), and the identity bytes are read, not copied.
+      const Admission::Slot slot =
+          admission_.acquire(config_.queue_wait, identity.body->bytes.size() + (std::size_t{1} << 20));
+      if (!slot) return overloaded();
+      auto body = std::make_shared<Body>();
+      body->content_type = identity.body->content_type;
+      body->key = identity.body->key;
+      body->filename = identity.body->filename;
       body->bytes = gzip(identity.body->bytes);
       body->encoding = "gzip";
       body->etag = "\"" + identity_key + ".gz\"";
