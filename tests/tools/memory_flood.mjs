@@ -11,12 +11,15 @@ const rss = () => Number(readFileSync(`/proc/${pid}/statm`, "utf8").split(" ")[1
 // BIG=7 makes the OBJ bodies and previews iterations 7 (327,680 triangles; the default server
 // allows them): the heaviest work rockd admits, for the README's default-budget figure.
 const big = process.env.BIG || "6";
+// SKIP=obj,preview leaves those kinds out (glb, obj, preview, json, gltf): which kind makes a peak.
+const skip = new Set((process.env.SKIP || "").split(",").filter(Boolean));
 const jobs = [];
-for (let i = 0; i < 300; ++i) jobs.push(`/rock?iterations=5&seed=${i}`);
-for (let i = 0; i < 40; ++i) jobs.push(`/rock?iterations=${big}&format=obj&seed=${1000 + i}`);
-for (let i = 0; i < 30; ++i) jobs.push(`/rock/preview.png?iterations=${big === "6" ? 5 : big}&width=256&height=256&seed=${2000 + i}`);
-for (let i = 0; i < 20; ++i) jobs.push(`/rock.json?iterations=4&seed=${3000 + i}`);
-for (let i = 0; i < 20; ++i) jobs.push(`/rock?iterations=6&format=gltf&seed=${4000 + i}`);
+const add = (kind, n, path) => { if (!skip.has(kind)) for (let i = 0; i < n; ++i) jobs.push(path(i)); };
+add("glb", 300, (i) => `/rock?iterations=5&seed=${i}`);
+add("obj", 40, (i) => `/rock?iterations=${big}&format=obj&seed=${1000 + i}`);
+add("preview", 30, (i) => `/rock/preview.png?iterations=${big === "6" ? 5 : big}&width=256&height=256&seed=${2000 + i}`);
+add("json", 20, (i) => `/rock.json?iterations=4&seed=${3000 + i}`);
+add("gltf", 20, (i) => `/rock?iterations=6&format=gltf&seed=${4000 + i}`);
 // Interleave the kinds, deterministically.
 jobs.sort((a, b) => (a.length * 7919 + a.charCodeAt(a.length - 1)) % 97 - (b.length * 7919 + b.charCodeAt(b.length - 1)) % 97);
 
