@@ -12,6 +12,8 @@ add_library(rockd_service STATIC
   src/logging.cpp
   src/schema_json.cpp
   src/service.cpp
+  src/http_head.cpp
+  src/vendor_files.cpp
   src/gated_server.cpp
   src/memory_budget.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp

@@ -292,7 +292,7 @@ TEST(Gate, MutatedRawRequestsGetAWellFormedAnswerFromAKnownSet) {
       "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
       "OPTIONS /rock HTTP/1.1\r\nHost: x\r\nOrigin: http://a\r\n\r\n",
   };
-  const std::set<int> allowed = {200, 204, 304, 400, 404, 405, 408, 414, 431, 503};
+  const std::set<int> allowed = {200, 204, 304, 400, 404, 405, 408, 414, 431, 501, 503, 505};
   const char alphabet[] = " \r\n:/?=&%\t\x7f\x80\xffGHTP1.0aZ";
   rock::Rng rng(20261213);
   std::map<int, int> seen;

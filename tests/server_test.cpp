@@ -293,9 +293,12 @@ TEST(Server, RockJsonHasMetadataAndLinks) {
   auto via_link = c.Get(glb.substr(std::string("http://rocks.example:9000").size()));
   EXPECT_EQ(via_link->get_header_value("X-Rock-Key"), j["key"]);
   EXPECT_EQ(via_link->body, rock::encode_rock(mesh, p));
-  auto hostile_host = c.Get("/rock.json?seed=3", {{"Host", "evil\"<script>"}});
-  EXPECT_EQ(nlohmann::json::parse(hostile_host->body)["links"]["glb"].get<std::string>().find("evil"),
-            std::string::npos);
+  // A Host that is no host is a bad request (RFC 9112 §3.2); one that is a host but not a plain
+  // host[:port] (sub-delims are allowed there) gives links to ours.
+  auto hostile_host = s.client().Get("/rock.json?seed=3", {{"Host", "evil\"<script>"}});
+  EXPECT_EQ(hostile_host->status, 400);
+  auto odd_host = s.client().Get("/rock.json?seed=3", {{"Host", "evil!$&'()*+,;=%41"}});
+  EXPECT_EQ(nlohmann::json::parse(odd_host->body)["links"]["glb"].get<std::string>().find("evil"), std::string::npos);
 }
 
 TEST(Server, HealthzMetricsAndOpenApi) {
@@ -487,9 +490,9 @@ TEST(Server, HostileQueriesGetProblemJsonAndTheServerStaysHealthy) {
   EXPECT_EQ(status_of("GET /rock?" + std::string(9000, 'a') + " HTTP/1.1\r\nHost: x\r\n\r\n"), 414);
   EXPECT_EQ(status_of("GET /rock HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(9000, 'a') + "\r\n\r\n"), 431);
   EXPECT_EQ(status_of("OPTIONS /rock HTTP/1.1\r\nHost: x\r\nOrigin: http://a\r\n\r\n"), 204);
-  EXPECT_EQ(status_of("BREW /rock HTTP/1.1\r\n\r\n") / 100, 4);
-  EXPECT_EQ(status_of("\x16\x03\x01garbage\r\n\r\n") / 100, 4);  // a TLS hello on plain HTTP
-  EXPECT_EQ(status_of("GARBAGE\r\n\r\n"), 400);                  // not a request line: 400, not 431
+  EXPECT_EQ(status_of("BREW /rock HTTP/1.1\r\nHost: x\r\n\r\n"), 501);  // a method no one implements
+  EXPECT_EQ(status_of("\x16\x03\x01garbage\r\n\r\n") / 100, 4);         // a TLS hello on plain HTTP
+  EXPECT_EQ(status_of("GARBAGE\r\n\r\n"), 400);                         // not a request line: 400, not 431
   EXPECT_EQ(status_of("GET /rock\r\n\r\n"), 400);
   // A client that stops mid-request is dropped after the read timeout, not held forever.
   const auto start = std::chrono::steady_clock::now();

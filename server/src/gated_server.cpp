@@ -1,18 +1,20 @@
 // The connection gate: one epoll thread holds every connection that has no complete request
-// head, a pool of workers runs httplib's request processing on those that have one.
+// head (and every answer still being written), a pool of workers runs httplib's request
+// processing on those that have one. Every head passes rockd::http::parse_head first.
 #include "rockd/gated_server.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <linux/sockios.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
@@ -23,6 +25,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "rockd/http_head.hpp"
 #include "rockd/problem.hpp"
 
 namespace rockd {
@@ -30,31 +33,33 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// How long a connection closed by the gate after an error answer keeps being read (and the bytes
-// dropped), so that closing it with unread data does not reset it before the answer arrives.
+// How long a connection closed after an answer keeps being read (and the bytes dropped), so that
+// closing it with unread data does not reset it before the answer arrives (nginx: lingering_close).
 constexpr std::chrono::milliseconds kLinger{2000};
 // Deadlines are checked this often; they are coarse on purpose (seconds matter, not milliseconds).
 constexpr int kSweepMs = 50;
 // Writes up to kSmallWrite wait in the response buffer (at most kCoalesceBytes), so that a head
 // leaves together with its body.
 constexpr std::size_t kSmallWrite = 4096, kCoalesceBytes = 64 * 1024;
-// httplib's longest header line (CPPHTTPLIB_HEADER_MAX_LENGTH, with its CRLF).
-constexpr std::size_t kHeaderLineBytes = 8192;
 // What an empty std::string holds without allocating (15 in libstdc++).
 const std::size_t kInlineCapacity = std::string().capacity();
 // Requests answered inline per readiness event of one connection (pipelined ones), so that one
 // client cannot keep the gate from the others.
 constexpr int kInlineRounds = 8;
 
-// The inline attempt running on this thread; only the gate's thread ever has one.
-struct InlineAttempt {
-  bool active = false;
+// The request this thread is processing: whether it runs on the gate's thread (inline), whether
+// its handler deferred it to a worker, the owner of the body it answers with, and what is to be
+// done once its answer has left (or the client stopped taking it).
+struct RequestState {
+  bool inline_attempt = false;
   bool deferred = false;
-  std::shared_ptr<const void> owner;  // keeps the body being sent alive (keep_until_sent)
+  std::shared_ptr<const void> owner;
+  std::function<void(std::uint64_t)> when_sent;
 };
-thread_local InlineAttempt t_inline;
+thread_local RequestState t_request;
 
-// A complete answer written by the gate itself, for requests that never reach a worker.
+// A complete answer written by the gate itself, for requests that never reach a worker. Every
+// one of them closes its connection.
 std::string canned_answer(int status, const std::string& detail, bool retry) {
   const std::string body = problem_json(status, detail);
   std::string out = "HTTP/1.1 " + std::to_string(status) + " " + problem_title(status) + "\r\n";
@@ -63,8 +68,15 @@ std::string canned_answer(int status, const std::string& detail, bool retry) {
       "Content-Type: application/problem+json\r\nCache-Control: no-store\r\nConnection: close\r\n"
       "Access-Control-Allow-Origin: *\r\n";
   if (retry) out += "Retry-After: 1\r\n";
+  if (status == 405) out += "Allow: GET, HEAD, OPTIONS\r\n";
   out += "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
   return out;
+}
+
+// Bytes the kernel still holds unsent or unacknowledged for this socket.
+std::size_t queued_bytes(int fd) {
+  int queued = 0;
+  return ioctl(fd, SIOCOUTQ, &queued) == 0 && queued > 0 ? static_cast<std::size_t>(queued) : 0;
 }
 
 // Waits until `fd` is ready for `events` or `timeout` passes; false on timeout or error.
@@ -74,6 +86,26 @@ bool wait_for(int fd, short events, std::chrono::milliseconds timeout) {
   do r = poll(&p, 1, static_cast<int>(timeout.count()));
   while (r < 0 && errno == EINTR);
   return r > 0 && (p.revents & (events | POLLHUP | POLLERR)) != 0 && (p.revents & POLLNVAL) == 0;
+}
+
+// Waits for room to write; false once the client has taken no byte for `timeout`. The kernel
+// reports room only when half its (megabytes of) send buffer is free, which a slow reader may
+// take minutes to drain: progress is the queue shrinking, as nginx's send_timeout counts it.
+bool wait_writable(int fd, std::chrono::milliseconds timeout) {
+  const auto slice = std::min(timeout, std::chrono::milliseconds(250));
+  auto last_progress = Clock::now();
+  std::size_t queued = queued_bytes(fd);
+  while (!wait_for(fd, POLLOUT, slice)) {
+    const std::size_t now_queued = queued_bytes(fd);
+    if (now_queued < queued) {
+      last_progress = Clock::now();
+      // Room for at least this much: write it instead of waiting for the half-empty mark.
+      return true;
+    }
+    queued = now_queued;
+    if (Clock::now() - last_progress >= timeout) return false;
+  }
+  return true;
 }
 
 // Sends what the socket takes now, without waiting; the bytes sent, or -1 when the connection broke.
@@ -88,28 +120,26 @@ ssize_t send_now(int fd, iovec* iov, int count) {
   return n;
 }
 
-// Writes every byte of the iovecs, waiting for room up to `timeout` each time the socket is full.
+// Drops `n` sent bytes from the front of the iovecs.
+void advance(iovec*& iov, int& count, std::size_t n) {
+  while (count > 0 && n >= iov->iov_len) {
+    n -= iov->iov_len;
+    ++iov;
+    --count;
+  }
+  if (count > 0) {
+    iov->iov_base = static_cast<char*>(iov->iov_base) + n;
+    iov->iov_len -= n;
+  }
+}
+
+// Writes every byte of the iovecs; false once the client has taken nothing for `timeout`.
 bool send_all(int fd, iovec* iov, int count, std::chrono::milliseconds timeout) {
   while (count > 0) {
-    msghdr msg{};
-    msg.msg_iov = iov;
-    msg.msg_iovlen = static_cast<std::size_t>(count);
-    const ssize_t n = sendmsg(fd, &msg, MSG_NOSIGNAL);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      if ((errno == EAGAIN || errno == EWOULDBLOCK) && wait_for(fd, POLLOUT, timeout)) continue;
-      return false;
-    }
-    auto left = static_cast<std::size_t>(n);
-    while (count > 0 && left >= iov->iov_len) {
-      left -= iov->iov_len;
-      ++iov;
-      --count;
-    }
-    if (count > 0) {
-      iov->iov_base = static_cast<char*>(iov->iov_base) + left;
-      iov->iov_len -= left;
-    }
+    const ssize_t n = send_now(fd, iov, count);
+    if (n < 0) return false;
+    if (n == 0 && !wait_writable(fd, timeout)) return false;
+    advance(iov, count, static_cast<std::size_t>(n));
   }
   return true;
 }
@@ -141,10 +171,12 @@ class InlineQueue final : public httplib::TaskQueue {
   void shutdown() override {}
 };
 
-// One client connection and the bytes it has sent that httplib has not consumed yet.
+// One client connection: the bytes it has sent that no request has consumed yet, the request
+// being served, and the tail of an answer still being written.
 struct Connection {
   explicit Connection(int socket) : fd(socket) {}
   ~Connection() {
+    if (when_sent) when_sent(unsent_bytes());  // the client went away before taking the rest
     if (fd >= 0) close(fd);
   }
   Connection(const Connection&) = delete;
@@ -153,115 +185,117 @@ struct Connection {
   int fd;
   std::string in;  // received bytes; [pos, size) not consumed yet
   std::size_t pos = 0;
-  std::size_t scanned = 0;  // head end searched up to here (relative to pos)
+  std::size_t scanned = 0;  // head end searched (and early checks made) up to here, relative to pos
   Clock::time_point deadline;
-  bool idle = false;       // a keep-alive connection that has sent nothing since its last answer
-  bool peer_done = false;  // the client shut down its side (after a complete request, still answered)
-  bool lingering = false;  // answered by the gate; reading until the client closes, then closing
+  bool idle = false;         // a keep-alive connection that has sent nothing since its last answer
+  bool peer_done = false;    // the client shut down its side (after a complete request, still answered)
+  bool lingering = false;    // answered and closing: reading until the client closes, dropping the bytes
+  bool linger_next = false;  // from a worker: the gate is to linger-close it
   std::size_t served = 0;
   std::size_t counted = 0;  // heap bytes of `in` that the gate counts for it while parked
-  // The tail of an answer made on the gate's thread that the socket did not take at once: copied
-  // bytes (the head), then a view of the body that `unsent_owner` keeps alive, so that a slow
-  // reader of a cached rock holds a reference, not a copy. A worker sends it, then closes the
-  // connection if close_after_unsent.
+
+  // The request at pos, once its head has passed parse_head and been rewritten canonically:
+  // [pos, request_end) is what httplib reads.
+  std::size_t request_end = 0;
+  bool keep_alive = true;  // after this request's answer
+  bool inline_ok = false;  // a GET or HEAD without a body on a path the inline filter takes
+
+  // The tail of an answer the socket did not take at once: copied bytes (the head), then a view
+  // of the body that `unsent_owner` keeps alive, so that a slow reader of a cached rock holds a
+  // reference, not a copy. The gate writes it as the client reads (`writing`), then closes the
+  // connection if close_after_unsent, and calls `when_sent` with the bytes it could not send.
   std::string unsent;
   std::string_view unsent_body;
   std::shared_ptr<const void> unsent_owner;
   bool close_after_unsent = false;
+  bool writing = false;
+  std::size_t queued_at_last_write = 0;
+  std::function<void(std::uint64_t)> when_sent;
   bool has_unsent() const { return !unsent.empty() || !unsent_body.empty(); }
+  std::uint64_t unsent_bytes() const { return unsent.size() + unsent_body.size(); }
   void drop_unsent() {
     std::string().swap(unsent);
     unsent_body = {};
     unsent_owner.reset();
   }
+  void report_sent() {
+    if (auto done = std::move(when_sent)) {
+      when_sent = nullptr;
+      done(unsent_bytes());
+    }
+  }
   std::string remote_ip, local_ip;
   int remote_port = 0, local_port = 0;
 
   std::size_t buffered() const { return in.size() - pos; }
-  // Whether a header line of the (complete) head is longer than httplib takes. httplib answers
-  // those with the same bare 400 as a malformed header, so the gate tells them apart: 431 here.
-  bool has_long_header_line(std::size_t limit) const {
-    const std::string_view head(in.data() + pos, in.size() - pos);
-    const std::size_t end = std::min(head.find("\r\n\r\n"), head.find("\n\n"));
-    std::size_t start = head.find('\n');  // the request line is httplib's (414 beyond 8 KiB)
-    while (start != std::string_view::npos && start < end) {
-      const std::size_t next = head.find('\n', start + 1);
-      if ((next == std::string_view::npos ? head.size() : next) - start > limit) return true;
-      start = next;
-    }
-    return false;
-  }
-  // Whether the unconsumed bytes hold a whole request head (a blank line ends it).
-  bool head_complete() {
-    const std::size_t from = pos + (scanned > 3 ? scanned - 3 : 0);
-    scanned = buffered();
-    const std::string_view rest(in.data() + from, in.size() - from);
-    return rest.find("\r\n\r\n") != std::string_view::npos || rest.find("\n\n") != std::string_view::npos;
-  }
+  std::string_view rest() const { return {in.data() + pos, in.size() - pos}; }
   void compact() {
     in.erase(0, pos);
+    request_end -= std::min(request_end, pos);
     pos = 0;
     scanned = 0;
   }
 };
 
-// httplib's view of a connection while a worker serves it: reads come from the connection's
-// buffer first, writes gather in a response buffer and leave in as few sends as possible. On the
-// gate's thread (`on_gate`) it never waits: reads end with the buffer, and what the socket does
-// not take at once goes to the connection's `unsent` for a worker.
+// httplib's view of a connection while its request is processed: reads come from the canonical
+// head and end with it (rockd reads no body, and no byte after the head is ever httplib's), writes
+// gather in a response buffer and leave in as few sends as possible. On the gate's thread
+// (`on_gate`) it never waits: what the socket does not take at once goes to the connection's
+// `unsent`. On a worker it waits for small writes; a large body whose owner is known goes the
+// same way as on the gate, and the gate writes the rest as the client reads it.
 class GateStream final : public httplib::Stream {
  public:
-  GateStream(Connection& c, const GateConfig& config, bool on_gate = false)
-      : c_(c), config_(config), on_gate_(on_gate) {}
+  GateStream(Connection& c, const GateConfig& config, bool on_gate) : c_(c), config_(config), on_gate_(on_gate) {}
 
-  // A half-closed client (peer_done) is still writable: it waits for its answer.
-  bool is_readable() const override {
-    return c_.buffered() > 0 || (!on_gate_ && wait_for(c_.fd, POLLIN, config_.read_timeout));
-  }
-  bool is_writable() const override {
-    return !broken_ && (on_gate_ || wait_for(c_.fd, POLLOUT, config_.write_timeout));
-  }
+  bool is_readable() const override { return c_.pos < c_.request_end; }
+  bool is_writable() const override { return !broken_; }
 
   ssize_t read(char* ptr, size_t size) override {
-    if (c_.buffered() > 0) {
-      const std::size_t n = std::min(size, c_.buffered());
-      std::memcpy(ptr, c_.in.data() + c_.pos, n);
-      c_.pos += n;
-      return static_cast<ssize_t>(n);
-    }
-    if (on_gate_ || c_.peer_done || !wait_for(c_.fd, POLLIN, config_.read_timeout)) return -1;
-    ssize_t n;
-    do n = recv(c_.fd, ptr, size, 0);
-    while (n < 0 && errno == EINTR);
-    if (n == 0) c_.peer_done = true;
-    return n;
+    if (c_.pos >= c_.request_end) return -1;
+    const std::size_t n = std::min(size, c_.request_end - c_.pos);
+    std::memcpy(ptr, c_.in.data() + c_.pos, n);
+    c_.pos += n;
+    return static_cast<ssize_t>(n);
   }
 
   ssize_t write(const char* ptr, size_t size) override {
-    if (t_inline.deferred) return static_cast<ssize_t>(size);  // a worker answers this request
-    if (broken_) return -1;
+    if (t_request.deferred) return static_cast<ssize_t>(size);  // a worker answers this request
+    if (broken_) {
+      dropped_ += size;
+      return -1;
+    }
     // Small writes (the head, chunk framing) gather; a body goes out from its own buffer, after
     // whatever gathered, in the same sendmsg: no copy of the body, one call for head and body.
-    if (size <= kSmallWrite && out_.size() + size <= kCoalesceBytes) {
+    if (size <= kSmallWrite && out_.size() + size <= kCoalesceBytes && !c_.has_unsent()) {
       out_.append(ptr, size);
       return static_cast<ssize_t>(size);
     }
     iovec iov[2] = {{out_.data(), out_.size()}, {const_cast<char*>(ptr), size}};
-    const bool ok = on_gate_ ? send_or_keep(iov, 2) : send_all(c_.fd, iov, 2, config_.write_timeout);
+    const bool keep = on_gate_ || (size > kSmallWrite && t_request.owner) || c_.has_unsent();
+    const bool ok = keep ? send_or_keep(iov, 2) : send_all(c_.fd, iov, 2, config_.write_timeout);
+    if (!ok) {
+      broken_ = true;
+      dropped_ += out_.size() + size;
+    }
     out_.clear();
-    if (!ok) broken_ = true;
     return ok ? static_cast<ssize_t>(size) : -1;
   }
 
   // Sends what is still buffered; false when the client stopped taking bytes.
   bool flush() {
-    if (!out_.empty() && !broken_ && !t_inline.deferred) {
+    if (!out_.empty() && !broken_ && !t_request.deferred) {
       iovec iov{out_.data(), out_.size()};
-      if (!(on_gate_ ? send_or_keep(&iov, 1) : send_all(c_.fd, &iov, 1, config_.write_timeout))) broken_ = true;
+      const bool keep = on_gate_ || c_.has_unsent();
+      if (!(keep ? send_or_keep(&iov, 1) : send_all(c_.fd, &iov, 1, config_.write_timeout))) {
+        broken_ = true;
+        dropped_ += out_.size();
+      }
       out_.clear();
     }
     return !broken_;
   }
+  // Bytes of the answer that never reached the socket because the client stopped taking them.
+  std::uint64_t dropped() const { return dropped_; }
 
   void get_remote_ip_and_port(std::string& ip, int& port) const override {
     ip = c_.remote_ip;
@@ -274,8 +308,8 @@ class GateStream final : public httplib::Stream {
   socket_t socket() const override { return c_.fd; }
 
  private:
-  // On the gate: sends what the socket takes now and keeps the rest, in order, for a worker. The
-  // body (the last, large part) is kept by reference when its owner is known, else copied.
+  // Sends what the socket takes now and keeps the rest, in order, for the gate. The body (the
+  // last, large part) is kept by reference when its owner is known, else copied.
   bool send_or_keep(iovec* iov, int count) {
     std::size_t sent = 0;
     if (!c_.has_unsent()) {
@@ -293,9 +327,9 @@ class GateStream final : public httplib::Stream {
       const std::string_view rest(static_cast<const char*>(iov[i].iov_base) + skip, iov[i].iov_len - skip);
       sent -= skip;
       if (rest.empty()) continue;
-      if (i == count - 1 && iov[i].iov_len > kSmallWrite && t_inline.owner) {
+      if (i == count - 1 && iov[i].iov_len > kSmallWrite && t_request.owner) {
         c_.unsent_body = rest;
-        c_.unsent_owner = t_inline.owner;
+        c_.unsent_owner = t_request.owner;
       } else {
         c_.unsent.append(rest);
       }
@@ -308,36 +342,8 @@ class GateStream final : public httplib::Stream {
   const bool on_gate_;
   std::string out_;
   bool broken_ = false;
+  std::uint64_t dropped_ = 0;
 };
-
-// Whether a complete head may be answered on the gate's thread: a GET or HEAD that announces no
-// body, on a path the filter takes. Header names are matched without regard to case.
-bool inline_candidate(const Connection& c, const std::function<bool(std::string_view, std::string_view)>& filter) {
-  if (!filter) return false;
-  const std::string_view head(c.in.data() + c.pos, c.buffered());
-  const std::size_t line_end = head.find("\r\n");
-  if (line_end == std::string_view::npos) return false;
-  const std::string_view line = head.substr(0, line_end);
-  const std::size_t sp1 = line.find(' '), sp2 = line.rfind(' ');
-  if (sp1 == std::string_view::npos || sp2 <= sp1) return false;
-  const std::string_view method = line.substr(0, sp1), target = line.substr(sp1 + 1, sp2 - sp1 - 1);
-  if (method != "GET" && method != "HEAD") return false;
-  const std::size_t end = head.find("\r\n\r\n");
-  if (end == std::string_view::npos) return false;  // a bare-LF head: httplib's own path
-  for (std::size_t at = line_end + 2; at < end;) {
-    const std::size_t next = head.find("\r\n", at);
-    const std::string_view h = head.substr(at, next - at);
-    auto starts = [&](std::string_view name) {
-      if (h.size() < name.size()) return false;
-      for (std::size_t i = 0; i < name.size(); ++i)
-        if (std::tolower(static_cast<unsigned char>(h[i])) != name[i]) return false;
-      return true;
-    };
-    if (starts("content-length:") || starts("transfer-encoding:")) return false;
-    at = next + 2;
-  }
-  return filter(method, target.substr(0, target.find('?')));
-}
 
 }  // namespace
 
@@ -372,30 +378,26 @@ class GatedServer::Gate {
   // From the accept thread.
   void admit(int fd) {
     ++accepted_;
+    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+    auto c = std::make_unique<Connection>(fd);
     if (open_.load() >= config_.max_connections || draining_) {
       ++refused_;
-      const std::string answer = canned_answer(
+      // Answered and lingered like every refusal, so that the client reads the 503 instead of a
+      // reset; a lingering connection holds a descriptor for at most kLinger.
+      c->linger_next = true;
+      c->unsent = canned_answer(
           503,
           draining_ ? "rockd is shutting down"
                     : "too many open connections (at most " + std::to_string(config_.max_connections) + ")",
           true);
-      [[maybe_unused]] const ssize_t n = send(fd, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-      shutdown(fd, SHUT_WR);
-      // Drop what the client already sent: closing with unread bytes would reset the connection
-      // and could destroy the answer before the client reads it.
-      char sink[4096];
-      for (int i = 0; i < 16 && recv(fd, sink, sizeof sink, MSG_DONTWAIT) > 0; ++i) {
-      }
-      close(fd);
-      return;
+      ++open_;
+      return hand_to_gate(std::move(c));
     }
     ++open_;
-    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
     const int one = 1;
     setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     if (config_.send_buffer_bytes > 0)
       setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &config_.send_buffer_bytes, sizeof config_.send_buffer_bytes);
-    auto c = std::make_unique<Connection>(fd);
     address_of(fd, true, c->remote_ip, c->remote_port);
     address_of(fd, false, c->local_ip, c->local_port);
     c->deadline = Clock::now() + config_.head_timeout;
@@ -416,8 +418,11 @@ class GatedServer::Gate {
     s.refused = refused_.load();
     s.head_timeouts = head_timeouts_.load();
     s.oversize_heads = oversize_.load();
+    s.malformed_heads = malformed_.load();
     s.served_inline = served_inline_.load();
     s.deferred = deferred_.load();
+    s.writing = writing_.load();
+    s.write_timeouts = write_timeouts_.load();
     return s;
   }
 
@@ -454,7 +459,10 @@ class GatedServer::Gate {
           [[maybe_unused]] const ssize_t r = ::read(wake_, &count, sizeof count);
           take_handoff();
         } else if (parked_.count(c)) {
-          on_readable(c);
+          if (c->writing)
+            write_some(c);
+          else
+            on_readable(c);
         }
       }
       if (const auto now = Clock::now(); now >= next_sweep) {
@@ -473,41 +481,52 @@ class GatedServer::Gate {
       std::lock_guard lock(handoff_mutex_);
       batch.swap(handoff_);
     }
-    for (auto& c : batch) {
-      if (draining_ && c->idle) {
-        finish(std::move(c));
-      } else if (c->buffered() > 0 && c->head_complete()) {
-        ready(std::move(c));  // a pipelined request, already here
-      } else {
-        park(std::move(c));
+    for (auto& owned : batch) {
+      if (draining_ && owned->idle && !owned->has_unsent()) {
+        finish(std::move(owned));
+        continue;
+      }
+      Connection* c = owned.get();
+      if (!park(std::move(owned))) continue;
+      if (c->has_unsent()) {
+        begin_writing(c);
+      } else if (c->linger_next) {
+        begin_linger(c);
+      } else if (c->buffered() > 0) {
+        decide(c);  // a pipelined request, maybe already whole
       }
     }
+    publish();
     if (!draining_) return;
     // Idle keep-alive connections close; the others may still send their request.
-    for (auto it = parked_.begin(); it != parked_.end();) {
-      if (it->first->idle && !it->first->lingering) {
-        unpark(it->first);
-        parked_bytes_ -= it->first->counted;
-        it->first->counted = 0;
-        finish(std::move(it->second));
-        it = parked_.erase(it);
-      } else {
-        ++it;
-      }
-    }
+    std::vector<Connection*> idle;
+    for (const auto& [c, owned] : parked_)
+      if (c->idle && !c->lingering && !c->writing) idle.push_back(c);
+    for (Connection* c : idle) finish(take_parked(c));
     publish();
   }
 
-  void park(std::unique_ptr<Connection> c) {
+  // Registers a connection with epoll: for reading, or for writing while it has an answer to send.
+  bool park(std::unique_ptr<Connection> c) {
     epoll_event ev{};
-    // Edge-triggered: an event per arrival of new bytes, each read until the socket is empty.
+    // Edge-triggered: an event per arrival of new bytes (or of room), each used until EAGAIN.
     ev.events = EPOLLIN | EPOLLRDHUP | EPOLLET;
     ev.data.ptr = c.get();
-    if (epoll_ctl(epoll_, EPOLL_CTL_ADD, c->fd, &ev) != 0) return finish(std::move(c));
+    if (epoll_ctl(epoll_, EPOLL_CTL_ADD, c->fd, &ev) != 0) {
+      finish(std::move(c));
+      return false;
+    }
     Connection* raw = c.get();
-    recount(raw);
     parked_.emplace(raw, std::move(c));
-    publish();
+    recount(raw);
+    return true;
+  }
+
+  void watch(Connection* c, std::uint32_t events) {
+    epoll_event ev{};
+    ev.events = events | EPOLLRDHUP | EPOLLET;
+    ev.data.ptr = c;
+    epoll_ctl(epoll_, EPOLL_CTL_MOD, c->fd, &ev);
   }
 
   // Brings the count of a parked connection's buffer up to date. Only heap memory counts: an
@@ -523,10 +542,10 @@ class GatedServer::Gate {
     waiting_bytes_ = parked_bytes_;
   }
 
-  void unpark(Connection* c) { epoll_ctl(epoll_, EPOLL_CTL_DEL, c->fd, nullptr); }
-
   std::unique_ptr<Connection> take_parked(Connection* c) {
-    unpark(c);
+    epoll_ctl(epoll_, EPOLL_CTL_DEL, c->fd, nullptr);
+    if (c->writing) --writing_;
+    c->writing = false;
     auto it = parked_.find(c);
     auto owned = std::move(it->second);
     parked_.erase(it);
@@ -566,101 +585,177 @@ class GatedServer::Gate {
       if (eof) finish(take_parked(c));
       return;
     }
-    if (c->buffered() > 0 && c->idle) {  // a keep-alive connection starts its next request
-      c->idle = false;
-      c->deadline = Clock::now() + config_.head_timeout;
-    }
-    if (c->head_complete()) {
-      c->peer_done = eof;
-      if (inline_candidate(*c, server_.inline_filter_)) return serve_inline(c);
-      return ready(take_parked(c));
-    }
-    if (c->buffered() > config_.max_head_bytes) {
-      ++oversize_;
-      return answer_and_linger(
-          c,
-          canned_answer(
-              431, "the request head is larger than " + std::to_string(config_.max_head_bytes / 1024) + " KiB", false));
-    }
-    if (eof) return finish(take_parked(c));  // gone before finishing its request
-    if (parked_bytes_ > config_.max_waiting_bytes) {
-      ++refused_;
-      return answer_and_linger(c, canned_answer(503, "rockd holds too many unfinished request heads; retry", true));
-    }
+    c->peer_done = c->peer_done || eof;
+    decide(c);
   }
 
-  // Answers the complete heads of a parked connection on this thread while they are inline
-  // candidates; the first one a handler defers (or that is no candidate) goes to a worker. The
-  // connection stays registered with epoll throughout.
-  void serve_inline(Connection* c) {
-    for (int round = 0; round < kInlineRounds; ++round) {
-      if (c->has_long_header_line(kHeaderLineBytes)) break;
-      if (round > 0 && !inline_candidate(*c, server_.inline_filter_)) break;  // the first: the caller's check
-      const std::size_t start = c->pos;
-      const bool last = draining_ || stopping_ || c->served + 1 >= config_.keep_alive_max;
-      bool closed = false, ok, sent, deferred;
-      {
-        t_inline = {true, false, nullptr};
-        GateStream stream(*c, config_, true);
-        ok = server_.process_request(stream, last, closed, nullptr);
-        sent = stream.flush();
-        deferred = t_inline.deferred;
-        t_inline = {};
-      }
-      if (deferred) {
-        ++deferred_;
-        c->pos = start;  // the request, untouched, for a worker
+  // What the bytes a parked connection has sent call for: nothing yet, a refusal, or its request
+  // (on this thread if it is cheap, else on a worker). Every head passes parse_head here, and
+  // httplib only ever reads the canonical head it makes.
+  void decide(Connection* c) {
+    for (int round = 0;; ++round) {
+      // Empty lines before a request line are ignored (RFC 9112 §2.2).
+      if (const std::size_t skip = http::leading_empty_lines(c->rest()); skip > 0) {
+        c->pos += skip;
         c->scanned = 0;
-        c->drop_unsent();
-        break;
       }
-      ++served_inline_;
-      ++c->served;
-      c->compact();
-      const bool done = !ok || !sent || closed || last;
-      if (c->has_unsent()) {  // the socket is full: a worker sends the rest, then goes on
-        c->close_after_unsent = done;
-        return dispatch(take_parked(c));
+      if (c->buffered() > 0 && c->idle) {  // a keep-alive connection starts its next request
+        c->idle = false;
+        c->deadline = Clock::now() + config_.head_timeout;
       }
-      if (done) return finish(take_parked(c));
-      if (c->peer_done && !(c->buffered() > 0 && c->head_complete())) return finish(take_parked(c));
-      c->idle = c->buffered() == 0;
-      c->deadline = Clock::now() + (c->idle ? config_.keep_alive_timeout : config_.head_timeout);
-      if (c->idle) {
-        std::string().swap(c->in);
-        recount(c);
-        return;  // parked, waiting for its next request
+      const std::string_view bytes = c->rest();
+      if (auto refusal = http::refuse_early(bytes, c->scanned)) return refuse(c, *refusal);
+      const std::size_t end = http::head_end(bytes, c->scanned);
+      if (end == std::string_view::npos) {
+        c->scanned = bytes.size();
+        if (bytes.size() > config_.max_head_bytes ||
+            (bytes.find('\n') == std::string_view::npos && bytes.size() > limits_.max_target + 32)) {
+          ++oversize_;
+          const http::Refusal r = http::refuse_unfinished(bytes, limits_);
+          return refuse(c, {r.status, r.status == 431 ? "the request head is larger than " +
+                                                            std::to_string(config_.max_head_bytes / 1024) + " KiB"
+                                                      : r.detail});
+        }
+        if (c->peer_done) return finish(take_parked(c));  // gone before finishing its request
+        if (parked_bytes_ > config_.max_waiting_bytes) {
+          ++refused_;
+          return refuse(c, {503, "rockd holds too many unfinished request heads; retry"}, true);
+        }
+        if (c->buffered() == 0 && !c->idle && c->served > 0) {  // nothing left after the last request
+          c->idle = true;
+          c->deadline = Clock::now() + config_.keep_alive_timeout;
+          std::string().swap(c->in);
+          c->pos = c->scanned = 0;
+          recount(c);
+        }
+        return;
       }
+      auto parsed = http::parse_head(bytes.substr(0, end), limits_);
+      if (auto* r = std::get_if<http::Refusal>(&parsed)) {
+        if (r->status == 431) ++oversize_;
+        return refuse(c, *r);
+      }
+      http::Head& head = std::get<http::Head>(parsed);
+      // The canonical head takes the raw one's place. A body that was announced is never read:
+      // it and whatever follows are dropped, and the connection closes after the answer.
+      if (head.has_body) c->in.resize(c->pos + end);
+      c->in.replace(c->pos, end, head.canonical);
+      c->request_end = c->pos + head.canonical.size();
+      c->scanned = 0;
+      c->keep_alive = head.keep_alive && !c->peer_done;
+      const std::string_view path = std::string_view(head.target).substr(0, head.target.find('?'));
+      c->inline_ok = (head.method == "GET" || head.method == "HEAD") && !head.has_body && server_.inline_filter_ &&
+                     server_.inline_filter_(head.method, path);
       recount(c);
-      if (!c->head_complete()) return;  // the start of a pipelined request: parked until the rest
+      if (!c->inline_ok || round >= kInlineRounds) return dispatch(take_parked(c));
+      if (!serve_inline(c)) return;  // deferred to a worker, closed, or writing its answer
     }
-    ready(take_parked(c));
   }
 
-  // A connection with a complete head: to a worker, unless a header line is over httplib's limit.
-  void ready(std::unique_ptr<Connection> c) {
-    if (!c->has_long_header_line(kHeaderLineBytes)) return dispatch(std::move(c));
-    ++oversize_;
-    Connection* raw = c.get();
-    park(std::move(c));
-    if (parked_.count(raw))
-      answer_and_linger(
-          raw, canned_answer(431, "a request header line is longer than " + std::to_string(kHeaderLineBytes) + " bytes",
-                             false));
+  // Answers the request at a parked connection's head on this thread. True when the connection
+  // is still parked, reading, and may hold the next request.
+  bool serve_inline(Connection* c) {
+    const std::size_t start = c->pos;
+    const bool last = draining_ || stopping_ || c->served + 1 >= config_.keep_alive_max || !c->keep_alive;
+    bool closed = false, ok, sent, deferred;
+    {
+      t_request = {true, false, nullptr, nullptr};
+      GateStream stream(*c, config_, true);
+      ok = server_.process_request(stream, last, closed, nullptr);
+      sent = stream.flush();
+      deferred = t_request.deferred;
+      if (!deferred) c->when_sent = std::move(t_request.when_sent);
+      t_request = {};
+    }
+    if (deferred) {
+      ++deferred_;
+      c->pos = start;  // the request, untouched, for a worker
+      c->drop_unsent();
+      dispatch(take_parked(c));
+      return false;
+    }
+    ++served_inline_;
+    ++c->served;
+    c->pos = c->request_end;
+    c->compact();
+    const bool done = !ok || !sent || closed || last;
+    if (c->has_unsent()) {  // the socket is full: the gate writes the rest as the client reads
+      c->close_after_unsent = done;
+      begin_writing(c);
+      return false;
+    }
+    c->report_sent();
+    if (done) {
+      close_after_answer(c);
+      return false;
+    }
+    c->deadline = Clock::now() + config_.head_timeout;
+    return true;
   }
 
-  // Writes a gate answer (408, 431), closes the sending side and keeps reading until the client
-  // closes too or the linger time passes.
-  void answer_and_linger(Connection* c, const std::string& answer) {
+  // After the answer that ends a connection: closed at once when the client sent nothing more,
+  // else lingering, so that its unread bytes do not reset the answer away.
+  void close_after_answer(Connection* c) {
+    if (c->buffered() == 0 && c->peer_done) return finish(take_parked(c));
+    begin_linger(c);
+  }
+
+  // Writes a gate answer (408, 4xx for a head that failed, 503) and lingers.
+  void refuse(Connection* c, const http::Refusal& r, bool retry = false) {
+    if (r.status != 503 && r.status != 408 && r.status != 431 && r.status != 414) ++malformed_;
+    const std::string answer = canned_answer(r.status, r.detail, retry);
     [[maybe_unused]] const ssize_t n = send(c->fd, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    begin_linger(c);
+    publish();
+  }
+
+  // Closes the sending side and keeps reading until the client closes too or the linger time
+  // passes; nothing it sends is looked at.
+  void begin_linger(Connection* c) {
     shutdown(c->fd, SHUT_WR);
     c->lingering = true;
+    c->linger_next = false;
     std::string().swap(c->in);  // its memory goes back now, not when the linger ends
+    c->pos = c->scanned = c->request_end = 0;
     recount(c);
-    publish();
-    c->pos = 0;
-    c->scanned = 0;
     c->deadline = Clock::now() + kLinger;
+    read_and_decide(c);  // what already arrived, and the client's close if it came
+  }
+
+  // ---- answers written by the gate as the client reads them ----
+
+  void begin_writing(Connection* c) {
+    c->writing = true;
+    ++writing_;
+    c->deadline = Clock::now() + config_.write_timeout;
+    c->queued_at_last_write = queued_bytes(c->fd);
+    watch(c, EPOLLOUT);
+    write_some(c);
+  }
+
+  void write_some(Connection* c) {
+    while (c->has_unsent()) {
+      iovec iov[2] = {{c->unsent.data(), c->unsent.size()},
+                      {const_cast<char*>(c->unsent_body.data()), c->unsent_body.size()}};
+      const ssize_t n = send_now(c->fd, iov, 2);
+      if (n < 0) return finish(take_parked(c));  // the client went away: when_sent says how much it missed
+      if (n == 0) return;                        // full: the next EPOLLOUT (or the sweep) goes on
+      auto sent = static_cast<std::size_t>(n);
+      const std::size_t head = std::min(sent, c->unsent.size());
+      c->unsent.erase(0, head);
+      c->unsent_body.remove_prefix(sent - head);
+      c->deadline = Clock::now() + config_.write_timeout;
+      c->queued_at_last_write = queued_bytes(c->fd);
+    }
+    c->drop_unsent();
+    c->report_sent();
+    c->writing = false;
+    --writing_;
+    watch(c, EPOLLIN);
+    if (c->linger_next) return begin_linger(c);
+    if (c->close_after_unsent || stopping_) return close_after_answer(c);
+    c->deadline = Clock::now() + config_.head_timeout;
+    read_and_decide(c);  // a pipelined request may be waiting (edge-triggered: read it now)
   }
 
   void sweep(Clock::time_point now) {
@@ -668,13 +763,34 @@ class GatedServer::Gate {
     for (const auto& [c, owned] : parked_)
       if (now >= c->deadline) expired.push_back(c);
     for (Connection* c : expired) {
-      if (c->lingering || c->idle || c->buffered() == 0) {
+      if (c->writing) {
+        // The kernel signals room only when half its send buffer is free; a slow reader that
+        // still takes bytes is progress, and gets more time (and whatever fits now).
+        if (const std::size_t queued = queued_bytes(c->fd); queued < c->queued_at_last_write) {
+          c->queued_at_last_write = queued;
+          c->deadline = now + config_.write_timeout;
+          if (parked_.count(c)) write_some(c);
+          continue;
+        }
+        ++write_timeouts_;
+        finish(take_parked(c));
+      } else if (c->lingering || c->idle || c->buffered() == 0) {
         finish(take_parked(c));  // nothing asked, nothing to answer
       } else {
         ++head_timeouts_;
-        answer_and_linger(c, canned_answer(408, "the request head did not arrive in time", false));
+        refuse(c, {408, "the request head did not arrive in time"});
       }
     }
+    // A slow reader's queue shrinks between deadlines too: top it up without waiting for the
+    // kernel's half-empty mark, so that the client's pace, not that mark, sets the throughput.
+    if (writing_ > 0) {
+      std::vector<Connection*> writers;
+      for (const auto& [c, owned] : parked_)
+        if (c->writing && queued_bytes(c->fd) < c->queued_at_last_write) writers.push_back(c);
+      for (Connection* c : writers)
+        if (parked_.count(c)) write_some(c);
+    }
+    publish();
   }
 
   // ---- workers: serve one request each time a connection is handed to them ----
@@ -702,44 +818,61 @@ class GatedServer::Gate {
   }
 
   void serve(std::unique_ptr<Connection> c) {
-    if (c->has_unsent()) {  // the end of an answer the gate made: first that, then the rest
-      iovec iov[2] = {{c->unsent.data(), c->unsent.size()},
-                      {const_cast<char*>(c->unsent_body.data()), c->unsent_body.size()}};
-      const bool sent = send_all(c->fd, iov, 2, config_.write_timeout);
-      c->drop_unsent();
-      if (!sent || c->close_after_unsent || stopping_) return finish(std::move(c));
-      if (!(c->buffered() > 0 && c->head_complete())) return keep_alive(std::move(c));
+    const bool last = draining_ || stopping_ || c->served + 1 >= config_.keep_alive_max || !c->keep_alive;
+    bool closed = false, ok, sent;
+    std::uint64_t dropped;
+    {
+      t_request = {false, false, nullptr, nullptr};
+      GateStream stream(*c, config_, false);
+      ok = server_.process_request(stream, last, closed, nullptr);
+      sent = stream.flush();
+      dropped = stream.dropped();
+      c->when_sent = std::move(t_request.when_sent);
+      t_request = {};
     }
-    GateStream stream(*c, config_);
-    // A client that half-closed may have pipelined more requests: each is answered, then the
-    // connection closes (its answers end at their Content-Length, so no Connection: close needed).
-    const bool last = draining_ || stopping_ || c->served + 1 >= config_.keep_alive_max;
-    bool closed = false;
-    const bool ok = server_.process_request(stream, last, closed, nullptr);
-    const bool sent = stream.flush();
     ++c->served;
+    c->pos = c->request_end;
     c->compact();
-    if (!ok || !sent || closed || last || stopping_) return finish(std::move(c));
+    const bool done = !ok || !sent || closed || last || stopping_;
+    if (c->has_unsent() && sent) {  // a large body: the gate writes it as the client reads
+      c->close_after_unsent = done;
+      return hand_to_gate(std::move(c));
+    }
+    if (c->when_sent) {
+      auto report = std::move(c->when_sent);
+      c->when_sent = nullptr;
+      report(dropped);
+    }
+    c->drop_unsent();
+    if (done) {
+      if (!sent || (c->buffered() == 0 && c->peer_done)) return finish(std::move(c));
+      c->linger_next = true;
+      return hand_to_gate(std::move(c));
+    }
     keep_alive(std::move(c));
   }
 
   // After an answer on a connection that stays open: back to the gate, to wait for (or read the
   // rest of) its next request.
   void keep_alive(std::unique_ptr<Connection> c) {
-    if (c->peer_done && !(c->buffered() > 0 && c->head_complete())) return finish(std::move(c));
+    if (c->peer_done && c->buffered() == 0) return finish(std::move(c));
     c->idle = c->buffered() == 0;
-    if (c->idle) std::string().swap(c->in);  // an idle connection waits with no buffer at all
+    if (c->idle) {
+      std::string().swap(c->in);  // an idle connection waits with no buffer at all
+      c->pos = c->scanned = c->request_end = 0;
+    }
     c->deadline = Clock::now() + (c->idle ? config_.keep_alive_timeout : config_.head_timeout);
     hand_to_gate(std::move(c));
   }
 
   GatedServer& server_;
   const GateConfig& config_;
+  http::Limits limits_;
   int epoll_ = -1, wake_ = -1;
   std::atomic<bool> stopping_{false}, draining_{false};
-  std::atomic<std::size_t> open_{0}, waiting_{0};
-  std::atomic<std::uint64_t> accepted_{0}, refused_{0}, head_timeouts_{0}, oversize_{0}, served_inline_{0},
-      deferred_{0};
+  std::atomic<std::size_t> open_{0}, waiting_{0}, writing_{0};
+  std::atomic<std::uint64_t> accepted_{0}, refused_{0}, head_timeouts_{0}, oversize_{0}, malformed_{0},
+      served_inline_{0}, deferred_{0}, write_timeouts_{0};
 
   std::unordered_map<Connection*, std::unique_ptr<Connection>> parked_;  // gate thread only
   std::size_t parked_bytes_ = 0;               // gate thread only: capacity of the parked connections' buffers
@@ -762,7 +895,9 @@ GatedServer::GatedServer(GateConfig config) : config_(config) {
   set_keep_alive_timeout(std::chrono::duration_cast<std::chrono::seconds>(config_.keep_alive_timeout).count());
   set_read_timeout(std::chrono::duration_cast<std::chrono::seconds>(config_.read_timeout).count(), 0);
   set_write_timeout(std::chrono::duration_cast<std::chrono::seconds>(config_.write_timeout).count(), 0);
-  set_payload_max_length(64 * 1024);  // bodies are refused anyway; bound what is read first
+  set_payload_max_length(64 * 1024);  // no body is ever read (the gate's stream ends with the head)
+  // rockd honours no Range (http_head.hpp drops it): HEAD answers must not claim otherwise.
+  set_post_routing_handler([](const httplib::Request&, httplib::Response& res) { res.headers.erase("Accept-Ranges"); });
   gate_ = std::make_unique<Gate>(*this, config_);
 }
 
@@ -780,17 +915,17 @@ void GatedServer::set_inline_filter(std::function<bool(std::string_view, std::st
   inline_filter_ = std::move(filter);
 }
 
-bool GatedServer::serving_inline() { return t_inline.active; }
+bool GatedServer::serving_inline() { return t_request.inline_attempt; }
 
 void GatedServer::defer_to_worker() {
-  if (t_inline.active) t_inline.deferred = true;
+  if (t_request.inline_attempt) t_request.deferred = true;
 }
 
-void GatedServer::keep_until_sent(std::shared_ptr<const void> owner) {
-  if (t_inline.active) t_inline.owner = std::move(owner);
-}
+void GatedServer::keep_until_sent(std::shared_ptr<const void> owner) { t_request.owner = std::move(owner); }
 
-bool GatedServer::deferred() { return t_inline.deferred; }
+void GatedServer::when_sent(std::function<void(std::uint64_t unsent)> done) { t_request.when_sent = std::move(done); }
+
+bool GatedServer::deferred() { return t_request.deferred; }
 
 bool GatedServer::process_and_close_socket(socket_t sock) {
   gate_->admit(sock);

@@ -3,6 +3,7 @@
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 namespace rockd {
@@ -42,23 +43,29 @@ void log_event(const std::string& message, LogLevel level) {
     spdlog::log(spd, "{}", message);
 }
 
-void log_access(const httplib::Request& req, const httplib::Response& res, double seconds) {
+std::function<void(std::uint64_t unsent)> access_line(const httplib::Request& req, const httplib::Response& res,
+                                                      double seconds) {
   // The target is the client's bytes: cut it short and never let it break the line.
   std::string target = req.target.substr(0, 512);
-  const std::string cache = res.get_header_value("X-Cache");
-  const std::string key = res.get_header_value("X-Rock-Key");
-  if (g_format == LogFormat::json) {
-    const nlohmann::json j = {
-        {"method", req.method}, {"target", target}, {"status", res.status}, {"bytes", std::stoull(body_bytes(res))},
-        {"ms", seconds * 1000}, {"cache", cache},   {"key", key},           {"remote", req.remote_addr}};
-    const std::string s = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-    spdlog::info("\"msg\":\"request\",{}", s.substr(1, s.size() - 2));
-  } else {
-    for (char& c : target)
-      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-    spdlog::info("{} {} {} {}B {:.2f}ms {} {}", req.method, target, res.status, body_bytes(res), seconds * 1000,
-                 cache.empty() ? "-" : cache, key.empty() ? "-" : key);
-  }
+  const std::uint64_t body = req.method == "HEAD" ? 0 : std::stoull("0" + body_bytes(res));
+  return [method = req.method, target = std::move(target), status = res.status, body, seconds,
+          cache = res.get_header_value("X-Cache"), key = res.get_header_value("X-Rock-Key"),
+          remote = req.remote_addr](std::uint64_t unsent) mutable {
+    // The answer's tail is its body: what was never sent came off the body's end.
+    const std::uint64_t bytes = body - std::min(body, unsent);
+    if (g_format == LogFormat::json) {
+      const nlohmann::json j = {{"method", method}, {"target", target},     {"status", status},
+                                {"bytes", bytes},   {"ms", seconds * 1000}, {"cache", cache},
+                                {"key", key},       {"remote", remote},     {"complete", unsent == 0}};
+      const std::string s = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+      spdlog::info("\"msg\":\"request\",{}", s.substr(1, s.size() - 2));
+    } else {
+      for (char& c : target)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+      spdlog::info("{} {} {} {}B{} {:.2f}ms {} {}", method, target, status, bytes, unsent == 0 ? "" : " (cut short)",
+                   seconds * 1000, cache.empty() ? "-" : cache, key.empty() ? "-" : key);
+    }
+  };
 }
 
 }  // namespace rockd

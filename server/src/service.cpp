@@ -27,12 +27,11 @@ namespace rockd {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// Bytes handed to the socket per provider call: large, so a cached body goes out in few syscalls.
-constexpr std::size_t kChunk = 1 << 20;
 // Cached bodies up to this size are sent by the gate's own thread (GatedServer: inline
 // requests); larger ones by a worker, which can wait for a slow reader without copying.
 constexpr std::size_t kInlineBodyBytes = 256 << 10;
 constexpr const char* kImmutable = "public, max-age=31536000, immutable";
+constexpr std::string_view kVendorPrefix = "/vendor/three/";
 
 // The route table: exact paths for GET and HEAD, also the labels of the metrics and the paths
 // where other methods get 405 instead of 404. It is served from the pre-routing handler:
@@ -58,8 +57,6 @@ constexpr Route kRoutes[] = {
     {"/openapi.yaml", &RockService::handle_openapi},
     {"/params.json", &RockService::handle_params},
 };
-
-constexpr std::size_t kMaxHeaders = 100, kMaxHeaderBytes = 32 * 1024;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -94,10 +91,7 @@ std::string canonical_query(const rock::Params& p) {
 
 // Sends an immutable cached body: headers, then the bytes in chunks from the shared buffer.
 void send_body(const httplib::Request& req, httplib::Response& res, const BodyPtr& body, bool hit) {
-  if (GatedServer::serving_inline()) {
-    if (body->bytes.size() > kInlineBodyBytes) return GatedServer::defer_to_worker();
-    GatedServer::keep_until_sent(body);
-  }
+  if (GatedServer::serving_inline() && body->bytes.size() > kInlineBodyBytes) return GatedServer::defer_to_worker();
   res.set_header("ETag", body->etag);
   res.set_header("Cache-Control", kImmutable);
   res.set_header("X-Cache", hit ? "HIT" : "MISS");
@@ -110,9 +104,12 @@ void send_body(const httplib::Request& req, httplib::Response& res, const BodyPt
   }
   res.status = 200;
   // The provider holds a reference, so an eviction during the send frees nothing.
+  // One write of the whole rest: what the socket does not take at once, the gate writes from this
+  // buffer as the client reads it (keep_until_sent), without a copy and without a worker.
+  GatedServer::keep_until_sent(body);
   res.set_content_provider(body->bytes.size(), body->content_type,
                            [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-                             sink.write(body->bytes.data() + offset, std::min(length, kChunk));
+                             sink.write(body->bytes.data() + offset, length);
                              return true;
                            });
 }
@@ -735,6 +732,22 @@ void RockService::handle_gallery(const httplib::Request&, httplib::Response& res
   res.set_content(std::string(embedded::gallery_html), "text/html; charset=utf-8");
 }
 
+void RockService::handle_vendor(const httplib::Request& req, httplib::Response& res) {
+  // The path as the client wrote it (req.target), not httplib's decoding of it: "%00", "%2e%2e"
+  // or any other escape names no file here.
+  const std::string_view target = std::string_view(req.target).substr(0, req.target.find('?'));
+  const std::string* file = vendor_ ? vendor_->find(target.substr(kVendorPrefix.size())) : nullptr;
+  if (file == nullptr) return send_problem(res, 404, "no route " + req.path.substr(0, 200));
+  res.set_header("Cache-Control", "public, max-age=86400");
+  // Sent from the loaded file itself, which lives as long as the service (an owner that owns nothing).
+  GatedServer::keep_until_sent(std::shared_ptr<const void>(std::shared_ptr<void>(), file));
+  res.set_content_provider(file->size(), "text/javascript; charset=utf-8",
+                           [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             sink.write(file->data() + offset, length);
+                             return true;
+                           });
+}
+
 void RockService::record(const httplib::Request& req, const httplib::Response& res, double seconds) {
   metrics_.count_request(route_of(req.path), res.status, seconds);
 }
@@ -764,11 +777,19 @@ void RockService::install(GatedServer& server) {
     t_routed = false;
     if (GatedServer::deferred()) return;  // the worker that serves it records it
     record(q, r, seconds);
-    if (config_.access_log) log_access(q, r, seconds);
+    // The access line waits for the answer to leave, so that it records the bytes really sent.
+    if (config_.access_log) GatedServer::when_sent(access_line(q, r, seconds));
   });
 
-  // three.js for the gallery's 3D view, from the npm package (no CDN: the gallery works offline).
-  if (!config_.three_dir.empty()) server.set_mount_point("/vendor/three", config_.three_dir);
+  // three.js for the gallery's 3D view, from the npm package (no CDN: the gallery works offline):
+  // only the modules it loads, from memory (handle_vendor).
+  if (!config_.three_dir.empty()) {
+    std::string error;
+    vendor_ = VendorFiles::load(config_.three_dir, error);
+    if (!vendor_)
+      log_event("three.js at " + config_.three_dir + " is incomplete (" + error + "); the gallery's 3D view is off",
+                LogLevel::warn);
+  }
 
   // Every other method: 405 on a known route (with Allow), 404 elsewhere; OPTIONS is CORS preflight.
   // These take a content reader so that httplib does not wait for a body first; since the body
@@ -804,22 +825,6 @@ void RockService::install(GatedServer& server) {
     }
     r.set_header("Access-Control-Allow-Origin", "*");
     r.set_header("Access-Control-Expose-Headers", "ETag, X-Cache, X-Rock-Key, Content-Disposition");
-    // httplib bounds each header line (8 KiB) but neither their number nor their total: rockd
-    // does, as nginx's large_client_header_buffers would (here 100 headers, 32 KiB in all).
-    // httplib adds REMOTE_ADDR, REMOTE_PORT, LOCAL_ADDR and LOCAL_PORT: the client sent the rest.
-    std::size_t header_bytes = 0, headers = 0;
-    for (const auto& [name, value] : q.headers) {
-      if (name == "REMOTE_ADDR" || name == "REMOTE_PORT" || name == "LOCAL_ADDR" || name == "LOCAL_PORT") continue;
-      header_bytes += name.size() + value.size() + 4;
-      ++headers;
-    }
-    if (headers > kMaxHeaders || header_bytes > kMaxHeaderBytes) {
-      send_problem(r, 431,
-                   "the request has " + std::to_string(headers) + " headers in " + std::to_string(header_bytes) +
-                       " bytes; at most " + std::to_string(kMaxHeaders) + " headers and " +
-                       std::to_string(kMaxHeaderBytes) + " bytes");
-      return httplib::Server::HandlerResponse::Handled;
-    }
     // GET and HEAD take no body: a request that sends one is malformed, not ignored.
     const bool has_body = !q.body.empty() || q.has_header("Transfer-Encoding") ||
                           (q.has_header("Content-Length") && q.get_header_value("Content-Length") != "0");
@@ -827,12 +832,17 @@ void RockService::install(GatedServer& server) {
       send_problem(r, 400, q.method + " takes no request body");
       return httplib::Server::HandlerResponse::Handled;
     }
-    if (q.method == "GET" || q.method == "HEAD")
+    if (q.method == "GET" || q.method == "HEAD") {
       for (const Route& route : kRoutes)
         if (q.path == route.path) {
           (this->*route.handler)(q, r);
           return httplib::Server::HandlerResponse::Handled;
         }
+      if (q.path.starts_with(kVendorPrefix)) {
+        handle_vendor(q, r);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   server.set_error_handler([](const httplib::Request& q, httplib::Response& r) {

@@ -1,30 +1,37 @@
 // rockd/gated_server.hpp — an httplib::Server whose worker threads only ever see a request whose
-// head has fully arrived.
+// head has fully arrived and passed a strict HTTP/1.1 parser, and never wait for a slow reader.
 //
 // httplib serves each connection on one worker thread from accept to close: a client that sends
 // half a request head, or nothing, holds that thread for the read timeout, and a few hundred such
 // clients stop the service. Here accepted sockets are parked in one epoll thread (the gate)
-// instead. The gate reads what arrives into the connection's own buffer and hands the connection
-// to a worker only when the buffer holds a complete head ("\r\n\r\n"); the worker runs httplib's
-// own request processing (routing, handlers, the logger) over that buffer and, after the answer,
-// gives a keep-alive connection back to the gate. So idle and slow connections cost a file
-// descriptor and a small buffer, never a thread. The gate also enforces:
+// instead. The gate reads what arrives into the connection's own buffer; once it holds a complete
+// head, the head is checked by rockd::http::parse_head (RFC 9112 framing: http_head.hpp) and
+// replaced by its canonical form, and only then does httplib's own request processing (routing,
+// handlers, the logger) run over it. httplib's stream ends with that head: no byte after it, a
+// body least of all, is ever read as part of this request or taken for the next one. So:
+//   - a head that fails the parser is answered by the gate (400, 405, 414, 431, 501, 505) and its
+//     connection closed; so is every request that announced a body, after its answer;
 //   - a head deadline: the whole head within `head_timeout` of the connection (or of the first
 //     byte after a keep-alive wait), else 408 and close; idle keep-alive connections close after
 //     `keep_alive_timeout`;
-//   - a head size limit: more than `max_head_bytes` without an end is answered 431;
+//   - a head size limit: more than `max_head_bytes` without an end is answered 431 (414 while the
+//     request line alone is that long);
 //   - a connection cap: beyond `max_connections` open, a new connection gets 503 and is closed.
-// Answers are written from one buffer per response (head and body in one send where they fit),
-// and a client that half-closes after a complete request still gets its answer.
+// Every connection the gate closes after an answer lingers (reads and drops what the client still
+// sends, for up to 2 s), so that the client reads its answer instead of a reset.
+//
+// Answers are written from one buffer per response (head and body in one send where they fit).
+// What the socket does not take at once, the gate writes from its event loop as the client reads
+// it, from the cached body itself (keep_until_sent): a slow reader holds a reference and a file
+// descriptor, never a worker. `write_timeout` is the time the client may take no byte at all
+// (nginx's send_timeout), not a bound on the whole answer.
 //
 // Requests that are cheap to answer need no worker at all. For a GET or HEAD without a body whose
 // path the inline filter accepts, the gate runs httplib's request processing itself, on its own
-// thread, with a stream that never waits: reads come only from the buffered head, writes go out
-// with MSG_DONTWAIT. A handler that finds it would have to wait (generate a rock, render, send a
-// large body) calls defer_to_worker() and returns; the gate then drops whatever that attempt
-// produced and hands the untouched request to a worker, as for every other request. A cached
-// hit so costs no thread hand-off, no epoll re-registration and no copy; if the socket cannot
-// take the whole answer at once, a worker sends the rest.
+// thread, with a stream that never waits. A handler that finds it would have to wait (generate a
+// rock, render) calls defer_to_worker() and returns; the gate then drops whatever that attempt
+// produced and hands the request to a worker, as for every other request. A cached hit so costs
+// no thread hand-off, no epoll re-registration and no copy.
 #pragma once
 
 #include <httplib.h>
@@ -43,7 +50,7 @@ struct GateConfig {
   std::size_t max_connections = 10000;             // open at once; more are refused with 503
   std::chrono::milliseconds head_timeout{10000};   // from accept (or first byte) to a complete head
   std::chrono::milliseconds read_timeout{10000};   // per read of a request body, once routed
-  std::chrono::milliseconds write_timeout{10000};  // per stalled write of a response
+  std::chrono::milliseconds write_timeout{10000};  // a client that takes no byte of its answer for this long is dropped
   std::chrono::milliseconds keep_alive_timeout{5000};
   std::size_t keep_alive_max = 1000;       // requests per connection
   std::size_t max_head_bytes = 48 * 1024;  // request line + headers (httplib: 8 KiB a line)
@@ -63,8 +70,11 @@ struct GateStats {
   std::uint64_t refused = 0;      // turned away at max_connections or max_waiting_bytes
   std::uint64_t head_timeouts = 0;
   std::uint64_t oversize_heads = 0;
-  std::uint64_t served_inline = 0;  // answered on the gate's thread
-  std::uint64_t deferred = 0;       // tried there, then handed to a worker
+  std::uint64_t malformed_heads = 0;  // refused by the strict parser (400, 405, 501, 505)
+  std::size_t writing = 0;            // answers the gate is writing to slow readers now
+  std::uint64_t write_timeouts = 0;   // readers dropped for taking nothing for write_timeout
+  std::uint64_t served_inline = 0;    // answered on the gate's thread
+  std::uint64_t deferred = 0;         // tried there, then handed to a worker
 };
 
 class GatedServer : public httplib::Server {
@@ -94,9 +104,12 @@ class GatedServer : public httplib::Server {
   static void defer_to_worker();
   // In the logger: whether the request was deferred (a worker will serve and log it).
   static bool deferred();
-  // In a handler running inline: the owner of the body it answers with, kept alive (instead of
-  // the body copied) should the socket not take the whole answer at once.
+  // In a handler: the owner of the body it answers with, kept alive (instead of the body copied)
+  // while the gate writes what the socket did not take at once.
   static void keep_until_sent(std::shared_ptr<const void> owner);
+  // In the logger: what to do once the answer has left, or the client stopped taking it; it gets
+  // the number of the answer's bytes that were never sent (0 when all were).
+  static void when_sent(std::function<void(std::uint64_t unsent)> done);
 
  private:
   // Called by httplib's accept loop (through an inline task queue) for each accepted socket:

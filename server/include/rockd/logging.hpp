@@ -3,6 +3,8 @@
 
 #include <httplib.h>
 
+#include <cstdint>
+#include <functional>
 #include <string>
 
 namespace rockd {
@@ -17,7 +19,10 @@ enum class LogLevel { info, warn, error, critical };
 // A service event (start-up, shutdown, renderer state, failures), one well-formed line in either format.
 void log_event(const std::string& message, LogLevel level = LogLevel::info);
 
-// method, path+query, status, bytes, milliseconds, cache result, key.
-void log_access(const httplib::Request& req, const httplib::Response& res, double seconds);
+// The access-log line of one request (method, path+query, status, body bytes sent, milliseconds,
+// cache result, key), written when called with the number of the answer's bytes that never left
+// (0: all did): a client that stops reading is logged with what it really got.
+std::function<void(std::uint64_t unsent)> access_line(const httplib::Request& req, const httplib::Response& res,
+                                                      double seconds);
 
 }  // namespace rockd

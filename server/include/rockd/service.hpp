@@ -23,6 +23,7 @@
 #include "rockd/memory_budget.hpp"
 #include "rockd/metrics.hpp"
 #include "rockd/single_flight.hpp"
+#include "rockd/vendor_files.hpp"
 
 namespace rockd {
 
@@ -80,6 +81,8 @@ class RockService {
   void handle_preview(const httplib::Request& req, httplib::Response& res);
   void handle_collider(const httplib::Request& req, httplib::Response& res);
   void handle_gallery(const httplib::Request& req, httplib::Response& res);
+  // GET /vendor/three/<path>: one of the three.js modules the gallery's 3D view loads, or 404.
+  void handle_vendor(const httplib::Request& req, httplib::Response& res);
 
   // Counted by the access logger once the response is on its way.
   void record(const httplib::Request& req, const httplib::Response& res, double seconds);
@@ -144,6 +147,7 @@ class RockService {
   SingleFlight<Produced> flights_;
   SingleFlight<std::shared_ptr<const rock::Mesh>> mesh_flights_;
   std::shared_ptr<rock::render::RenderPool> renderer_;
+  std::optional<VendorFiles> vendor_;  // three.js for the gallery, when config_.three_dir has it
   Metrics metrics_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::atomic<bool> draining_{false};
