@@ -58,6 +58,14 @@ if(ROCK_BUILD_RENDER)
 endif()
 if(ROCK_BUILD_SERVER)
   pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  # rockd's gate (server/src/gated_server.cpp, the one file that touches httplib's internals)
+  # overrides Server::process_and_close_socket, calls the protected process_request(Stream&,
+  # bool, bool&, setup) and reads svr_sock_: signatures of Debian bookworm's 0.11. Upstream
+  # changed them later, so any other series must fail here, not compile into something else.
+  if(NOT HTTPLIB_VERSION MATCHES "^0\\.11\\.")
+    message(FATAL_ERROR "cpp-httplib ${HTTPLIB_VERSION} found; rockd's connection gate is written against the 0.11 "
+                        "series (Debian bookworm's libcpp-httplib-dev). See server/src/gated_server.cpp.")
+  endif()
   find_package(spdlog REQUIRED)
   find_package(ZLIB REQUIRED)
 endif()

@@ -33,6 +33,9 @@ add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_
 
 # The rockd binary itself: environment flags, byte equality with rockgen, SIGTERM drain.
 add_test(NAME rockd_e2e COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rockd_e2e_test.sh $<TARGET_FILE:rockd> $<TARGET_FILE:rockgen>)
+# HTTP/1.1 framing over raw sockets (issue 21): one request, one answer, closes where RFC 9112
+# says, nothing smuggled; a slow reader gets the whole answer and the access log the bytes sent.
+add_test(NAME http_framing COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/http_framing_test.sh $<TARGET_FILE:rockd>)
 # The memory budget holds under a flood of distinct work (README: Running in production).
 add_test(NAME rockd_memory_budget COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_flood_test.sh $<TARGET_FILE:rockd>)
 set_tests_properties(rockd_memory_budget PROPERTIES RUN_SERIAL TRUE)

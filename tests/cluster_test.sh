@@ -42,6 +42,14 @@ status() { curl -fsS -D - -o "$ROCKD_CLUSTER_DIR/edge" "$edge$1" | tr -d '\r' | 
 [ "$(status "$q")" = MISS ] || fail "first request through nginx is not a MISS"
 [ "$(status "$q")" = HIT ] || fail "repeated request is not an nginx HIT"
 cmp -s "$ROCKD_CLUSTER_DIR/edge" "$ROCKD_CLUSTER_DIR/body" || fail "nginx's HIT differs from the replicas' bytes"
+# ... and the HIT says so in X-Cache too, not the replica's MISS of the first answer.
+xcache=$(curl -fsS -D - -o /dev/null "$edge$q" | tr -d '\r' | awk -F': ' 'tolower($1) == "x-cache" { print $2 }')
+[ "$xcache" = HIT ] || fail "an nginx HIT carries X-Cache: $xcache"
+
+# 2b. Request smuggling cannot poison the edge: carriers whose bodies are requests, then victims
+# (issue 21's targeted attack); every victim's cached body is the replicas' own.
+out=$(node "$root/tests/tools/poison.mjs" "$edge" "${replicas[0]}" 16) || fail "poisoned: $out"
+echo "smuggling: $out"
 
 # 3. N distinct rocks, each asked four times at once: exactly N generations over all replicas.
 before=$(generations)

@@ -182,6 +182,39 @@ TEST(Gate, ASlowReaderOfAHitGetsEveryByteAndHoldsNoOneUp) {
   EXPECT_EQ(status_of(slow.read_response()), 200);
 }
 
+// Answers too large for the gate's own thread are made and begun by a worker; what the socket does
+// not take, the gate writes as the client reads. So readers that take nothing for a while hold
+// no worker: with one worker and three stalled readers of a megabyte each, a cold miss is
+// answered at once, and each reader still gets every byte.
+TEST(Gate, StalledReadersOfLargeAnswersHoldNoWorker) {
+  ServiceConfig config;
+  config.threads = 1;
+  RunningServer s(config, nullptr, [](GateConfig& g) { g.send_buffer_bytes = 8192; });
+  const std::string target = "/rock?seed=5&iterations=6";  // about 1 MB: a worker's answer
+  const std::string expected = s.raw(get(target));
+  ASSERT_EQ(status_of(expected), 200);
+  ASSERT_GT(expected.size(), 512u << 10);
+
+  std::vector<Socket> stalled;
+  for (int i = 0; i < 3; ++i) {
+    stalled.emplace_back(s.port(), 10, 4096);
+    stalled.back().send_all(get(target));
+  }
+  for (int i = 0; i < 400 && s.server().gate_stats().writing < 3; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(s.server().gate_stats().writing, 3u) << "the gate writes the three answers";
+
+  int status = 0;
+  EXPECT_LT(answer_ms(s.port(), "/rock?seed=77&iterations=2", &status), 2000.0) << "the worker is free";
+  EXPECT_EQ(status, 200);
+  for (auto& reader : stalled) {
+    const std::string got = reader.read_response();
+    const auto body = [](const std::string& r) { return r.substr(r.find("\r\n\r\n") + 4); };
+    EXPECT_EQ(body(got).size(), body(expected).size());
+    EXPECT_TRUE(body(got) == body(expected)) << "the bytes of a stalled reader's answer differ";
+  }
+}
+
 TEST(Gate, AnIncompleteHeadGets408AtTheDeadline) {
   ServiceConfig config;
   config.read_timeout_s = 1;

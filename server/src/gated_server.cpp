@@ -28,6 +28,10 @@
 #include "rockd/http_head.hpp"
 #include "rockd/problem.hpp"
 
+// The internals this file uses (process_request, svr_sock_, process_and_close_socket) are those
+// of the 0.11 series; CMakeLists.txt checks the same at configure time.
+static_assert(std::string_view(CPPHTTPLIB_VERSION).starts_with("0.11."), "rockd's gate needs cpp-httplib 0.11");
+
 namespace rockd {
 namespace {
 

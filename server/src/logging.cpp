@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <nlohmann/json.hpp>
 
 namespace rockd {
@@ -48,11 +49,14 @@ std::function<void(std::uint64_t unsent)> access_line(const httplib::Request& re
   // The target is the client's bytes: cut it short and never let it break the line.
   std::string target = req.target.substr(0, 512);
   const std::uint64_t body = req.method == "HEAD" ? 0 : std::stoull("0" + body_bytes(res));
+  // Milliseconds until the last byte left (or the client stopped): the answer's time as its
+  // client lived it, slow readers included.
   return [method = req.method, target = std::move(target), status = res.status, body, seconds,
-          cache = res.get_header_value("X-Cache"), key = res.get_header_value("X-Rock-Key"),
-          remote = req.remote_addr](std::uint64_t unsent) mutable {
+          processed = std::chrono::steady_clock::now(), cache = res.get_header_value("X-Cache"),
+          key = res.get_header_value("X-Rock-Key"), remote = req.remote_addr](std::uint64_t unsent) mutable {
     // The answer's tail is its body: what was never sent came off the body's end.
     const std::uint64_t bytes = body - std::min(body, unsent);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - processed).count();
     if (g_format == LogFormat::json) {
       const nlohmann::json j = {{"method", method}, {"target", target},     {"status", status},
                                 {"bytes", bytes},   {"ms", seconds * 1000}, {"cache", cache},
