@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "rockd/admission.hpp"
+#include "rockd/lru_cache.hpp"
 
 namespace rockd {
 namespace {
@@ -119,6 +120,49 @@ TEST(Admission, WorkLargerThanTheReserveRunsAlone) {
     EXPECT_FALSE(got);
   }
   EXPECT_EQ(a.inflight(), 0u);
+}
+
+// Bodies the caches evicted while slow readers are still being sent them hold memory the caches'
+// shares no longer count: the work reserve does, so new work waits until they have gone (nobody
+// signals that: the waiter looks again every 50 ms), and gives up at its deadline meanwhile.
+TEST(Admission, BodiesStillBeingSentCountAsWorkInProgress) {
+  std::atomic<std::size_t> being_sent{70};
+  Admission a(4, 8, 100, [&] { return being_sent.load(); });
+  EXPECT_FALSE(a.acquire(std::chrono::milliseconds(30), 40)) << "70 + 40 > 100";
+  EXPECT_TRUE(a.acquire(std::chrono::milliseconds(0), 30)) << "70 + 30 fits";
+  std::atomic<bool> got{false};
+  std::thread waiter([&] { got = static_cast<bool>(a.acquire(std::chrono::seconds(5), 40)); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(got);
+  being_sent = 0;  // the slow readers finished
+  waiter.join();
+  EXPECT_TRUE(got);
+  // A piece larger than the reserve runs alone only while the reserve is mostly free.
+  being_sent = 60;
+  EXPECT_FALSE(a.acquire(std::chrono::milliseconds(0), 500));
+  being_sent = 40;
+  EXPECT_TRUE(a.acquire(std::chrono::milliseconds(0), 500));
+}
+
+TEST(MemoryBudget, BodiesAreCountedWhileAliveWhetherCachedOrNot) {
+  const std::size_t before = Body::live_bytes();
+  {
+    auto body = std::make_shared<Body>();
+    body->bytes.assign(1 << 20, 'x');
+    body->account();
+    body->account();  // once only
+    EXPECT_EQ(Body::live_bytes() - before, size_in_bytes(*body));
+    LruCache<Body> cache(64);  // too small to keep it: evicted at once, still alive here
+    cache.put("k", body);
+    EXPECT_EQ(cache.stats().bytes, 0u);
+    EXPECT_EQ(Body::live_bytes() - before, size_in_bytes(*body));
+  }
+  EXPECT_EQ(Body::live_bytes(), before);
+}
+
+TEST(MemoryBudget, PreviewsCountTheirPixels) {
+  EXPECT_EQ(preview_pixels_work(2048, 2048), std::size_t{192} << 20);
+  EXPECT_EQ(preview_pixels_work(256, 256), std::size_t{3} << 20);
 }
 
 TEST(Admission, ASlotHolderAskingAgainGetsANestedSlotAtOnce) {

@@ -25,3 +25,19 @@ for _ in $(seq 200); do
 done
 [ -n "$port" ] || fail "rockd did not start"
 node "$(dirname "$0")/tools/memory_flood.mjs" "http://127.0.0.1:$port" "$pid" "$budget" 64 || fail "over budget or a bad answer"
+kill "$pid"; wait "$pid" 2>/dev/null || true
+
+# Issue 21's flood at the default budget: 64 connections asking only the most expensive distinct
+# work (iterations-7 OBJ, 1024-px textures with and without levels of detail, 2048² previews,
+# glTF), all with Accept-Encoding: gzip; then 3 s at rest. Peak within budget + 64 MiB.
+"$rockd" --port 0 --log-level warn > "$dir/log" 2>&1 &
+pid=$!
+port=""
+for _ in $(seq 400); do
+  port=$(ss -Hltnp 2>/dev/null | grep "pid=$pid," | grep -o '127.0.0.1:[0-9]*' | head -1 | cut -d: -f2) || true
+  [ -n "$port" ] && break
+  sleep 0.05
+done
+[ -n "$port" ] || fail "rockd did not start at the default budget"
+MIX=heavy CONC=64 REST_MS=3000 node "$(dirname "$0")/tools/memory_flood.mjs" "http://127.0.0.1:$port" "$pid" 512 64 ||
+  fail "the heavy flood went over budget or got a bad answer"

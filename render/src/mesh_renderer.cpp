@@ -132,6 +132,8 @@ struct Program {
 // The programs, by what they draw.
 enum ProgramKind { kMaterialProgram, kGreenProgram, kNormalsProgram, kGroundProgram, kBakeProgram, kProgramCount };
 
+// Framebuffers up to this many pixels stay with their render thread for the next preview.
+constexpr std::size_t kKeptFramebufferPixels = 1024 * 1024;
 // Floats per vertex: position, face normal, vertex normal, barycentric, occlusion.
 constexpr int kVertexFloats = 13;
 
@@ -184,6 +186,7 @@ struct MeshRenderer::Gl {
     const GLuint renderbuffers[3] = {msaa_color, msaa_depth, resolve_color};
     glDeleteRenderbuffers(3, renderbuffers);
     msaa_fbo = 0;
+    fbo_width = fbo_height = 0;
   }
 };
 
@@ -393,14 +396,19 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   Image image;
   image.width = p.width;
   image.height = p.height;
-  std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(p.width) * p.height * 4);
+  image.rgba.resize(static_cast<std::size_t>(p.width) * p.height * 4);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolve_fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, p.width, p.height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
-  image.rgba.resize(bottom_up.size());
+  glReadPixels(0, 0, p.width, p.height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+  // GL reads bottom-up: the rows swap in place (no second copy of a 16 MB image).
   const std::size_t row = static_cast<std::size_t>(p.width) * 4;
-  for (int y = 0; y < p.height; ++y)
-    std::copy_n(bottom_up.data() + (p.height - 1 - y) * row, row, image.rgba.data() + y * row);
+  for (int y = 0; y < p.height / 2; ++y)
+    std::swap_ranges(image.rgba.begin() + static_cast<std::ptrdiff_t>(y * row),
+                     image.rgba.begin() + static_cast<std::ptrdiff_t>((y + 1) * row),
+                     image.rgba.begin() + static_cast<std::ptrdiff_t>((p.height - 1 - y) * row));
+  // Framebuffers for more than the gallery's sizes go back at once: a 2048² one holds 144 MB of
+  // multisampled buffers, which would otherwise stay with this render thread until a new size.
+  if (static_cast<std::size_t>(p.width) * p.height > kKeptFramebufferPixels) g.release_framebuffers();
   const std::string errors = take_gl_errors();
   if (gl_error) *gl_error = errors;
   if (timing)

@@ -11,6 +11,10 @@ namespace rockd {
 
 std::size_t texture_work(int pixels) { return std::size_t{48} * static_cast<std::size_t>(pixels) * pixels; }
 
+std::size_t preview_pixels_work(int width, int height) {
+  return std::size_t{48} * static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
+}
+
 std::size_t work_estimate(std::uint64_t triangles, Work what) {
   std::size_t per_triangle = 0;
   switch (what) {

@@ -149,12 +149,18 @@ RockService::RockService(ServiceConfig config, std::shared_ptr<rock::render::Ren
       previews_(config_.memory.previews),
       meshes_(config_.memory.meshes),
       occlusions_(config_.memory.occlusions),
-      admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue, config_.memory.work),
+      admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue, config_.memory.work,
+                 [this] { return bodies_outside_caches(); }),
       renderer_(std::move(renderer)) {}
 
 MemoryShares default_memory() {
   std::string error;
   return *share_memory({}, error);
+}
+
+std::size_t RockService::bodies_outside_caches() const {
+  const std::size_t live = Body::live_bytes().load(), cached = cache_.stats().bytes + previews_.stats().bytes;
+  return live > cached ? live - cached : 0;
 }
 
 std::size_t RockService::cached_bytes() const {
@@ -188,7 +194,10 @@ RockService::Produced RockService::obtain(LruCache<Body>& cache, const std::stri
       cache_key,
       [&] {
         Produced p = produce();
-        if (p.body) cache.put(cache_key, p.body);
+        if (p.body) {
+          p.body->account();
+          cache.put(cache_key, p.body);
+        }
         return p;
       },
       config_.flight_wait);
@@ -619,6 +628,7 @@ nlohmann::json RockService::memory_json() const {
           {"anonymous", anonymous_resident_bytes()},
           {"renderer", m.renderer},
           {"work_reserve", m.work},
+          {"bodies_being_sent", bodies_outside_caches()},
           {"caches",
            {{"bodies", {{"bytes", cache_.stats().bytes}, {"capacity", m.bodies}}},
             {"meshes", {{"bytes", meshes_.stats().bytes}, {"capacity", m.meshes}}},
@@ -699,7 +709,8 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
   if (!renderer_ready(res, "previews")) return;
   Produced got = obtain(previews_, cache_key, [&]() -> Produced {
     const Admission::Slot slot =
-        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::preview));
+        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::preview) +
+                                                   preview_pixels_work(preview.value().width, preview.value().height));
     if (!slot) return overloaded();
     const auto mesh = mesh_for(params, key.hex());
     if (!mesh) return {nullptr, 503};

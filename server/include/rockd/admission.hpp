@@ -4,6 +4,10 @@
 // slot, and nobody waits past a deadline. The caller that gets no slot answers 503 with
 // Retry-After; cached responses never pass through here.
 //
+// Memory the work reserve holds besides the work in flight (`outside`, e.g. bodies the caches have
+// evicted that slow readers are still being sent) counts as work in progress: new work waits
+// until it has gone, re-checked every 50 ms, since nobody signals it.
+//
 // A slot covers everything its holder does: a thread that holds one and asks again (an encoder
 // that needs the mesh generated first) gets a nested slot at once, so work never waits on itself.
 #pragma once
@@ -12,14 +16,16 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 
 namespace rockd {
 
 class Admission {
  public:
-  Admission(std::size_t max_inflight, std::size_t max_queue, std::size_t work_bytes = SIZE_MAX)
-      : max_inflight_(max_inflight), max_queue_(max_queue), work_bytes_(work_bytes) {}
+  Admission(std::size_t max_inflight, std::size_t max_queue, std::size_t work_bytes = SIZE_MAX,
+            std::function<std::size_t()> outside = {})
+      : max_inflight_(max_inflight), max_queue_(max_queue), work_bytes_(work_bytes), outside_(std::move(outside)) {}
 
   // A held slot (or a nested one); releases on destruction.
   class Slot {
@@ -56,13 +62,19 @@ class Admission {
   Slot acquire(std::chrono::milliseconds deadline, std::size_t bytes = 0) {
     if (t_depth > 0) return Slot(nullptr, 0, true);
     std::unique_lock lock(mutex_);
+    // One piece larger than the reserve runs alone, and only while the reserve is mostly free.
     const auto fits = [&] {
-      return inflight_ < max_inflight_ && (inflight_ == 0 || bytes_in_use_ + bytes <= work_bytes_);
+      const std::size_t outside = outside_ ? outside_() : 0;
+      return inflight_ < max_inflight_ &&
+             ((inflight_ == 0 && outside <= work_bytes_ / 2) || bytes_in_use_ + outside + bytes <= work_bytes_);
     };
     if (!fits()) {
       if (queued_ >= max_queue_) return {};
       ++queued_;
-      const bool got = cv_.wait_for(lock, deadline, fits);
+      const auto end = std::chrono::steady_clock::now() + deadline;
+      bool got = false;
+      while (!(got = fits()) && std::chrono::steady_clock::now() < end)
+        cv_.wait_until(lock, std::min(end, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)));
       --queued_;
       if (!got) return {};
     }
@@ -93,6 +105,7 @@ class Admission {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::size_t max_inflight_, max_queue_, work_bytes_;
+  std::function<std::size_t()> outside_;
   std::size_t inflight_ = 0, queued_ = 0, bytes_in_use_ = 0;
 };
 

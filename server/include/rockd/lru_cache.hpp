@@ -5,6 +5,7 @@
 // last response using it is done. Thread-safe; every operation is O(1) under one mutex.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <list>
 #include <memory>
@@ -25,6 +26,23 @@ struct Body {
   std::string encoding;  // "" or "gzip"
   std::string key;       // the rock's canonical key (16 hex digits)
   std::string filename;  // for Content-Disposition
+
+  Body() = default;
+  Body(const Body&) = delete;
+  Body& operator=(const Body&) = delete;
+  ~Body() { live_bytes() -= counted_; }
+  // Counts the finished body among the live ones (once; before it is shared).
+  void account() const;
+  // Bytes of every accounted Body still alive, in a cache or not. What is alive but in no cache
+  // is kept by the connections still sending it (a slow reader of an evicted rock): memory the
+  // caches' shares do not hold, so the work reserve does (RockService::bodies_outside_caches).
+  static std::atomic<std::size_t>& live_bytes() {
+    static std::atomic<std::size_t> bytes{0};
+    return bytes;
+  }
+
+ private:
+  mutable std::size_t counted_ = 0;
 };
 using BodyPtr = std::shared_ptr<const Body>;
 
@@ -33,6 +51,12 @@ using BodyPtr = std::shared_ptr<const Body>;
 inline std::size_t size_in_bytes(const Body& b) {
   return sizeof(Body) + b.bytes.capacity() + b.content_type.capacity() + b.etag.capacity() + b.encoding.capacity() +
          b.key.capacity() + b.filename.capacity() + 64;
+}
+
+inline void Body::account() const {
+  if (counted_ != 0) return;
+  counted_ = size_in_bytes(*this);
+  live_bytes() += counted_;
 }
 inline std::size_t size_in_bytes(const rock::Mesh& m) {
   return sizeof(rock::Mesh) + m.positions.capacity() * sizeof(rock::Vec3) +

@@ -25,6 +25,10 @@ std::size_t work_estimate(std::uint64_t triangles, Work what);
 // Baking textures of `pixels` square: three RGBA maps on the GPU (llvmpipe: in memory), read
 // back, the dilation's queue and the PNG files: 48 bytes per texel, rounded up from 43 counted.
 std::size_t texture_work(int pixels);
+// Rendering a preview of width × height besides its triangles: the 4× multisampled colour and
+// depth buffers (32 bytes a pixel on llvmpipe), the resolved image, its read-back and the PNG:
+// 48 bytes a pixel, rounded up from 44 counted. A 2048² preview is 192 MiB of it.
+std::size_t preview_pixels_work(int width, int height);
 
 struct MemoryShares {
   std::size_t bodies = 0, meshes = 0, occlusions = 0, previews = 0;  // bytes

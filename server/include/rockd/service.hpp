@@ -101,6 +101,8 @@ class RockService {
   CacheStats preview_cache_stats() const { return previews_.stats(); }
   // Bytes held by every cache together.
   std::size_t cached_bytes() const;
+  // Bytes of bodies that no cache holds any more but a connection is still sending.
+  std::size_t bodies_outside_caches() const;
   // Called about four times a second by rockd's housekeeping: gives freed heap memory back to
   // the kernel when the process holds more than its caches, the renderer and the work reserve.
   bool keep_memory_in_budget();
