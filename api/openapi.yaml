@@ -9,6 +9,15 @@ info:
     hex digits) is the rock's key: the cache key, the ETag and the file name. Bodies are immutable,
     so successful responses may be cached forever. Ranges are hard limits: a value outside them is
     a 400 problem+json naming the parameter, never a clamp. An unknown parameter is an error.
+
+    Framing is strict HTTP/1.1 (RFC 9112): a request head that breaks it (no or two Host fields,
+    two Content-Lengths, Content-Length with Transfer-Encoding, obs-fold, a bare CR or NUL, a
+    field name that is not a token) is a 400, an unknown method 501, a version other than
+    HTTP/1.1 and HTTP/1.0 505, a target over 8 KiB 414, a header line over 8 KiB or more than 100
+    fields or 32 KiB of them 431, TRACE and CONNECT 405; each of these closes the connection.
+    rockd takes no request bodies: a request that announces one is answered (GET and HEAD 400,
+    other methods 405, OPTIONS 204) and its connection closed, the body never read. Range is
+    ignored: every success is the whole representation (200, never 206).
   license:
     name: MIT
 servers:
@@ -324,6 +333,7 @@ paths:
                       anonymous: {type: integer, description: Its heap and stacks, without mapped library code.}
                       renderer: {type: integer, description: What the preview renderer took at start-up.}
                       work_reserve: {type: integer, description: Kept for work in flight (generations, encodings, renders).}
+                      bodies_being_sent: {type: integer, description: Bytes of bodies no cache holds any more that a connection is still being sent; counted in the work reserve.}
                       caches:
                         type: object
                         description: bodies, meshes, occlusions, previews, each {bytes, capacity}.
@@ -343,6 +353,9 @@ paths:
                       refused: {type: integer, description: Turned away with 503 at --max-connections or at the head-bytes limit.}
                       head_timeouts: {type: integer, description: Heads that did not arrive within --read-timeout (408).}
                       oversize_heads: {type: integer, description: Heads over the size limits (431 from the gate).}
+                      malformed_heads: {type: integer, description: Heads refused by the strict HTTP/1.1 parser (400, 405, 501, 505).}
+                      writing: {type: integer, description: Answers the gate is writing to slow readers now.}
+                      write_timeouts: {type: integer, description: Readers dropped for taking no byte for --write-timeout.}
                       served_inline: {type: integer, description: Requests answered on the gate's own thread (cached bodies up to 256 KiB, revalidations, health checks).}
                       deferred: {type: integer, description: Requests tried on the gate's thread that needed a worker (a miss, a larger body).}
                       limit: {type: integer}

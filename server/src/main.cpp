@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
       ->envname(env("READ_TIMEOUT"))
       ->check(CLI::Range(1, 3600))
       ->capture_default_str();
-  app.add_option("--write-timeout", config.write_timeout_s, "seconds a client may stall reading a response")
+  app.add_option("--write-timeout", config.write_timeout_s,
+                 "seconds a client may take no byte of its answer before it is dropped")
       ->envname(env("WRITE_TIMEOUT"))
       ->check(CLI::Range(1, 3600))
       ->capture_default_str();

@@ -105,6 +105,13 @@ std::string Metrics::prometheus_text(const Snapshot& s) const {
            std::to_string(s.gate->head_timeouts));
     metric("rockd_oversize_heads_total", "counter", "Request heads over the size limit (431).",
            std::to_string(s.gate->oversize_heads));
+    metric("rockd_malformed_heads_total", "counter",
+           "Request heads refused by the strict HTTP/1.1 parser (400, 405, 501, 505; connection closed).",
+           std::to_string(s.gate->malformed_heads));
+    metric("rockd_connections_writing", "gauge", "Answers the gate is writing to clients that read slowly.",
+           std::to_string(s.gate->writing));
+    metric("rockd_write_timeouts_total", "counter", "Clients dropped for taking no byte for --write-timeout.",
+           std::to_string(s.gate->write_timeouts));
     metric("rockd_gate_inline_total", "counter", "Requests answered on the gate's thread (cached hits, no worker).",
            std::to_string(s.gate->served_inline));
     metric("rockd_gate_deferred_total", "counter", "Requests tried on the gate's thread, then handed to a worker.",

@@ -646,6 +646,9 @@ nlohmann::json RockService::connections_json() const {
           {"refused", g.refused},
           {"head_timeouts", g.head_timeouts},
           {"oversize_heads", g.oversize_heads},
+          {"malformed_heads", g.malformed_heads},
+          {"writing", g.writing},
+          {"write_timeouts", g.write_timeouts},
           {"served_inline", g.served_inline},
           {"deferred", g.deferred},
           {"limit", gate_->gate_config().max_connections}};
