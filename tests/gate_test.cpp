@@ -103,6 +103,19 @@ TEST(Gate, AnswersPipelinedRequestsInOrderOnOneConnection) {
   EXPECT_EQ(status_of(c.read_response()), 404);
 }
 
+// More pipelined bytes than one head may hold (100 requests of 7 KB in one send): the gate reads
+// 48 KiB, answers what it holds, then reads the rest itself (an edge-triggered socket raises no
+// new event for bytes already there). The previous gate answered 16 and waited for the timeout.
+TEST(Gate, AnswersPipelinedRequestsBeyondOneHeadsWorthOfBytes) {
+  RunningServer s;
+  Socket c(s.port());
+  const std::string one = "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Pad: " + std::string(7000, 'p') + "\r\n\r\n";
+  std::string all;
+  for (int i = 0; i < 100; ++i) all += one;
+  ASSERT_TRUE(c.send_all(all));
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(status_of(c.read_response()), 200) << "answer " << i;
+}
+
 TEST(Gate, KeepsAConnectionAliveBetweenRequests) {
   RunningServer s;
   Socket c(s.port());

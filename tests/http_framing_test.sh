@@ -2,7 +2,7 @@
 # HTTP/1.1 framing over raw sockets against the rockd binary (tests/tools/framing.mjs): every case
 # of issue 21 and the rest of RFC 9112's framing rules gets exactly the expected answers, in
 # order, and the connection is closed exactly when it must be. Then the slow reader: an answer
-# of megabytes read at 400 KB/s arrives whole although the write timeout is 1 s, and the access
+# of megabytes read at 800 KB/s arrives whole although the write timeout is 1 s, and the access
 # log records the bytes sent.
 # Usage: http_framing_test.sh path/to/rockd
 set -euo pipefail
@@ -25,7 +25,7 @@ node "$root/tests/tools/framing.mjs" 127.0.0.1 "$port" --check > "$dir/framing" 
 }
 tail -1 "$dir/framing"
 
-out=$(node "$root/tests/tools/slow_reader.mjs" 127.0.0.1 "$port" "/rock?seed=4&iterations=6&format=obj" 400) || fail "slow reader: $out"
+out=$(node "$root/tests/tools/slow_reader.mjs" 127.0.0.1 "$port" "/rock?seed=4&iterations=6&format=obj" 800) || fail "slow reader: $out"
 echo "slow reader: $out"
 sleep 1.2  # spdlog flushes every second
 bytes=$(node -e 'console.log(JSON.parse(process.argv[1]).body)' "$out")

@@ -497,7 +497,7 @@ class GatedServer::Gate {
       } else if (c->linger_next) {
         begin_linger(c);
       } else if (c->buffered() > 0) {
-        decide(c);  // a pipelined request, maybe already whole
+        read_and_decide(c);  // a pipelined request, maybe already whole (and what the kernel holds)
       }
     }
     publish();
@@ -567,36 +567,45 @@ class GatedServer::Gate {
   }
 
   void read_and_decide(Connection* c) {
-    char buf[16384];
-    bool eof = false;
     for (;;) {
-      const ssize_t n = recv(c->fd, buf, sizeof buf, MSG_DONTWAIT);
-      if (n > 0) {
-        if (!c->lingering) c->in.append(buf, static_cast<std::size_t>(n));
-        if (c->buffered() > config_.max_head_bytes) break;
-        continue;
+      char buf[16384];
+      bool eof = false, drained = true;
+      for (;;) {
+        const ssize_t n = recv(c->fd, buf, sizeof buf, MSG_DONTWAIT);
+        if (n > 0) {
+          if (!c->lingering) c->in.append(buf, static_cast<std::size_t>(n));
+          // Enough for a decision; the rest stays in the kernel until these bytes are used.
+          if (c->buffered() > config_.max_head_bytes) {
+            drained = false;
+            break;
+          }
+          continue;
+        }
+        if (n == 0)
+          eof = true;
+        else if (errno == EINTR)
+          continue;
+        else if (errno != EAGAIN && errno != EWOULDBLOCK)
+          eof = true;
+        break;
       }
-      if (n == 0)
-        eof = true;
-      else if (errno == EINTR)
-        continue;
-      else if (errno != EAGAIN && errno != EWOULDBLOCK)
-        eof = true;
-      break;
+      recount(c);
+      if (c->lingering) {
+        if (eof) finish(take_parked(c));
+        return;
+      }
+      c->peer_done = c->peer_done || eof;
+      // Edge-triggered: bytes left in the kernel raise no new event, so they are read now, once
+      // the buffered ones are used, instead of waiting for bytes that may never come.
+      if (!decide(c) || drained) return;
     }
-    recount(c);
-    if (c->lingering) {
-      if (eof) finish(take_parked(c));
-      return;
-    }
-    c->peer_done = c->peer_done || eof;
-    decide(c);
   }
 
   // What the bytes a parked connection has sent call for: nothing yet, a refusal, or its request
   // (on this thread if it is cheap, else on a worker). Every head passes parse_head here, and
   // httplib only ever reads the canonical head it makes.
-  void decide(Connection* c) {
+  // True while it waits, parked, for more bytes of a head.
+  bool decide(Connection* c) {
     for (int round = 0;; ++round) {
       // Empty lines before a request line are ignored (RFC 9112 §2.2).
       if (const std::size_t skip = http::leading_empty_lines(c->rest()); skip > 0) {
@@ -608,7 +617,7 @@ class GatedServer::Gate {
         c->deadline = Clock::now() + config_.head_timeout;
       }
       const std::string_view bytes = c->rest();
-      if (auto refusal = http::refuse_early(bytes, c->scanned)) return refuse(c, *refusal);
+      if (auto refusal = http::refuse_early(bytes, c->scanned)) return refuse(c, *refusal), false;
       const std::size_t end = http::head_end(bytes, c->scanned);
       if (end == std::string_view::npos) {
         c->scanned = bytes.size();
@@ -616,14 +625,16 @@ class GatedServer::Gate {
             (bytes.find('\n') == std::string_view::npos && bytes.size() > limits_.max_target + 32)) {
           ++oversize_;
           const http::Refusal r = http::refuse_unfinished(bytes, limits_);
-          return refuse(c, {r.status, r.status == 431 ? "the request head is larger than " +
-                                                            std::to_string(config_.max_head_bytes / 1024) + " KiB"
-                                                      : r.detail});
+          refuse(c, {r.status, r.status == 431 ? "the request head is larger than " +
+                                                     std::to_string(config_.max_head_bytes / 1024) + " KiB"
+                                               : r.detail});
+          return false;
         }
-        if (c->peer_done) return finish(take_parked(c));  // gone before finishing its request
+        if (c->peer_done) return finish(take_parked(c)), false;  // gone before finishing its request
         if (parked_bytes_ > config_.max_waiting_bytes) {
           ++refused_;
-          return refuse(c, {503, "rockd holds too many unfinished request heads; retry"}, true);
+          refuse(c, {503, "rockd holds too many unfinished request heads; retry"}, true);
+          return false;
         }
         if (c->buffered() == 0 && !c->idle && c->served > 0) {  // nothing left after the last request
           c->idle = true;
@@ -632,12 +643,13 @@ class GatedServer::Gate {
           c->pos = c->scanned = 0;
           recount(c);
         }
-        return;
+        return true;
       }
       auto parsed = http::parse_head(bytes.substr(0, end), limits_);
       if (auto* r = std::get_if<http::Refusal>(&parsed)) {
         if (r->status == 431) ++oversize_;
-        return refuse(c, *r);
+        refuse(c, *r);
+        return false;
       }
       http::Head& head = std::get<http::Head>(parsed);
       // The canonical head takes the raw one's place. A body that was announced is never read:
@@ -651,8 +663,8 @@ class GatedServer::Gate {
       c->inline_ok = (head.method == "GET" || head.method == "HEAD") && !head.has_body && server_.inline_filter_ &&
                      server_.inline_filter_(head.method, path);
       recount(c);
-      if (!c->inline_ok || round >= kInlineRounds) return dispatch(take_parked(c));
-      if (!serve_inline(c)) return;  // deferred to a worker, closed, or writing its answer
+      if (!c->inline_ok || round >= kInlineRounds) return dispatch(take_parked(c)), false;
+      if (!serve_inline(c)) return false;  // deferred to a worker, closed, or writing its answer
     }
   }
 

@@ -14,9 +14,11 @@ socket.pause();
 const chunks = [];
 let received = 0, budget = 0;
 const started = performance.now();
+// The budget carries over: a read larger than one step's share pauses the reader for as many
+// steps as it took, so the pace holds on average whatever size Node's reads come in.
 const step = setInterval(() => {
-  budget = perStep;
-  socket.resume();
+  budget = Math.min(budget + perStep, perStep);
+  if (budget > 0) socket.resume();
 }, 50);
 socket.on('data', (d) => {
   chunks.push(d);
