@@ -11,7 +11,7 @@ add_executable(rock_tests
   collider_test.cpp
 )
 target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)
-add_executable(rockd_tests server_test.cpp gate_test.cpp memory_budget_test.cpp preview_server_test.cpp handler_fuzz_test.cpp)
+add_executable(rockd_tests server_test.cpp gate_test.cpp http_head_test.cpp memory_budget_test.cpp preview_server_test.cpp handler_fuzz_test.cpp)
 target_link_libraries(rockd_tests PRIVATE rockd_service GTest::gtest_main nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(rockd_tests PRIVATE ROCKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -153,7 +153,7 @@ std::variant<Head, Refusal> parse_head(std::string_view head, const Limits& limi
     return Refusal{505, std::string(version) + " is not served; rockd speaks HTTP/1.1 and HTTP/1.0"};
   const bool http10 = version == "HTTP/1.0";
   if (std::find(std::begin(kKnownMethods), std::end(kKnownMethods), method) == std::end(kKnownMethods))
-    return Refusal{501, "the method " + std::string(method) + " is not implemented; use GET or HEAD"};
+    return Refusal{501, "the method " + std::string(method.substr(0, 32)) + " is not implemented; use GET or HEAD"};
   if (method == "TRACE" || method == "CONNECT")
     return Refusal{405, std::string(method) + " is not allowed; use GET or HEAD"};
 
@@ -220,6 +220,9 @@ std::variant<Head, Refusal> parse_head(std::string_view head, const Limits& limi
           !std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; }))
         return bad("Content-Length is not a number");
       for (char c : value) content_length = content_length * 10 + static_cast<std::uint64_t>(c - '0');
+      // Restated as the number it is ("00" is 0), so that every reader downstream agrees.
+      fields.append(name).append(": ").append(std::to_string(content_length)).append("\r\n");
+      keep = false;
     } else if (iequals(name, "transfer-encoding")) {
       if (++encodings > 1) return bad("the request has more than one Transfer-Encoding field");
       std::string_view last;
