@@ -29,7 +29,13 @@ done
 # The access log is one JSON object per line.
 grep '"msg":"request"' "$dir/log" | head -1 | node -e 'JSON.parse(require("fs").readFileSync(0,"utf8"))' || fail "access log is not JSON"
 
-# SIGTERM while a slow rock is being made: it is still delivered, then rockd exits 0.
+# SIGTERM while a slow rock is being made and a slow reader is still taking an answer the gate
+# writes: both are delivered whole, then rockd exits 0.
+curl -sf "$base/rock?seed=4&iterations=6&format=obj" -o /dev/null
+node "$(dirname "$0")/tools/slow_reader.mjs" 127.0.0.1 "$port" "/rock?seed=4&iterations=6&format=obj" 2000 > "$dir/reader" &
+reader_pid=$!
+for _ in $(seq 200); do curl -sf "$base/healthz" | grep -q '"writing": [1-9]' && break; sleep 0.01; done
+curl -sf "$base/healthz" | grep -q '"writing": [1-9]' || fail "the gate is not writing the slow reader's answer"
 curl -sf "$base/rock?seed=12&iterations=8" -o "$dir/slow.glb" &
 curl_pid=$!
 for _ in $(seq 200); do
@@ -38,6 +44,7 @@ for _ in $(seq 200); do
 done
 kill -TERM "$pid"
 wait "$curl_pid" || fail "the request in flight was dropped"
+wait "$reader_pid" || fail "the slow reader's answer was cut when rockd drained: $(cat "$dir/reader")"
 "$rockgen" -q --seed 12 --iterations 8 -o "$dir/slow-cli.glb"
 cmp "$dir/slow.glb" "$dir/slow-cli.glb" || fail "drained body differs"
 set +e; wait "$pid"; rc=$?; set -e

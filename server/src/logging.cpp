@@ -54,6 +54,7 @@ std::function<void(std::uint64_t unsent)> access_line(const httplib::Request& re
   return [method = req.method, target = std::move(target), status = res.status, body, seconds,
           processed = std::chrono::steady_clock::now(), cache = res.get_header_value("X-Cache"),
           key = res.get_header_value("X-Rock-Key"), remote = req.remote_addr](std::uint64_t unsent) mutable {
+    if (spdlog::default_logger_raw() == nullptr) return;  // after spdlog::shutdown()
     // The answer's tail is its body: what was never sent came off the body's end.
     const std::uint64_t bytes = body - std::min(body, unsent);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - processed).count();

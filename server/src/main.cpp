@@ -35,6 +35,12 @@ std::string find_three_dir() {
 
 }  // namespace
 
+namespace {
+// Runs the service until a signal drains it or listening fails; false on failure.
+bool serve(const rockd::ServiceConfig& config, const std::shared_ptr<rock::render::RenderPool>& pool,
+           const std::string& host, int port, std::size_t memory_mb, const sigset_t& signals);
+}  // namespace
+
 int main(int argc, char** argv) {
   // SIGINT and SIGTERM go to one thread that drains the requests in flight (new ones get 503),
   // then stops the server. They are blocked before any thread starts (spdlog starts one), so
@@ -248,6 +254,16 @@ int main(int argc, char** argv) {
   }
 
   config.public_host = host + ":" + std::to_string(port);
+  const bool ok = serve(config, pool, host, port, memory_mb, signals);
+  rockd::log_event("rockd stopped");
+  spdlog::shutdown();  // after the server and its connections are gone: the last log lines are theirs
+  return ok ? 0 : 1;
+}
+
+namespace {
+
+bool serve(const rockd::ServiceConfig& config, const std::shared_ptr<rock::render::RenderPool>& pool,
+           const std::string& host, int port, std::size_t memory_mb, const sigset_t& signals) {
   rockd::RockService service(config, pool);
   // Declared after the service, so its gate (and every worker still answering) stops first.
   rockd::GatedServer server(rockd::gate_config(config));
@@ -266,8 +282,10 @@ int main(int argc, char** argv) {
     rockd::log_event(std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
                      ", draining requests in flight");
     service.begin_drain();  // also the gate: idle keep-alive connections close
+    // Requests being handled, then answers the gate is still writing to their clients.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(config.write_timeout_s + 5);
-    while (service.active_requests() > 0 && std::chrono::steady_clock::now() < deadline)
+    while ((service.active_requests() > 0 || server.gate_stats().writing > 0) &&
+           std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     server.stop();
   });
@@ -293,7 +311,7 @@ int main(int argc, char** argv) {
   }
   housekeeping = false;
   keeper.join();
-  rockd::log_event("rockd stopped");
-  spdlog::shutdown();
-  return ok ? 0 : 1;
+  return ok;
 }
+
+}  // namespace
