@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench/ab.sh BEFORE_BIN_DIR FILTER COUNTER [ROUNDS] — one rock_bench counter from two builds,
 # run alternately ROUNDS times (default 6), so that both see the same minutes of a shared VM.
-# Prints the best, median and worst of each side; the figures in the README's "before → after"
+# Prints the best, median and worst of each side; the figures in bench/RESULTS.md's "before → after"
 # lines come from it, e.g.
 #
 #   git worktree add /tmp/old HEAD~1 && cmake -S /tmp/old -B /tmp/old/build -DCMAKE_BUILD_TYPE=RelWithDebInfo \

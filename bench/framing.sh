@@ -2,7 +2,7 @@
 # HTTP/1.1 framing, rockd beside nginx serving the same bytes as static files: the cases of
 # tests/tools/framing.mjs sent over raw sockets to both, one table row per case with the statuses
 # that came back and the connection's state after them (open, closed, reset). Markdown on stdout;
-# the README's "HTTP framing" table is this output.
+# the table in docs/operations.md ("A strict HTTP/1.1 edge") is this output.
 #   bench/framing.sh          (needs scripts/build first)
 #   ROCKD=… bench/framing.sh  another build of rockd
 # It proves it compared the same bytes, or exits non-zero: both servers answer /healthz,

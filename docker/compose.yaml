@@ -11,7 +11,7 @@ x-rockd: &rockd
   environment:
     ROCKD_MEMORY_MB: "384"       # the budget: renderer, caches and work together
     ROCKD_LOG_FORMAT: json
-  mem_limit: 448m                # the budget + 64 MiB (README: Running in production)
+  mem_limit: 448m                # the budget + 64 MiB (docs/operations.md: One memory budget)
   restart: unless-stopped
   healthcheck:
     test: ["CMD", "curl", "-fsS", "http://127.0.0.1:8080/healthz"]

@@ -36,7 +36,7 @@ add_test(NAME rockd_e2e COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rockd_e2e_test.sh $<
 # HTTP/1.1 framing over raw sockets (issue 21): one request, one answer, closes where RFC 9112
 # says, nothing smuggled; a slow reader gets the whole answer and the access log the bytes sent.
 add_test(NAME http_framing COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/http_framing_test.sh $<TARGET_FILE:rockd>)
-# The memory budget holds under a flood of distinct work (README: Running in production).
+# The memory budget holds under a flood of distinct work (docs/operations.md: One memory budget).
 add_test(NAME rockd_memory_budget COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_flood_test.sh $<TARGET_FILE:rockd>)
 set_tests_properties(rockd_memory_budget PROPERTIES RUN_SERIAL TRUE)
 # Replicas behind nginx on loopback: scripts/cluster with deploy/nginx.conf.template.
@@ -56,6 +56,9 @@ add_test(NAME schema_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/schema-docs --ch
 
 # The installed core, found by a standalone project (examples/embed), makes rockgen's bytes.
 add_test(NAME embed_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rockgen>)
+
+# docs/architecture.md names every source file.
+add_test(NAME architecture_doc COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.sh ${PROJECT_SOURCE_DIR})
 
 # Every C++ source follows .clang-format.
 add_test(NAME clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})

@@ -30,7 +30,7 @@ double cos_degrees(double degrees) {
 // vertices in the order the triangles first use them, so fetches stream. The FIFO optimiser, not
 // meshopt_optimizeVertexCache: on these meshes it is 6–7× faster (10 ms against 69 ms at 327,680
 // triangles, the larger part of a one-shot rockgen) and as good or better under every cache model
-// meshopt_analyzeVertexCache has but Intel's 128-entry one (README, "GPU order").
+// meshopt_analyzeVertexCache has but Intel's 128-entry one (docs/game-servers.md, "GPU order").
 constexpr unsigned kVertexCacheSize = 16;
 
 // min and max of the stored positions, per axis.

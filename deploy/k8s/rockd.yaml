@@ -37,7 +37,7 @@ spec:
             - { name: ROCKD_MEMORY_MB, value: "384" }
             - { name: ROCKD_LOG_FORMAT, value: json }
           resources:
-            # The memory budget + 64 MiB of fixed overhead (README: Running in production).
+            # The memory budget + 64 MiB of fixed overhead (docs/operations.md: One memory budget).
             requests: { cpu: "1", memory: 448Mi }
             limits: { memory: 448Mi }
           readinessProbe:

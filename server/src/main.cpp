@@ -76,8 +76,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
   std::size_t memory_mb = 512, bodies_mb = 0, meshes_mb = 0, previews_mb = 0;
-  app.add_option("--memory-mb", memory_mb,
-                 "memory budget in MiB: renderer, caches and work in flight together (README: Running in production)")
+  app.add_option(
+         "--memory-mb", memory_mb,
+         "memory budget in MiB: renderer, caches and work in flight together (docs/operations.md: One memory budget)")
       ->envname(env("MEMORY_MB"))
       ->check(CLI::Range(16, 1 << 20))
       ->capture_default_str();

@@ -3,7 +3,7 @@
 // closed the connection. One request, one answer: a byte a client sent is never another request.
 //   node framing.mjs HOST PORT            one JSON line per case
 //   node framing.mjs HOST PORT --check    exits 1 unless rockd's expected answers came (tests)
-//   node framing.mjs HOST PORT --markdown a table row per case (README, beside nginx)
+//   node framing.mjs HOST PORT --markdown a table row per case (docs/operations.md, beside nginx)
 // The cases ask only for /healthz, /metrics and /openapi.yaml, so that a static server (nginx over
 // files of the same names, bench/framing.sh) can answer the same bytes.
 import net from 'node:net';

@@ -9,7 +9,7 @@ const pageBytes = 4096;
 const rss = () => Number(readFileSync(`/proc/${pid}/statm`, "utf8").split(" ")[1]) * pageBytes;
 
 // BIG=7 makes the OBJ bodies and previews iterations 7 (327,680 triangles; the default server
-// allows them): the heaviest work rockd admits, for the README's default-budget figure.
+// allows them): the heaviest work rockd admits, for bench/RESULTS.md's default-budget figure.
 const big = process.env.BIG || "6";
 // SKIP=obj,preview leaves those kinds out (glb, obj, preview, json, gltf): which kind makes a peak.
 const skip = new Set((process.env.SKIP || "").split(",").filter(Boolean));

@@ -1,6 +1,6 @@
 // rockd/memory_budget.hpp — one memory budget for the whole process, shared out among the caches.
 //
-// The rule (README "Running in production"): from --memory-mb, first take what the preview
+// The rule (docs/operations.md, "One memory budget"): from --memory-mb, first take what the preview
 // renderer holds once started (its noise volumes, compiled shaders and Mesa's own state, measured
 // at start-up); of the rest, a quarter is kept for work in flight (generations, encodings,
 // renders: transient buffers) and three quarters go to the caches: half to bodies, a quarter to
@@ -17,7 +17,7 @@
 namespace rockd {
 
 // What one piece of work needs in transient memory, per triangle of its rock, rounded up from the
-// peaks measured at iterations 7 (README: Running in production): generation and GLB, glTF's
+// peaks measured at iterations 7 (docs/operations.md): generation and GLB, glTF's
 // base64 text, OBJ's text, /rock.json (shape, physics and the LOD chain), a preview (occlusion,
 // Mesa's copies of the vertex buffers, the framebuffer).
 enum class Work { mesh, glb, gltf, obj, json, collider, preview };
