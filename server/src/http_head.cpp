@@ -119,149 +119,194 @@ Refusal refuse_unfinished(std::string_view bytes, const Limits& limits) {
   return {431, "the request head is larger than " + std::to_string(bytes.size() / 1024) + " KiB"};
 }
 
-std::variant<Head, Refusal> parse_head(std::string_view head, const Limits& limits) {
-  // Lines, each without its LF and an optional CR before it. Any other CR is bare (§2.2).
-  std::size_t at = 0;
-  bool bare_cr = false;
-  auto next_line = [&]() -> std::string_view {
-    const std::size_t lf = head.find('\n', at);
-    std::string_view line = head.substr(at, (lf == std::string_view::npos ? head.size() : lf) - at);
-    at = lf == std::string_view::npos ? head.size() : lf + 1;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find('\r') != std::string_view::npos) bare_cr = true;
-    return line;
-  };
+namespace {
 
-  // request-line = method SP request-target SP HTTP-version (§3), single spaces, nothing else.
-  const std::string_view line = next_line();
-  if (bare_cr) return bad("the request line holds a CR that does not end it");
+// The head's lines, each without its LF and an optional CR before it (RFC 9112 §2.2).
+class Lines {
+ public:
+  explicit Lines(std::string_view head) : head_(head) {}
+  // The next line, or nullopt when it holds a CR that ends no line (a bare CR).
+  std::optional<std::string_view> next() {
+    const std::size_t lf = head_.find('\n', at_);
+    std::string_view line = head_.substr(at_, (lf == std::string_view::npos ? head_.size() : lf) - at_);
+    at_ = lf == std::string_view::npos ? head_.size() : lf + 1;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find('\r') != std::string_view::npos) return std::nullopt;
+    return line;
+  }
+  std::size_t consumed() const { return at_; }
+  bool done() const { return at_ == head_.size(); }
+
+ private:
+  std::string_view head_;
+  std::size_t at_ = 0;
+};
+
+struct RequestLine {
+  std::string_view method, target, version;
+};
+
+// request-line = method SP request-target SP HTTP-version (§3), single spaces, nothing else.
+std::variant<RequestLine, Refusal> parse_request_line(std::string_view line, const Limits& limits) {
   const std::size_t sp1 = line.find(' ');
   const std::size_t sp2 = sp1 == std::string_view::npos ? sp1 : line.find(' ', sp1 + 1);
   if (sp2 == std::string_view::npos || line.find(' ', sp2 + 1) != std::string_view::npos)
     return bad("the request line is not METHOD SP TARGET SP HTTP-VERSION");
-  const std::string_view method = line.substr(0, sp1), target = line.substr(sp1 + 1, sp2 - sp1 - 1),
-                         version = line.substr(sp2 + 1);
-  if (!is_token(method)) return bad("the method is not a token");
-  if (target.size() > limits.max_target)
+  const RequestLine r{line.substr(0, sp1), line.substr(sp1 + 1, sp2 - sp1 - 1), line.substr(sp2 + 1)};
+  if (!is_token(r.method)) return bad("the method is not a token");
+  if (r.target.size() > limits.max_target)
     return Refusal{414, "the request target is longer than " + std::to_string(limits.max_target) + " bytes"};
-  if (target.empty() || !is_target(target))
+  if (r.target.empty() || !is_target(r.target))
     return bad("the request target holds a space, a control or a non-ASCII byte");
-  if (version.size() != 8 || !version.starts_with("HTTP/") || !std::isdigit(static_cast<unsigned char>(version[5])) ||
-      version[6] != '.' || !std::isdigit(static_cast<unsigned char>(version[7])))
+  const std::string_view v = r.version;
+  if (v.size() != 8 || !v.starts_with("HTTP/") || !std::isdigit(static_cast<unsigned char>(v[5])) || v[6] != '.' ||
+      !std::isdigit(static_cast<unsigned char>(v[7])))
     return bad("the request line does not end in HTTP/1.1 or HTTP/1.0");
-  if (version != "HTTP/1.1" && version != "HTTP/1.0")
-    return Refusal{505, std::string(version) + " is not served; rockd speaks HTTP/1.1 and HTTP/1.0"};
-  const bool http10 = version == "HTTP/1.0";
-  if (std::find(std::begin(kKnownMethods), std::end(kKnownMethods), method) == std::end(kKnownMethods))
-    return Refusal{501, "the method " + std::string(method.substr(0, 32)) + " is not implemented; use GET or HEAD"};
-  if (method == "TRACE" || method == "CONNECT")
-    return Refusal{405, std::string(method) + " is not allowed; use GET or HEAD"};
+  if (v != "HTTP/1.1" && v != "HTTP/1.0")
+    return Refusal{505, std::string(v) + " is not served; rockd speaks HTTP/1.1 and HTTP/1.0"};
+  if (std::find(std::begin(kKnownMethods), std::end(kKnownMethods), r.method) == std::end(kKnownMethods))
+    return Refusal{501, "the method " + std::string(r.method.substr(0, 32)) + " is not implemented; use GET or HEAD"};
+  if (r.method == "TRACE" || r.method == "CONNECT")
+    return Refusal{405, std::string(r.method) + " is not allowed; use GET or HEAD"};
+  return r;
+}
 
-  // request-target forms (§3.2): origin-form, absolute-form (reduced to origin-form, its authority
-  // taking Host's place), asterisk-form for OPTIONS only.
-  Head out;
-  out.method = method;
-  std::string_view authority;
-  bool absolute = false;
-  if (target[0] == '/') {
-    out.target = target;
-  } else if (target == "*") {
+// The request-target's forms (§3.2): origin-form; absolute-form, reduced to origin-form with its
+// authority taking Host's place; asterisk-form for OPTIONS only.
+struct Target {
+  std::string origin_form;
+  std::string_view authority;  // non-empty for an absolute-form target
+};
+
+std::variant<Target, Refusal> parse_target(std::string_view method, std::string_view target) {
+  if (target[0] == '/') return Target{std::string(target), {}};
+  if (target == "*") {
     if (method != "OPTIONS") return bad("the target * is only for OPTIONS");
-    out.target = target;
-  } else {
-    const std::size_t scheme_end = target.find("://");
-    const std::string_view scheme = target.substr(0, scheme_end);
-    if (scheme_end == std::string_view::npos || !(iequals(scheme, "http") || iequals(scheme, "https")))
-      return bad("the request target is neither a path nor an http URI");
-    const std::string_view rest = target.substr(scheme_end + 3);
-    const std::size_t path = rest.find_first_of("/?");
-    authority = rest.substr(0, path);
-    if (authority.empty() || authority.find('@') != std::string_view::npos || !is_authority(authority))
-      return bad("the request target's authority is not a host");
-    out.target = path == std::string_view::npos ? "/"
-                 : rest[path] == '?'            ? "/" + std::string(rest.substr(path))
-                                                : std::string(rest.substr(path));
-    absolute = true;
+    return Target{std::string(target), {}};
   }
+  const std::size_t scheme_end = target.find("://");
+  const std::string_view scheme = target.substr(0, scheme_end);
+  if (scheme_end == std::string_view::npos || !(iequals(scheme, "http") || iequals(scheme, "https")))
+    return bad("the request target is neither a path nor an http URI");
+  const std::string_view rest = target.substr(scheme_end + 3);
+  const std::size_t path = rest.find_first_of("/?");
+  const std::string_view authority = rest.substr(0, path);
+  if (authority.empty() || authority.find('@') != std::string_view::npos || !is_authority(authority))
+    return bad("the request target's authority is not a host");
+  if (path == std::string_view::npos) return Target{"/", authority};
+  return Target{rest[path] == '?' ? "/" + std::string(rest.substr(path)) : std::string(rest.substr(path)), authority};
+}
 
-  // field-line = field-name ":" OWS field-value OWS (§5). Each line checked; the framing fields
-  // (Host, Content-Length, Transfer-Encoding, Connection) interpreted.
-  std::string fields;
-  std::size_t field_count = 0, field_bytes = 0, hosts = 0, lengths = 0, encodings = 0;
+// What the fields say about framing, and the ones httplib is given (restated, trimmed).
+struct Fields {
+  std::string kept;  // "Name: value\r\n" lines
+  std::size_t hosts = 0, lengths = 0, encodings = 0;
   bool chunked = false, close = false, keep_alive_token = false;
   std::uint64_t content_length = 0;
+};
+
+// One field line's framing meaning (Host, Content-Length, Transfer-Encoding, Connection) added
+// to `f`; whether httplib is given it as it is.
+std::optional<Refusal> interpret_field(std::string_view name, std::string_view value, bool absolute, Fields& f,
+                                       bool& keep) {
+  keep = true;
+  if (iequals(name, "host")) {
+    if (++f.hosts > 1) return bad("the request has more than one Host field");
+    if (!is_authority(value)) return bad("the Host field is not a host");
+    keep = !absolute;
+  } else if (iequals(name, "content-length")) {
+    if (++f.lengths > 1) return bad("the request has more than one Content-Length field");
+    if (value.empty() || value.size() > 18 ||
+        !std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      return bad("Content-Length is not a number");
+    for (char c : value) f.content_length = f.content_length * 10 + static_cast<std::uint64_t>(c - '0');
+    // Restated as the number it is ("00" is 0), so that every reader downstream agrees.
+    f.kept.append(name).append(": ").append(std::to_string(f.content_length)).append("\r\n");
+    keep = false;
+  } else if (iequals(name, "transfer-encoding")) {
+    if (++f.encodings > 1) return bad("the request has more than one Transfer-Encoding field");
+    std::string_view last;
+    std::size_t codings = 0;
+    for_each_element(value, [&](std::string_view e) {
+      last = e;
+      ++codings;
+    });
+    // The message's length is unknown unless chunked comes last (§6.3): that is a framing error.
+    if (!iequals(last, "chunked")) return bad("Transfer-Encoding does not end in chunked");
+    if (codings > 1) return Refusal{501, "transfer codings other than chunked are not implemented"};
+    f.chunked = true;
+  } else if (iequals(name, "connection")) {
+    for_each_element(value, [&](std::string_view e) {
+      if (iequals(e, "close")) f.close = true;
+      if (iequals(e, "keep-alive")) f.keep_alive_token = true;
+    });
+    keep = false;  // restated from keep_alive
+  } else if (iequals(name, "range") || iequals(name, "if-range") || iequals(name, "expect")) {
+    // Every answer is the whole representation: rockd honours no range (a cache must never
+    // store part of a body under the whole one's ETag), and needs no 100-continue for a body
+    // it never reads.
+    keep = false;
+  }
+  return std::nullopt;
+}
+
+// field-line = field-name ":" OWS field-value OWS (§5), up to the blank line.
+std::variant<Fields, Refusal> parse_fields(Lines& lines, bool absolute, const Limits& limits) {
+  Fields f;
+  std::size_t count = 0, bytes = 0;
   for (;;) {
-    const std::size_t line_start = at;
-    const std::string_view field = next_line();
-    if (bare_cr) return bad("a header field holds a CR that does not end its line");
-    if (field.empty()) break;
-    if (at - line_start > limits.max_field_line)
+    const std::size_t line_start = lines.consumed();
+    const auto field = lines.next();
+    if (!field) return bad("a header field holds a CR that does not end its line");
+    if (field->empty()) return f;
+    if (lines.consumed() - line_start > limits.max_field_line)
       return Refusal{431, "a request header line is longer than " + std::to_string(limits.max_field_line) + " bytes"};
-    if (field[0] == ' ' || field[0] == '\t') return bad("obsolete line folding is not accepted (RFC 9112 §5.2)");
-    const std::size_t colon = field.find(':');
+    if ((*field)[0] == ' ' || (*field)[0] == '\t') return bad("obsolete line folding is not accepted (RFC 9112 §5.2)");
+    const std::size_t colon = field->find(':');
     if (colon == std::string_view::npos) return bad("a header line has no colon");
-    const std::string_view name = field.substr(0, colon), value = trim(field.substr(colon + 1));
+    const std::string_view name = field->substr(0, colon), value = trim(field->substr(colon + 1));
     if (!is_token(name)) return bad("a header field name is empty or holds a space or a separator");
     if (!is_field_value(value)) return bad("the header field " + std::string(name) + " holds a control byte");
-    ++field_count;
-    field_bytes += name.size() + value.size() + 4;
-    if (field_count > limits.max_fields || field_bytes > limits.max_field_bytes)
+    bytes += name.size() + value.size() + 4;
+    if (++count > limits.max_fields || bytes > limits.max_field_bytes)
       return Refusal{431, "the request has more than " + std::to_string(limits.max_fields) + " header fields or " +
                               std::to_string(limits.max_field_bytes) + " bytes of them"};
-
     bool keep = true;
-    if (iequals(name, "host")) {
-      if (++hosts > 1) return bad("the request has more than one Host field");
-      if (!is_authority(value)) return bad("the Host field is not a host");
-      keep = !absolute;
-    } else if (iequals(name, "content-length")) {
-      if (++lengths > 1) return bad("the request has more than one Content-Length field");
-      if (value.empty() || value.size() > 18 ||
-          !std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; }))
-        return bad("Content-Length is not a number");
-      for (char c : value) content_length = content_length * 10 + static_cast<std::uint64_t>(c - '0');
-      // Restated as the number it is ("00" is 0), so that every reader downstream agrees.
-      fields.append(name).append(": ").append(std::to_string(content_length)).append("\r\n");
-      keep = false;
-    } else if (iequals(name, "transfer-encoding")) {
-      if (++encodings > 1) return bad("the request has more than one Transfer-Encoding field");
-      std::string_view last;
-      std::size_t codings = 0;
-      for_each_element(value, [&](std::string_view e) {
-        last = e;
-        ++codings;
-      });
-      // The message's length is unknown unless chunked comes last (§6.3): that is a framing error.
-      if (!iequals(last, "chunked")) return bad("Transfer-Encoding does not end in chunked");
-      if (codings > 1) return Refusal{501, "transfer codings other than chunked are not implemented"};
-      chunked = true;
-    } else if (iequals(name, "connection")) {
-      for_each_element(value, [&](std::string_view e) {
-        if (iequals(e, "close")) close = true;
-        if (iequals(e, "keep-alive")) keep_alive_token = true;
-      });
-      keep = false;  // restated below
-    } else if (iequals(name, "range") || iequals(name, "if-range") || iequals(name, "expect")) {
-      // Every answer is the whole representation: rockd honours no range (a cache must never
-      // store part of a body under the whole one's ETag), and needs no 100-continue for a body
-      // it never reads.
-      keep = false;
-    }
-    if (keep) {
-      fields.append(name).append(": ").append(value).append("\r\n");
-    }
+    if (auto refusal = interpret_field(name, value, absolute, f, keep)) return *refusal;
+    if (keep) f.kept.append(name).append(": ").append(value).append("\r\n");
   }
-  if (at != head.size()) return bad("the request head continues after its blank line");
-  if (hosts == 0 && !http10) return bad("an HTTP/1.1 request needs a Host field (RFC 9112 §3.2)");
-  if (chunked && lengths > 0) return bad("the request has both Content-Length and Transfer-Encoding");
-  if (chunked && http10) return bad("Transfer-Encoding in an HTTP/1.0 request");
+}
 
-  out.has_body = chunked || content_length > 0;
-  out.keep_alive = !close && (!http10 || keep_alive_token) && !out.has_body;
-  out.canonical.reserve(line.size() + fields.size() + authority.size() + 48);
-  out.canonical.append(method).append(" ").append(out.target).append(" ").append(version).append("\r\n");
-  if (absolute) out.canonical.append("Host: ").append(authority).append("\r\n");
-  out.canonical += fields;
+}  // namespace
+
+std::variant<Head, Refusal> parse_head(std::string_view head, const Limits& limits) {
+  Lines lines(head);
+  const auto first = lines.next();
+  if (!first) return bad("the request line holds a CR that does not end it");
+  auto line = parse_request_line(*first, limits);
+  if (auto* r = std::get_if<Refusal>(&line)) return std::move(*r);
+  const RequestLine& rl = std::get<RequestLine>(line);
+  auto target = parse_target(rl.method, rl.target);
+  if (auto* r = std::get_if<Refusal>(&target)) return std::move(*r);
+  const Target& t = std::get<Target>(target);
+  const bool absolute = !t.authority.empty(), http10 = rl.version == "HTTP/1.0";
+  auto fields = parse_fields(lines, absolute, limits);
+  if (auto* r = std::get_if<Refusal>(&fields)) return std::move(*r);
+  const Fields& f = std::get<Fields>(fields);
+
+  if (!lines.done()) return bad("the request head continues after its blank line");
+  if (f.hosts == 0 && !http10) return bad("an HTTP/1.1 request needs a Host field (RFC 9112 §3.2)");
+  if (f.chunked && f.lengths > 0) return bad("the request has both Content-Length and Transfer-Encoding");
+  if (f.chunked && http10) return bad("Transfer-Encoding in an HTTP/1.0 request");
+
+  Head out;
+  out.method = rl.method;
+  out.target = t.origin_form;
+  out.has_body = f.chunked || f.content_length > 0;
+  out.keep_alive = !f.close && (!http10 || f.keep_alive_token) && !out.has_body;
+  out.canonical.append(rl.method).append(" ").append(out.target).append(" ").append(rl.version).append("\r\n");
+  if (absolute) out.canonical.append("Host: ").append(t.authority).append("\r\n");
+  out.canonical += f.kept;
   // httplib decides keep-alive from this field alone, and only from these exact spellings.
   if (!out.keep_alive)
     out.canonical += "Connection: close\r\n";
