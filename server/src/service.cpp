@@ -114,27 +114,6 @@ void send_body(const httplib::Request& req, httplib::Response& res, const BodyPt
                            });
 }
 
-// What a render outcome means over HTTP: the renderer's own trouble is a 500, the rest are
-// "busy, retry" (503).
-int status_of(rock::render::RenderOutcome outcome) {
-  switch (outcome) {
-    case rock::render::RenderOutcome::ok:
-      return 200;
-    case rock::render::RenderOutcome::failed:
-      return 500;
-    case rock::render::RenderOutcome::unavailable:
-    case rock::render::RenderOutcome::queue_full:
-    case rock::render::RenderOutcome::timed_out:
-      return 503;
-  }
-  return 500;
-}
-
-void send_overloaded(httplib::Response& res) {
-  res.set_header("Retry-After", "1");
-  send_problem(res, 503, "rockd is generating as many rocks as it may and its queue is full; retry shortly");
-}
-
 }  // namespace
 
 std::string route_of(const std::string& path) {
@@ -176,33 +155,76 @@ bool RockService::keep_memory_in_budget() {
   return trimmed;
 }
 
-RockService::Produced RockService::overloaded() {
+RockService::Outcome RockService::overloaded() {
   metrics_.count_rejected();
-  return {nullptr, 503};
+  return {Outcome::Kind::overloaded};
 }
 
-RockService::Produced RockService::obtain(LruCache<Body>& cache, const std::string& cache_key,
-                                          const std::function<Produced()>& produce) {
-  if (BodyPtr hit = cache.get(cache_key)) return {hit, 200, true};
+RockService::Outcome RockService::obtain(LruCache<Body>& cache, const std::string& cache_key,
+                                         const std::function<Outcome()>& produce) {
+  if (BodyPtr hit = cache.get(cache_key)) return {Outcome::Kind::hit, std::move(hit)};
   if (GatedServer::serving_inline()) {  // making it takes a worker
     GatedServer::defer_to_worker();
-    Produced deferred;
-    deferred.deferred = true;
-    return deferred;
+    return {Outcome::Kind::deferred};
   }
-  auto outcome = flights_.run(
+  auto flight = flights_.run(
       cache_key,
       [&] {
-        Produced p = produce();
-        if (p.body) {
-          p.body->account();
-          cache.put(cache_key, p.body);
+        Outcome made = produce();
+        if (made.ok()) {
+          made.body->account();
+          cache.put(cache_key, made.body);
         }
-        return p;
+        return made;
       },
       config_.flight_wait);
-  if (!outcome.value) return {nullptr, 503};
-  return *outcome.value;
+  if (!flight.value) return {Outcome::Kind::timed_out};
+  return *flight.value;
+}
+
+RockService::Outcome RockService::serve_made(LruCache<Body>& cache, const std::string& cache_key,
+                                             const RockRequest& rock, std::size_t work,
+                                             const std::function<Outcome(const MeshPtr&)>& make) {
+  return obtain(cache, cache_key, [&]() -> Outcome {
+    const Admission::Slot slot = admission_.acquire(config_.queue_wait, work);
+    if (!slot) return overloaded();
+    const auto mesh = mesh_for(rock.params, rock.key.hex());
+    if (!mesh.value) return {mesh.failure};
+    return make(mesh.value);
+  });
+}
+
+RockService::Outcome RockService::render_trouble(rock::render::RenderOutcome outcome, const std::string& detail,
+                                                 const std::string& what) {
+  // Failures are logged once, by the request that rendered; every waiter answers the same.
+  if (outcome == rock::render::RenderOutcome::failed) {
+    log_event(what + ": " + detail, LogLevel::error);
+    return {Outcome::Kind::render_failed, nullptr, detail};
+  }
+  return {Outcome::Kind::render_busy, nullptr, detail};
+}
+
+void RockService::answer(const httplib::Request& req, httplib::Response& res, const Outcome& outcome) const {
+  using Kind = Outcome::Kind;
+  switch (outcome.kind) {
+    case Kind::hit:
+    case Kind::made:
+      return send_body(req, res, outcome.body, outcome.kind == Kind::hit);
+    case Kind::deferred:
+      return;  // a worker answers
+    case Kind::overloaded:
+      res.set_header("Retry-After", "1");
+      return send_problem(res, 503, "rockd is generating as many rocks as it may and its queue is full; retry shortly");
+    case Kind::timed_out:
+      res.set_header("Retry-After", "1");
+      return send_problem(res, 503, "another request is making this and it did not finish in time; retry shortly");
+    case Kind::render_failed:
+      return send_problem(res, 500, outcome.detail);  // the renderer's state, not a parameter's
+    case Kind::render_busy:
+      res.set_header("Retry-After", "1");
+      return send_problem(res, 503,
+                          outcome.detail.empty() ? "the preview queue is full; retry shortly" : outcome.detail);
+  }
 }
 
 std::shared_ptr<const std::vector<float>> RockService::occlusion_for(const rock::Mesh& mesh, const std::string& key) {
@@ -214,29 +236,26 @@ std::shared_ptr<const std::vector<float>> RockService::occlusion_for(const rock:
   return occlusion;
 }
 
-std::shared_ptr<const rock::Mesh> RockService::mesh_for(const rock::Params& params, const std::string& key) {
-  if (auto hit = meshes_.get(key)) return hit;
-  auto outcome = mesh_flights_.run(
+RockService::Made<rock::Mesh> RockService::mesh_for(const rock::Params& params, const std::string& key) {
+  if (auto hit = meshes_.get(key)) return {std::move(hit)};
+  auto flight = mesh_flights_.run(
       key,
-      [&]() -> std::shared_ptr<const rock::Mesh> {
+      [&]() -> Made<rock::Mesh> {
         Admission::Slot slot =
             admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::mesh));
-        if (!slot) {
-          overloaded();
-          return nullptr;
-        }
+        if (!slot) return {nullptr, overloaded().kind};
         const auto start = Clock::now();
         auto mesh = std::make_shared<const rock::Mesh>(rock::generate(params));
         metrics_.count_generation(seconds_since(start));
         meshes_.put(key, mesh);
-        return mesh;
+        return {std::move(mesh)};
       },
       config_.flight_wait);
-  return outcome.value ? *outcome.value : nullptr;
+  return flight.value ? *flight.value : Made<rock::Mesh>{nullptr, Outcome::Kind::timed_out};
 }
 
-std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawParam> raw,
-                                                     httplib::Response& res) const {
+std::optional<RockService::RockRequest> RockService::accept_rock(std::span<const rock::RawParam> raw,
+                                                                 httplib::Response& res) const {
   const auto parsed = rock::parse_params(raw);
   if (!parsed) {
     send_problem(res, 400, parsed.error().detail, parsed.error().param);
@@ -244,7 +263,8 @@ std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawPa
   }
   const rock::Params& params = parsed.value();
   const auto tris = rock::triangle_count(params);
-  if (const int pixels = rock::texture_pixels(params.textures); pixels > config_.max_texture_pixels) {
+  const int pixels = rock::texture_pixels(params.textures);
+  if (pixels > config_.max_texture_pixels) {
     send_problem(res, 400,
                  config_.max_texture_pixels == 0
                      ? std::string("this server bakes no textures (--max-textures 0)")
@@ -254,7 +274,8 @@ std::optional<rock::Params> RockService::accept_rock(std::span<const rock::RawPa
     return std::nullopt;
   }
   if (tris <= config_.max_triangles) {
-    if ((params.lod == 0 && !params.lods) || tris <= config_.max_lod_triangles) return params;
+    if ((params.lod == 0 && !params.lods) || tris <= config_.max_lod_triangles)
+      return RockRequest{params, rock::canonical_key(params), tris, pixels};
     send_problem(res, 400,
                  std::string(params.lod > 0 ? "lod" : "lods") + " is for rocks of at most " +
                      std::to_string(config_.max_lod_triangles) + " triangles on this server (--max-lod-triangles); " +
@@ -303,15 +324,13 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
   }
   const auto accepted = accept_rock(raw.value(), res);
   if (!accepted) return;
-  const rock::Params& params = *accepted;
+  const RockRequest& rock = *accepted;
 
-  const rock::CanonicalKey key = rock::canonical_key(params);
-  const std::string ext(rock::file_extension(params.format));
-  const std::string identity_key = key.hex() + "." + ext;
-  const bool text_format = params.format != rock::Format::glb;
-  const bool want_gzip = text_format && accepts_gzip(req.get_header_value("Accept-Encoding"));
+  const std::string identity_key = rock.key.hex() + "." + std::string(rock::file_extension(rock.params.format));
+  const bool want_gzip =
+      rock.params.format != rock::Format::glb && accepts_gzip(req.get_header_value("Accept-Encoding"));
   res.set_header("Vary", "Accept, Accept-Encoding");
-  res.set_header("X-Rock-Key", key.hex());
+  res.set_header("X-Rock-Key", rock.key.hex());
 
   // The ETag follows from the parameters alone, so a revalidation costs no generation at all.
   const std::string etag = "\"" + identity_key + (want_gzip ? ".gz" : "") + "\"";
@@ -323,71 +342,59 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
     return;
   }
   // After the revalidation: a client that holds the bytes needs no renderer.
-  if (rock::texture_pixels(params.textures) > 0 && !renderer_ready(res, "textured rocks")) return;
+  if (rock.texture_pixels > 0 && !renderer_ready(res, "textured rocks")) return;
 
-  auto generate_identity = [&]() -> Produced {
-    const Work work = params.format == rock::Format::obj    ? Work::obj
-                      : params.format == rock::Format::gltf ? Work::gltf
-                                                            : Work::glb;
-    const int pixels = rock::texture_pixels(params.textures);
-    const Admission::Slot slot = admission_.acquire(
-        config_.queue_wait, work_estimate(rock::triangle_count(params), work) + texture_work(pixels));
-    if (!slot) return overloaded();
-    const auto mesh = mesh_for(params, key.hex());
-    if (!mesh) return {nullptr, 503};
-    auto body = std::make_shared<Body>();
-    if (pixels == 0) {
-      body->bytes = rock::encode_rock(*mesh, params);
-    } else {
-      // The atlas and vertex buffer here, the bake on a render thread, the PNGs and GLB here again.
-      rock::PreparedRock rock = rock::prepare_rock(*mesh, params);
-      auto vb = std::make_shared<const rock::VertexBuffer>(std::move(rock.vb));
-      auto baked = renderer_->bake(mesh, vb, occlusion_for(*mesh, key.hex()), rock::render::bake_params(params),
-                                   config_.render_wait);
-      if (baked.outcome != rock::render::RenderOutcome::ok) {
-        if (baked.outcome == rock::render::RenderOutcome::failed)
-          log_event("textures " + identity_key + ": " + baked.detail, LogLevel::error);
-        return {nullptr, status_of(baked.outcome), false, baked.detail};
-      }
-      rock.info.textures = rock::render::encode_maps(baked.maps);
-      body->bytes = rock::encode(*vb, params.format, rock.info);
-    }
-    body->content_type = std::string(rock::mime_type(params.format));
-    body->etag = "\"" + identity_key + "\"";
-    body->key = key.hex();
-    body->filename = "rock-" + key.hex() + "." + ext;
-    return {std::move(body), 200};
+  const Work work = rock.params.format == rock::Format::obj    ? Work::obj
+                    : rock.params.format == rock::Format::gltf ? Work::gltf
+                                                               : Work::glb;
+  auto identity = [&] {
+    return serve_made(cache_, identity_key, rock,
+                      work_estimate(rock.triangles, work) + texture_work(rock.texture_pixels),
+                      [&](const MeshPtr& mesh) { return rock_file(rock, mesh, identity_key); });
   };
+  if (!want_gzip) return answer(req, res, identity());
+  answer(req, res, obtain(cache_, identity_key + ".gz", [&]() -> Outcome {
+           const Outcome plain = identity();
+           if (!plain.ok()) return plain;
+           // Compressing is work too: admitted by its memory (the compressed bytes twice at most,
+           // and zlib's 256 KiB), and the identity bytes are read, not copied.
+           const Admission::Slot slot =
+               admission_.acquire(config_.queue_wait, plain.body->bytes.size() + (std::size_t{1} << 20));
+           if (!slot) return overloaded();
+           auto body = std::make_shared<Body>();
+           body->content_type = plain.body->content_type;
+           body->key = plain.body->key;
+           body->filename = plain.body->filename;
+           body->bytes = gzip(plain.body->bytes);
+           body->encoding = "gzip";
+           body->etag = "\"" + identity_key + ".gz\"";
+           return {Outcome::Kind::made, std::move(body)};
+         }));
+}
 
-  Produced got;
-  if (!want_gzip) {
-    got = obtain(cache_, identity_key, generate_identity);
+// The rock's file: the mesh encoded, or for textured rocks the atlas and vertex buffer here, the
+// bake on a render thread, then the PNGs and the file here again.
+RockService::Outcome RockService::rock_file(const RockRequest& rock, const MeshPtr& mesh,
+                                            const std::string& identity_key) {
+  const rock::Params& params = rock.params;
+  auto body = std::make_shared<Body>();
+  if (rock.texture_pixels == 0) {
+    body->bytes = rock::encode_rock(*mesh, params);
   } else {
-    got = obtain(cache_, identity_key + ".gz", [&]() -> Produced {
-      Produced identity = obtain(cache_, identity_key, generate_identity);
-      if (!identity.body) return identity;
-      // Compressing is work too: admitted by its memory (the compressed bytes twice at most, and
-      // zlib's 256 KiB), and the identity bytes are read, not copied.
-      const Admission::Slot slot =
-          admission_.acquire(config_.queue_wait, identity.body->bytes.size() + (std::size_t{1} << 20));
-      if (!slot) return overloaded();
-      auto body = std::make_shared<Body>();
-      body->content_type = identity.body->content_type;
-      body->key = identity.body->key;
-      body->filename = identity.body->filename;
-      body->bytes = gzip(identity.body->bytes);
-      body->encoding = "gzip";
-      body->etag = "\"" + identity_key + ".gz\"";
-      return {std::move(body), 200};
-    });
+    rock::PreparedRock prepared = rock::prepare_rock(*mesh, params);
+    auto vb = std::make_shared<const rock::VertexBuffer>(std::move(prepared.vb));
+    auto baked = renderer_->bake(mesh, vb, occlusion_for(*mesh, rock.key.hex()), rock::render::bake_params(params),
+                                 config_.render_wait);
+    if (baked.outcome != rock::render::RenderOutcome::ok)
+      return render_trouble(baked.outcome, baked.detail, "textures " + identity_key);
+    prepared.info.textures = rock::render::encode_maps(baked.maps);
+    body->bytes = rock::encode(*vb, params.format, prepared.info);
   }
-  if (got.deferred) return;
-  if (!got.body) {
-    if (got.detail.empty()) return send_overloaded(res);
-    if (got.status == 503) res.set_header("Retry-After", "1");
-    return send_problem(res, got.status, got.detail);  // the renderer's state, not a parameter's
-  }
-  send_body(req, res, got.body, got.hit);
+  body->content_type = std::string(rock::mime_type(params.format));
+  body->etag = "\"" + identity_key + "\"";
+  body->key = rock.key.hex();
+  body->filename = "rock-" + identity_key;
+  return {Outcome::Kind::made, std::move(body)};
 }
 
 namespace {
@@ -424,7 +431,7 @@ nlohmann::json RockService::lods_json(const rock::Params& params, const std::str
   nlohmann::json out = nlohmann::json::array();
   // Over the LOD budget the levels are not made: the list is empty, as the links would be refused.
   if (rock::triangle_count(full) > config_.max_lod_triangles) return out;
-  const auto mesh = mesh_for(full, rock::canonical_key(full).hex());
+  const auto mesh = mesh_for(full, rock::canonical_key(full).hex()).value;
   if (!mesh) return out;
   const auto chain = rock::rock_lods(*mesh, full, rock::kMaxLod);
   for (std::size_t level = 0; level < chain.size(); ++level) {
@@ -445,7 +452,7 @@ nlohmann::json RockService::lods_json(const rock::Params& params, const std::str
 nlohmann::json RockService::embedded_lods_json(const rock::Params& params, const std::string& host) {
   nlohmann::json out = nlohmann::json::array();
   const rock::CanonicalKey key = rock::canonical_key(params);
-  const auto mesh = mesh_for(params, key.hex());
+  const auto mesh = mesh_for(params, key.hex()).value;
   if (!mesh) return out;
   const rock::PreparedRock rock = rock::prepare_rock(*mesh, params);
   const std::string glb = "http://" + host + "/rock?" + canonical_query(params) + "&format=glb";
@@ -469,65 +476,57 @@ void RockService::handle_rock_json(const httplib::Request& req, httplib::Respons
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
   const auto accepted = accept_rock(raw.value(), res);
   if (!accepted) return;
-  const rock::Params& params = *accepted;
-  const rock::CanonicalKey key = rock::canonical_key(params);
+  const RockRequest& rock = *accepted;
   const std::string host = link_host(req, config_.public_host);
-  const std::string cache_key = key.hex() + ".json@" + host;
-  res.set_header("X-Rock-Key", key.hex());
+  res.set_header("X-Rock-Key", rock.key.hex());
+  const Outcome got =
+      serve_made(cache_, rock.key.hex() + ".json@" + host, rock, work_estimate(rock.triangles, Work::json),
+                 [&](const MeshPtr& mesh) { return rock_metadata(rock, *mesh, host); });
+  if (got.ok()) res.set_header("Vary", "Host");
+  answer(req, res, got);
+}
 
-  Produced got = obtain(cache_, cache_key, [&]() -> Produced {
-    const Admission::Slot slot =
-        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::json));
-    if (!slot) return overloaded();
-    const auto generated = mesh_for(params, key.hex());
-    if (!generated) return {nullptr, 503};
-    const rock::Mesh& mesh = *generated;
-    const rock::MeshStats s = rock::mesh_stats(mesh);
-    const std::string base = "http://" + host;
-    const std::string q = canonical_query(params);
-    nlohmann::json j = {
-        {"key", key.hex()},
-        {"canonical", key.text},
-        {"params", rock_params_json(params)},
-        {"vertices", mesh.positions.size()},
-        {"triangles", mesh.triangles.size()},
-        {"bbox", {{"min", {s.min.x, s.min.y, s.min.z}}, {"max", {s.max.x, s.max.y, s.max.z}}}},
-        {"area", s.area},
-        {"volume", s.volume},
-        {"shape", shape_json(rock::shape_stats(mesh))},
-        {"physics", physics_json(rock::rigid_body(mesh, params.density))},
-        {"lods", lods_json(params, host)},
-        {"links",
-         {{"glb", base + "/rock?" + q + "&format=glb"},
-          {"gltf", base + "/rock?" + q + "&format=gltf"},
-          {"obj", base + "/rock?" + q + "&format=obj"},
-          {"preview", base + "/rock/preview.png?" + q}}},
-    };
-    if (const int pixels = rock::texture_pixels(params.textures); pixels > 0) {
-      j["links"].erase("obj");  // OBJ has no place for the maps
-      const rock::UvAtlas atlas = rock::make_uv_atlas(mesh, pixels);
-      const rock::AtlasStats stats = rock::atlas_stats(mesh, atlas);
-      j["atlas"] = {{"texture_size", pixels},
-                    {"charts", stats.charts},
-                    {"utilisation", stats.utilisation},
-                    {"density_within_half_to_double", stats.density_within},
-                    {"density_spread", stats.density_spread},
-                    {"max_stretch", stats.max_stretch},
-                    {"texels_per_metre", atlas.texels_per_metre},
-                    {"padding_texels", atlas.padding_texels}};
-    }
-    auto body = std::make_shared<Body>();
-    body->bytes = j.dump(2) + "\n";
-    body->content_type = "application/json";
-    // The links name the host, so each host's body is its own representation with its own tag.
-    body->etag = "\"" + key.hex() + ".json-" + rock::hex16(rock::hash_text(host)).substr(0, 8) + "\"";
-    body->key = key.hex();
-    return {std::move(body), 200};
-  });
-  if (got.deferred) return;
-  if (!got.body) return send_overloaded(res);
-  res.set_header("Vary", "Host");
-  send_body(req, res, got.body, got.hit);
+// /rock.json's body: the key, the parameters, the measures of the mesh, its levels and links.
+RockService::Outcome RockService::rock_metadata(const RockRequest& rock, const rock::Mesh& mesh,
+                                                const std::string& host) {
+  const rock::Params& params = rock.params;
+  const rock::MeshStats s = rock::mesh_stats(mesh);
+  const std::string base = "http://" + host;
+  const std::string q = canonical_query(params);
+  nlohmann::json j = {
+      {"key", rock.key.hex()},
+      {"canonical", rock.key.text},
+      {"params", rock_params_json(params)},
+      {"vertices", mesh.positions.size()},
+      {"triangles", mesh.triangles.size()},
+      {"bbox", {{"min", {s.min.x, s.min.y, s.min.z}}, {"max", {s.max.x, s.max.y, s.max.z}}}},
+      {"area", s.area},
+      {"volume", s.volume},
+      {"shape", shape_json(rock::shape_stats(mesh))},
+      {"physics", physics_json(rock::rigid_body(mesh, params.density))},
+      {"lods", lods_json(params, host)},
+      {"links",
+       {{"glb", base + "/rock?" + q + "&format=glb"},
+        {"gltf", base + "/rock?" + q + "&format=gltf"},
+        {"obj", base + "/rock?" + q + "&format=obj"},
+        {"preview", base + "/rock/preview.png?" + q}}},
+  };
+  if (rock.texture_pixels > 0) {
+    j["links"].erase("obj");  // OBJ has no place for the maps
+    const rock::UvAtlas atlas = rock::make_uv_atlas(mesh, rock.texture_pixels);
+    const rock::AtlasStats stats = rock::atlas_stats(mesh, atlas);
+    j["atlas"] = {{"texture_size", rock.texture_pixels},        {"charts", stats.charts},
+                  {"utilisation", stats.utilisation},           {"density_within_half_to_double", stats.density_within},
+                  {"density_spread", stats.density_spread},     {"max_stretch", stats.max_stretch},
+                  {"texels_per_metre", atlas.texels_per_metre}, {"padding_texels", atlas.padding_texels}};
+  }
+  auto body = std::make_shared<Body>();
+  body->bytes = j.dump(2) + "\n";
+  body->content_type = "application/json";
+  // The links name the host, so each host's body is its own representation with its own tag.
+  body->etag = "\"" + rock.key.hex() + ".json-" + rock::hex16(rock::hash_text(host)).substr(0, 8) + "\"";
+  body->key = rock.key.hex();
+  return {Outcome::Kind::made, std::move(body)};
 }
 
 // The collider alone, for physics engines on the server side: collider=hull (also when the query
@@ -537,56 +536,50 @@ void RockService::handle_collider(const httplib::Request& req, httplib::Response
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
   const auto accepted = accept_rock(raw.value(), res);
   if (!accepted) return;
-  const rock::Params& params = *accepted;
+  const RockRequest& rock = *accepted;
   const rock::ColliderKind kind =
-      params.collider == rock::ColliderKind::none ? rock::ColliderKind::hull : params.collider;
+      rock.params.collider == rock::ColliderKind::none ? rock::ColliderKind::hull : rock.params.collider;
   const bool obj = req.path.ends_with(".obj");
-  const rock::CanonicalKey key = rock::canonical_key(params);
   // hull_vertices is in the key only under collider=hull; the route's default kind needs it too.
   const std::string name = std::string(".collider-") + std::string(rock::to_string(kind)) +
-                           (kind == rock::ColliderKind::hull ? std::to_string(params.hull_vertices) : "") +
+                           (kind == rock::ColliderKind::hull ? std::to_string(rock.params.hull_vertices) : "") +
                            (obj ? ".obj" : ".json");
-  res.set_header("X-Rock-Key", key.hex());
-  Produced got = obtain(cache_, key.hex() + name, [&]() -> Produced {
-    const Admission::Slot slot =
-        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::collider));
-    if (!slot) return overloaded();
-    const auto mesh = mesh_for(params, key.hex());
-    if (!mesh) return {nullptr, 503};
-    const rock::Collider c = rock::make_collider(*mesh, kind, params.hull_vertices);
-    auto body = std::make_shared<Body>();
-    if (obj) {
-      std::string text = "# rockd " + std::string(rock::kRockdVersion) +
-                         " collider=" + std::string(rock::to_string(kind)) + "\n# key: " + key.hex() +
-                         "\n# volume: " + rock::format_number(c.volume) + " m3\n";
-      for (const rock::Vec3& v : c.mesh.positions)
-        text +=
-            "v " + rock::format_number(v.x) + " " + rock::format_number(v.y) + " " + rock::format_number(v.z) + "\n";
-      for (const rock::Triangle& t : c.mesh.triangles)
-        text +=
-            "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
-      body->bytes = std::move(text);
-      body->content_type = "model/obj";
-    } else {
-      nlohmann::json vertices = nlohmann::json::array(), triangles = nlohmann::json::array();
-      for (const rock::Vec3& v : c.mesh.positions) vertices.push_back({v.x, v.y, v.z});
-      for (const rock::Triangle& t : c.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
-      body->bytes = nlohmann::json{{"key", key.hex()},
-                                   {"type", rock::to_string(kind)},
-                                   {"vertices", vertices},
-                                   {"triangles", triangles},
-                                   {"volume", c.volume}}
-                        .dump() +
-                    "\n";
-      body->content_type = "application/json";
-    }
-    body->etag = "\"" + key.hex() + name + "\"";
-    body->key = key.hex();
-    return {std::move(body), 200};
-  });
-  if (got.deferred) return;
-  if (!got.body) return send_overloaded(res);
-  send_body(req, res, got.body, got.hit);
+  res.set_header("X-Rock-Key", rock.key.hex());
+  answer(req, res,
+         serve_made(cache_, rock.key.hex() + name, rock, work_estimate(rock.triangles, Work::collider),
+                    [&](const MeshPtr& mesh) { return collider_file(rock, *mesh, kind, obj, name); }));
+}
+
+RockService::Outcome RockService::collider_file(const RockRequest& rock, const rock::Mesh& mesh,
+                                                rock::ColliderKind kind, bool obj, const std::string& name) {
+  const rock::Collider c = rock::make_collider(mesh, kind, rock.params.hull_vertices);
+  auto body = std::make_shared<Body>();
+  if (obj) {
+    std::string text = "# rockd " + std::string(rock::kRockdVersion) +
+                       " collider=" + std::string(rock::to_string(kind)) + "\n# key: " + rock.key.hex() +
+                       "\n# volume: " + rock::format_number(c.volume) + " m3\n";
+    for (const rock::Vec3& v : c.mesh.positions)
+      text += "v " + rock::format_number(v.x) + " " + rock::format_number(v.y) + " " + rock::format_number(v.z) + "\n";
+    for (const rock::Triangle& t : c.mesh.triangles)
+      text += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+    body->bytes = std::move(text);
+    body->content_type = "model/obj";
+  } else {
+    nlohmann::json vertices = nlohmann::json::array(), triangles = nlohmann::json::array();
+    for (const rock::Vec3& v : c.mesh.positions) vertices.push_back({v.x, v.y, v.z});
+    for (const rock::Triangle& t : c.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
+    body->bytes = nlohmann::json{{"key", rock.key.hex()},
+                                 {"type", rock::to_string(kind)},
+                                 {"vertices", vertices},
+                                 {"triangles", triangles},
+                                 {"volume", c.volume}}
+                      .dump() +
+                  "\n";
+    body->content_type = "application/json";
+  }
+  body->etag = "\"" + rock.key.hex() + name + "\"";
+  body->key = rock.key.hex();
+  return {Outcome::Kind::made, std::move(body)};
 }
 
 nlohmann::json RockService::renderer_state() const {
@@ -691,16 +684,16 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
   const auto [mesh_raw, preview_raw] = rock::render::split_preview_params(raw.value());
   const auto accepted = accept_rock(mesh_raw, res);
   if (!accepted) return;
-  const rock::Params& params = *accepted;
-  const auto preview = rock::render::parse_preview_params(preview_raw, params);
+  const RockRequest& rock = *accepted;
+  const auto preview = rock::render::parse_preview_params(preview_raw, rock.params);
   if (!preview) return send_problem(res, 400, preview.error().detail, preview.error().param);
+  const rock::render::PreviewParams& view = preview.value();
 
   // The preview's key extends the rock's: same rock, same view, same bytes.
-  const rock::CanonicalKey key = rock::canonical_key(params);
-  const std::string view =
-      rock::hex16(rock::hash_text(key.text + "#" + rock::render::preview_canonical_text(preview.value())));
-  const std::string cache_key = key.hex() + "-" + view + ".png";
-  res.set_header("X-Rock-Key", key.hex());
+  const std::string cache_key =
+      rock.key.hex() + "-" +
+      rock::hex16(rock::hash_text(rock.key.text + "#" + rock::render::preview_canonical_text(view))) + ".png";
+  res.set_header("X-Rock-Key", rock.key.hex());
   const std::string etag = "\"" + cache_key + "\"";
   if (etag_matches(req.get_header_value("If-None-Match"), etag)) {
     res.set_header("ETag", etag);
@@ -710,35 +703,25 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
     return;
   }
   if (!renderer_ready(res, "previews")) return;
-  Produced got = obtain(previews_, cache_key, [&]() -> Produced {
-    const Admission::Slot slot =
-        admission_.acquire(config_.queue_wait, work_estimate(rock::triangle_count(params), Work::preview) +
-                                                   preview_pixels_work(preview.value().width, preview.value().height));
-    if (!slot) return overloaded();
-    const auto mesh = mesh_for(params, key.hex());
-    if (!mesh) return {nullptr, 503};
-    auto result = renderer_->render(mesh, preview.value(), config_.render_wait,
-                                    preview.value().drawn_material() ? occlusion_for(*mesh, key.hex()) : nullptr);
-    if (result.outcome != rock::render::RenderOutcome::ok) {
-      // Failures are logged once, by the request that rendered; every waiter answers the same.
-      if (result.outcome == rock::render::RenderOutcome::failed)
-        log_event("preview " + cache_key + ": " + result.detail, LogLevel::error);
-      return {nullptr, status_of(result.outcome), false, result.detail};
-    }
-    auto body = std::make_shared<Body>();
-    body->bytes = std::move(result.png);
-    body->content_type = "image/png";
-    body->etag = etag;
-    body->key = key.hex();
-    body->filename = "rock-" + cache_key;
-    return {std::move(body), 200};
-  });
-  if (got.deferred) return;
-  if (!got.body) {
-    if (got.status == 503) res.set_header("Retry-After", "1");
-    return send_problem(res, got.status, got.detail.empty() ? "the preview queue is full; retry shortly" : got.detail);
-  }
-  send_body(req, res, got.body, got.hit);
+  const std::size_t work = work_estimate(rock.triangles, Work::preview) + preview_pixels_work(view.width, view.height);
+  answer(req, res, serve_made(previews_, cache_key, rock, work, [&](const MeshPtr& mesh) {
+           return preview_image(rock, mesh, view, cache_key);
+         }));
+}
+
+RockService::Outcome RockService::preview_image(const RockRequest& rock, const MeshPtr& mesh,
+                                                const rock::render::PreviewParams& view, const std::string& cache_key) {
+  auto result = renderer_->render(mesh, view, config_.render_wait,
+                                  view.drawn_material() ? occlusion_for(*mesh, rock.key.hex()) : nullptr);
+  if (result.outcome != rock::render::RenderOutcome::ok)
+    return render_trouble(result.outcome, result.detail, "preview " + cache_key);
+  auto body = std::make_shared<Body>();
+  body->bytes = std::move(result.png);
+  body->content_type = "image/png";
+  body->etag = "\"" + cache_key + "\"";
+  body->key = rock.key.hex();
+  body->filename = "rock-" + cache_key;
+  return {Outcome::Kind::made, std::move(body)};
 }
 
 void RockService::handle_gallery(const httplib::Request&, httplib::Response& res) {

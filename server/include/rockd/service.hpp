@@ -15,7 +15,10 @@
 #include <span>
 #include <string>
 
+#include "rock/canonical_key.hpp"
+#include "rock/collider.hpp"
 #include "rock/params.hpp"
+#include "rock/render/preview_params.hpp"
 #include "rock/render/render_pool.hpp"
 #include "rockd/admission.hpp"
 #include "rockd/gated_server.hpp"
@@ -108,31 +111,70 @@ class RockService {
   bool keep_memory_in_budget();
 
  private:
-  struct Produced {
-    Produced() = default;
-    Produced(BodyPtr b, int s, bool h = false, std::string d = {})
-        : body(std::move(b)), status(s), hit(h), detail(std::move(d)) {}
-    BodyPtr body;
-    int status = 200;       // 503 when no generation slot was free in time
-    bool hit = false;       // served from the cache without waiting for a generation
-    std::string detail;     // why there is no body; the same for every waiter of a flight
-    bool deferred = false;  // not cached, and this request runs on the gate: a worker makes it
+  // One request for a rock, computed once: its parameters, key and the figures its cost follows.
+  struct RockRequest {
+    rock::Params params;
+    rock::CanonicalKey key;
+    std::uint64_t triangles = 0;
+    int texture_pixels = 0;
   };
-  // The body under `cache_key`: from the cache, from a generation already running, or made now
-  // by `produce` (which must not throw on bad input: that is checked before).
-  // No slot for the work in time: counted, answered 503 by the caller.
-  Produced overloaded();
-  Produced obtain(LruCache<Body>& cache, const std::string& cache_key, const std::function<Produced()>& produce);
+  // What became of a request for a body. Every route maps it to HTTP in one place (answer()).
+  struct Outcome {
+    enum class Kind {
+      hit,            // from the cache
+      made,           // made now, or by a flight this request joined
+      deferred,       // not cached, and this request runs on the gate: a worker makes it
+      overloaded,     // no admission slot within --queue's wait (503, counted)
+      timed_out,      // the flight making it did not finish within its wait (503)
+      render_failed,  // the renderer's own trouble (500, logged once)
+      render_busy,    // the renderer is unavailable, its queue full or its wait over (503)
+    };
+    Outcome(Kind k = Kind::made, BodyPtr b = nullptr, std::string d = {})
+        : kind(k), body(std::move(b)), detail(std::move(d)) {}
+    Kind kind;
+    BodyPtr body;        // hit, made
+    std::string detail;  // render_failed, render_busy: the renderer's words, the same for every waiter
+    bool ok() const { return kind == Kind::hit || kind == Kind::made; }
+  };
+  template <class T>
+  struct Made {  // a value made under admission, or why there is none
+    Made(std::shared_ptr<const T> v = nullptr, Outcome::Kind why = Outcome::Kind::made)
+        : value(std::move(v)), failure(why) {}
+    std::shared_ptr<const T> value;
+    Outcome::Kind failure;
+  };
+  // No slot for the work in time: counted.
+  Outcome overloaded();
+  // The body under `cache_key`: from the cache, from a flight already running, or made now by
+  // `produce` (which must not throw on bad input: that is checked before).
+  Outcome obtain(LruCache<Body>& cache, const std::string& cache_key, const std::function<Outcome()>& produce);
+  // The one path of the rock routes: obtain(), where making means a slot for `work` bytes, the
+  // rock's mesh, then `make` over it.
+  using MeshPtr = std::shared_ptr<const rock::Mesh>;
+  Outcome serve_made(LruCache<Body>& cache, const std::string& cache_key, const RockRequest& rock, std::size_t work,
+                     const std::function<Outcome(const MeshPtr&)>& make);
+  // A render or bake that did not succeed, as an outcome (a failure is logged once, here).
+  static Outcome render_trouble(rock::render::RenderOutcome outcome, const std::string& detail,
+                                const std::string& what);
+  // Sends the body, or the problem the outcome is.
+  void answer(const httplib::Request& req, httplib::Response& res, const Outcome& outcome) const;
   // The mesh of `params`: from the mesh cache, from a generation under way, or generated now
-  // within the admission limits (nullptr when no slot was free in time).
-  std::shared_ptr<const rock::Mesh> mesh_for(const rock::Params& params, const std::string& key);
+  // within the admission limits.
+  Made<rock::Mesh> mesh_for(const rock::Params& params, const std::string& key);
   std::shared_ptr<const std::vector<float>> occlusion_for(const rock::Mesh& mesh, const std::string& key);
+  // The bodies the rock routes make from a mesh.
+  Outcome rock_file(const RockRequest& rock, const MeshPtr& mesh, const std::string& identity_key);
+  Outcome rock_metadata(const RockRequest& rock, const rock::Mesh& mesh, const std::string& host);
+  Outcome collider_file(const RockRequest& rock, const rock::Mesh& mesh, rock::ColliderKind kind, bool obj,
+                        const std::string& name);
+  Outcome preview_image(const RockRequest& rock, const MeshPtr& mesh, const rock::render::PreviewParams& view,
+                        const std::string& cache_key);
   // /rock.json's "lods": every level's triangles, error (relative to the size) and link.
   nlohmann::json lods_json(const rock::Params& params, const std::string& host);
   nlohmann::json embedded_lods_json(const rock::Params& params, const std::string& host);
-  // The rock's parameters, or nullopt after answering 400: malformed, out of range, or over
-  // --max-triangles (naming iterations, or unit for method=chip).
-  std::optional<rock::Params> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;
+  // The rock, or nullopt after answering 400: malformed, out of range, or over --max-triangles
+  // (naming iterations, or unit for method=chip), --max-textures or --max-lod-triangles.
+  std::optional<RockRequest> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;
   nlohmann::json renderer_state() const;
   bool renderer_ready(httplib::Response& res, const std::string& what) const;
   nlohmann::json memory_json() const;
@@ -146,8 +188,8 @@ class RockService {
   // 4 bytes per vertex against the mesh's 36 or more), so another view of a rock reuses it.
   LruCache<std::vector<float>> occlusions_;
   Admission admission_;
-  SingleFlight<Produced> flights_;
-  SingleFlight<std::shared_ptr<const rock::Mesh>> mesh_flights_;
+  SingleFlight<Outcome> flights_;
+  SingleFlight<Made<rock::Mesh>> mesh_flights_;
   std::shared_ptr<rock::render::RenderPool> renderer_;
   std::optional<VendorFiles> vendor_;  // three.js for the gallery, when config_.three_dir has it
   Metrics metrics_;
