@@ -83,6 +83,39 @@ TEST(MemoryBudget, ABudgetBelowTheRendererIsRefused) {
   EXPECT_NE(error.find("--no-renderer"), std::string::npos) << error;
 }
 
+// The plan rockd starts with (server main): the work reserve holds its largest single piece of
+// work, and textures= is cut down to what that reserve can bake beside the largest rock.
+TEST(MemoryBudget, ThePlanBakesTheLargestTexturesTheWorkReserveHolds) {
+  MemoryPlanRequest r;
+  r.memory.renderer_bytes = 115 * MiB;
+  r.renderer = true;
+  std::string error;
+  const auto plan = plan_memory(r, error);
+  ASSERT_TRUE(plan) << error;
+  EXPECT_GE(plan->shares.work, work_estimate(400'000, Work::preview));
+  EXPECT_EQ(plan->max_texture_pixels, 1024);  // 2048's bake would not fit the reserve
+  EXPECT_LE(work_estimate(400'000, Work::glb) + texture_work(1024), plan->shares.work);
+  EXPECT_GT(work_estimate(400'000, Work::glb) + texture_work(2048), plan->shares.work);
+  // Asked for, 2048 is planned for: the reserve grows to hold it.
+  r.max_textures = 2048;
+  const auto asked = plan_memory(r, error);
+  ASSERT_TRUE(asked) << error;
+  EXPECT_EQ(asked->max_texture_pixels, 2048);
+  EXPECT_GE(asked->shares.work, work_estimate(400'000, Work::glb) + texture_work(2048));
+  // A budget too small for it says which flags to change.
+  r.memory.budget_mb = 256;
+  EXPECT_FALSE(plan_memory(r, error));
+  EXPECT_NE(error.find("--memory-mb 256"), std::string::npos) << error;
+  // Without a renderer no preview counts: a quarter of a larger budget bakes 2048 beside small rocks.
+  MemoryPlanRequest small;
+  small.max_triangles = 20'000;
+  small.memory.budget_mb = 1024;
+  const auto meshes_only = plan_memory(small, error);
+  ASSERT_TRUE(meshes_only) << error;
+  EXPECT_EQ(meshes_only->shares.work, 1024 * MiB / 4);
+  EXPECT_EQ(meshes_only->max_texture_pixels, 2048);
+}
+
 TEST(MemoryBudget, ResidentMemoryIsReadFromProc) {
   EXPECT_GT(resident_bytes(), MiB);
   EXPECT_GT(anonymous_resident_bytes(), 0u);

@@ -14,30 +14,28 @@ rc=0
 grep -q -- "--memory-mb 64" "$dir/small.log" && grep -q -- "--max-triangles" "$dir/small.log" ||
   { cat "$dir/small.log"; echo "FAIL: the refusal does not name --memory-mb and --max-triangles"; exit 1; }
 
+# Starts rockd with the given flags; sets pid and port. --log-level warn hides the start-up line,
+# so the port comes from the socket table.
+start() {
+  "$rockd" --port 0 --log-level warn "$@" > "$dir/log" 2>&1 &
+  pid=$!
+  port=""
+  for _ in $(seq 400); do
+    port=$(ss -Hltnp 2>/dev/null | grep "pid=$pid," | grep -o '127.0.0.1:[0-9]*' | head -1 | cut -d: -f2) || true
+    [ -n "$port" ] && break
+    sleep 0.05
+  done
+  [ -n "$port" ] || fail "rockd $* did not start"
+}
+
 budget=224
-"$rockd" --port 0 --memory-mb "$budget" --max-triangles 100000 --log-level warn > "$dir/log" 2>&1 &
-pid=$!
-# --log-level warn hides the start-up line: find the port from the socket table instead.
-for _ in $(seq 200); do
-  port=$(ss -Hltnp 2>/dev/null | grep "pid=$pid," | grep -o '127.0.0.1:[0-9]*' | head -1 | cut -d: -f2) || true
-  [ -n "$port" ] && break
-  sleep 0.05
-done
-[ -n "$port" ] || fail "rockd did not start"
+start --memory-mb "$budget" --max-triangles 100000
 node "$(dirname "$0")/tools/memory_flood.mjs" "http://127.0.0.1:$port" "$pid" "$budget" 64 || fail "over budget or a bad answer"
 kill "$pid"; wait "$pid" 2>/dev/null || true
 
 # Issue 21's flood at the default budget: 64 connections asking only the most expensive distinct
 # work (iterations-7 OBJ, 1024-px textures with and without levels of detail, 2048² previews,
 # glTF), all with Accept-Encoding: gzip; then 3 s at rest. Peak within budget + 64 MiB.
-"$rockd" --port 0 --log-level warn > "$dir/log" 2>&1 &
-pid=$!
-port=""
-for _ in $(seq 400); do
-  port=$(ss -Hltnp 2>/dev/null | grep "pid=$pid," | grep -o '127.0.0.1:[0-9]*' | head -1 | cut -d: -f2) || true
-  [ -n "$port" ] && break
-  sleep 0.05
-done
-[ -n "$port" ] || fail "rockd did not start at the default budget"
+start
 MIX=heavy CONC=64 REST_MS=3000 node "$(dirname "$0")/tools/memory_flood.mjs" "http://127.0.0.1:$port" "$pid" 512 64 ||
   fail "the heavy flood went over budget or got a bad answer"

@@ -90,6 +90,23 @@ std::optional<MemoryShares> share_memory(const MemoryRequest& r, std::string& er
   return s;
 }
 
+std::optional<MemoryPlan> plan_memory(const MemoryPlanRequest& r, std::string& error) {
+  MemoryRequest memory = r.memory;
+  // The largest single piece of work: an OBJ or a preview of the largest rock allowed.
+  memory.largest_work_bytes = std::max(work_estimate(r.max_triangles, Work::obj),
+                                       r.renderer ? work_estimate(r.max_triangles, Work::preview) : std::size_t{0});
+  const auto bake = [&](int pixels) { return work_estimate(r.max_triangles, Work::glb) + texture_work(pixels); };
+  if (r.max_textures)  // asked for: the budget must hold it
+    memory.largest_work_bytes = std::max(memory.largest_work_bytes, bake(*r.max_textures));
+  const auto shares = share_memory(memory, error);
+  if (!shares) return std::nullopt;
+  MemoryPlan plan{*shares, r.max_textures.value_or(2048)};
+  if (!r.max_textures)
+    while (plan.max_texture_pixels > 0 && bake(plan.max_texture_pixels) > shares->work)
+      plan.max_texture_pixels = plan.max_texture_pixels > 256 ? plan.max_texture_pixels / 2 : 0;
+  return plan;
+}
+
 std::size_t resident_bytes() {
   std::FILE* f = std::fopen("/proc/self/statm", "r");
   if (!f) return 0;

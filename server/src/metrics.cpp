@@ -41,6 +41,36 @@ void Metrics::count_request(const std::string& route, int status, double seconds
   latency_[route].observe(seconds);
 }
 
+namespace {
+// The connection gate's figures (GatedServer::gate_stats).
+template <class Metric>
+void gate_metrics(const GateStats& g, const Metric& metric) {
+  metric("rockd_connections_open", "gauge", "Client connections open.", std::to_string(g.open));
+  metric("rockd_connections_waiting", "gauge", "Connections waiting in the gate for a complete request head.",
+         std::to_string(g.waiting));
+  metric("rockd_connections_waiting_bytes", "gauge", "Bytes of unfinished request heads held by the gate.",
+         std::to_string(g.waiting_bytes));
+  metric("rockd_connections_accepted_total", "counter", "Connections accepted.", std::to_string(g.accepted));
+  metric("rockd_connections_refused_total", "counter", "Connections refused with 503 at --max-connections.",
+         std::to_string(g.refused));
+  metric("rockd_head_timeouts_total", "counter", "Request heads that did not arrive in time (408).",
+         std::to_string(g.head_timeouts));
+  metric("rockd_oversize_heads_total", "counter", "Request heads over the size limit (431).",
+         std::to_string(g.oversize_heads));
+  metric("rockd_malformed_heads_total", "counter",
+         "Request heads refused by the strict HTTP/1.1 parser (400, 405, 501, 505; connection closed).",
+         std::to_string(g.malformed_heads));
+  metric("rockd_connections_writing", "gauge", "Answers the gate is writing to clients that read slowly.",
+         std::to_string(g.writing));
+  metric("rockd_write_timeouts_total", "counter", "Clients dropped for taking no byte for --write-timeout.",
+         std::to_string(g.write_timeouts));
+  metric("rockd_gate_inline_total", "counter", "Requests answered on the gate's thread (cached hits, no worker).",
+         std::to_string(g.served_inline));
+  metric("rockd_gate_deferred_total", "counter", "Requests tried on the gate's thread, then handed to a worker.",
+         std::to_string(g.deferred));
+}
+}  // namespace
+
 std::string Metrics::prometheus_text(const Snapshot& s) const {
   std::string out;
   auto metric = [&](const char* name, const char* type, const char* help, const std::string& value) {
@@ -92,31 +122,7 @@ std::string Metrics::prometheus_text(const Snapshot& s) const {
   metric("rockd_memory_budget_bytes", "gauge", "--memory-mb in bytes.", std::to_string(s.budget_bytes));
   metric("rockd_malloc_trims_total", "counter", "Times freed heap memory was handed back to keep within budget.",
          std::to_string(trims_.load()));
-  if (s.gate) {
-    metric("rockd_connections_open", "gauge", "Client connections open.", std::to_string(s.gate->open));
-    metric("rockd_connections_waiting", "gauge", "Connections waiting in the gate for a complete request head.",
-           std::to_string(s.gate->waiting));
-    metric("rockd_connections_waiting_bytes", "gauge", "Bytes of unfinished request heads held by the gate.",
-           std::to_string(s.gate->waiting_bytes));
-    metric("rockd_connections_accepted_total", "counter", "Connections accepted.", std::to_string(s.gate->accepted));
-    metric("rockd_connections_refused_total", "counter", "Connections refused with 503 at --max-connections.",
-           std::to_string(s.gate->refused));
-    metric("rockd_head_timeouts_total", "counter", "Request heads that did not arrive in time (408).",
-           std::to_string(s.gate->head_timeouts));
-    metric("rockd_oversize_heads_total", "counter", "Request heads over the size limit (431).",
-           std::to_string(s.gate->oversize_heads));
-    metric("rockd_malformed_heads_total", "counter",
-           "Request heads refused by the strict HTTP/1.1 parser (400, 405, 501, 505; connection closed).",
-           std::to_string(s.gate->malformed_heads));
-    metric("rockd_connections_writing", "gauge", "Answers the gate is writing to clients that read slowly.",
-           std::to_string(s.gate->writing));
-    metric("rockd_write_timeouts_total", "counter", "Clients dropped for taking no byte for --write-timeout.",
-           std::to_string(s.gate->write_timeouts));
-    metric("rockd_gate_inline_total", "counter", "Requests answered on the gate's thread (cached hits, no worker).",
-           std::to_string(s.gate->served_inline));
-    metric("rockd_gate_deferred_total", "counter", "Requests tried on the gate's thread, then handed to a worker.",
-           std::to_string(s.gate->deferred));
-  }
+  if (s.gate) gate_metrics(*s.gate, metric);
   metric("rockd_inflight_generations", "gauge", "Generations running now.", std::to_string(s.inflight));
   metric("rockd_queued_generations", "gauge", "Requests waiting for a generation slot.", std::to_string(s.queued));
   metric("rockd_uptime_seconds", "gauge", "Seconds since start.", number(s.uptime_seconds));

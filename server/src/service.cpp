@@ -298,6 +298,16 @@ std::optional<RockService::RockRequest> RockService::accept_rock(std::span<const
   return std::nullopt;
 }
 
+std::optional<RockService::RockRequest> RockService::accept_query(const httplib::Request& req,
+                                                                  httplib::Response& res) const {
+  const auto raw = parse_query(req.target);
+  if (!raw) {
+    send_problem(res, 400, raw.error().detail, raw.error().param);
+    return std::nullopt;
+  }
+  return accept_rock(raw.value(), res);
+}
+
 // Previews and textured rocks need the render pool: without it they are a 503 that says why
 // (meshes are still served). False when it answered.
 bool RockService::renderer_ready(httplib::Response& res, const std::string& what) const {
@@ -472,9 +482,7 @@ nlohmann::json RockService::embedded_lods_json(const rock::Params& params, const
 }
 
 void RockService::handle_rock_json(const httplib::Request& req, httplib::Response& res) {
-  auto raw = parse_query(req.target);
-  if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
-  const auto accepted = accept_rock(raw.value(), res);
+  const auto accepted = accept_query(req, res);
   if (!accepted) return;
   const RockRequest& rock = *accepted;
   const std::string host = link_host(req, config_.public_host);
@@ -532,9 +540,7 @@ RockService::Outcome RockService::rock_metadata(const RockRequest& rock, const r
 // The collider alone, for physics engines on the server side: collider=hull (also when the query
 // leaves it at none) or box, as plain arrays or as OBJ.
 void RockService::handle_collider(const httplib::Request& req, httplib::Response& res) {
-  auto raw = parse_query(req.target);
-  if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
-  const auto accepted = accept_rock(raw.value(), res);
+  const auto accepted = accept_query(req, res);
   if (!accepted) return;
   const RockRequest& rock = *accepted;
   const rock::ColliderKind kind =

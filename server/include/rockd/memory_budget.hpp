@@ -48,6 +48,22 @@ struct MemoryRequest {
 // The shares, or nullopt with `error` naming the flags when the budget cannot hold them.
 std::optional<MemoryShares> share_memory(const MemoryRequest& request, std::string& error);
 
+// The memory plan of a server: the shares, with the work reserve sized for the largest single
+// piece of work it allows (an OBJ of a --max-triangles rock, its preview when there is a
+// renderer, a bake of --max-textures when asked), and the largest textures= it bakes: as asked,
+// else the largest of 2048 … 256 whose bake fits the reserve beside the largest rock (0: none).
+struct MemoryPlanRequest {
+  MemoryRequest memory;  // largest_work_bytes is filled in here
+  std::uint64_t max_triangles = 400'000;
+  bool renderer = false;
+  std::optional<int> max_textures;  // --max-textures as given
+};
+struct MemoryPlan {
+  MemoryShares shares;
+  int max_texture_pixels = 0;
+};
+std::optional<MemoryPlan> plan_memory(const MemoryPlanRequest& request, std::string& error);
+
 // This process's resident memory in bytes (/proc/self/statm), and the anonymous part of it
 // (heap and stacks, without mapped library code) from /proc/self/status; 0 where unreadable.
 std::size_t resident_bytes();

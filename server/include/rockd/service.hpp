@@ -175,6 +175,8 @@ class RockService {
   // The rock, or nullopt after answering 400: malformed, out of range, or over --max-triangles
   // (naming iterations, or unit for method=chip), --max-textures or --max-lod-triangles.
   std::optional<RockRequest> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;
+  // The same from the request's whole query (a 400 for a malformed one).
+  std::optional<RockRequest> accept_query(const httplib::Request& req, httplib::Response& res) const;
   nlohmann::json renderer_state() const;
   bool renderer_ready(httplib::Response& res, const std::string& what) const;
   nlohmann::json memory_json() const;
