@@ -377,8 +377,13 @@ paths:
         values, default (typed; absent where `bound` names the parameter that is both its upper
         limit and its default, and for the input-only `preset`), the methods it belongs to,
         `only_when` (the condition under which it takes effect), and whether it enters the key.
-        Also the presets with their settings and the generator version. The gallery builds its
-        controls from it; README and this document's parameters are generated from it.
+        Also the presets with their settings and the generator version. The rows' limits are the
+        types' (as in this document); what this server serves within them is in `server`
+        (`max_triangles`, `max_lod_triangles`, `max_texture_pixels`) and in a row's `served` where
+        its flags narrow it (`textures`: the sizes it bakes; `iterations`: `maximum` and
+        `maximum_by_base`, the most it makes of each base). The gallery builds its controls from
+        it; README and this document's parameters are generated from `rockd --print-params`, the
+        same without `server` and `served`.
       operationId: getParams
       responses:
         '200':

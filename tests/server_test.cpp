@@ -15,6 +15,7 @@
 #include "rockd/gzip.hpp"
 #include "rockd/negotiation.hpp"
 #include "rockd/query.hpp"
+#include "rockd/schema_json.hpp"
 #include "schema_cases.hpp"
 #include "server_fixture.hpp"
 
@@ -350,6 +351,38 @@ TEST(Server, EveryParameterRowHoldsItsLimitsOverHttp) {
     check("/rock", f,
           f.bound.empty() ? 0 : rock::find_field(rock::param_fields(), f.bound)->get(rock::Params{}).integer);
   for (const auto& f : rock::render::preview_fields()) check("/rock/preview.png", f, 0);
+}
+
+// A running server's /params.json states what it serves within the types' limits, and it serves
+// exactly that: the most iterations of each base, and the texture sizes its memory plan bakes.
+TEST(Server, ParamsJsonStatesThisServersOwnLimits) {
+  ServiceConfig config;
+  config.max_triangles = 100'000;
+  config.max_texture_pixels = 512;
+  RunningServer s(config);
+  auto c = s.client();
+  const auto j = nlohmann::json::parse(c.Get("/params.json")->body);
+  EXPECT_EQ(j["server"]["max_triangles"], 100'000);
+  EXPECT_EQ(j["server"]["max_texture_pixels"], 512);
+  for (const auto& row : j["mesh"]) {
+    if (row["name"] == "textures") {
+      EXPECT_EQ(row["values"].size(), 5u);  // the type's
+      EXPECT_EQ(row["served"]["values"], nlohmann::json({"0", "256", "512"}));
+    }
+    if (row["name"] != "iterations") continue;
+    EXPECT_EQ(row["maximum"], 8);  // the type's
+    const auto& by_base = row["served"]["maximum_by_base"];
+    EXPECT_EQ(by_base["icosa"], 6);  // 20·4^6 = 81,920; 4^7 would be 327,680
+    EXPECT_EQ(by_base["tetra"], 7);
+    EXPECT_EQ(row["served"]["maximum"], 7);
+    for (const auto& [base, most] : by_base.items()) {
+      const std::string q = "/rock.json?base=" + base + "&iterations=";
+      EXPECT_EQ(c.Get(q + std::to_string(most.get<int>()))->status, 200) << base;
+      EXPECT_EQ(c.Get(q + std::to_string(most.get<int>() + 1))->status, 400) << base;
+    }
+  }
+  // --print-params (the docs) keeps the types' limits only.
+  EXPECT_FALSE(params_schema_json().contains("server"));
 }
 
 // GET /params.json is the tables themselves: every row, typed limits and defaults, presets.

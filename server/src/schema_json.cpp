@@ -86,16 +86,55 @@ nlohmann::json rock_params_json(const rock::Params& p) {
   return j;
 }
 
-nlohmann::json params_schema_json() {
+namespace {
+
+// The rows a server's limits narrow, with what it serves of them.
+void add_served(nlohmann::json& mesh, const ServedLimits& served) {
+  for (auto& row : mesh) {
+    if (row["name"] == "textures") {
+      nlohmann::json values = nlohmann::json::array();
+      for (const auto& v : row["values"])
+        if (std::stoi(v.get<std::string>()) <= served.max_texture_pixels) values.push_back(v);
+      row["served"] = {{"values", values}};
+    } else if (row["name"] == "iterations") {
+      // Inflation makes exactly B·4^iterations triangles: the most of each base within the cap.
+      nlohmann::json by_base = nlohmann::json::object();
+      int most = -1;
+      for (const rock::Base base : {rock::Base::tetra, rock::Base::octa, rock::Base::icosa, rock::Base::cube}) {
+        rock::Params p;
+        p.base = base;
+        int n = -1;
+        for (int i = row["minimum"].get<int>(); i <= row["maximum"].get<int>(); ++i) {
+          p.iterations = p.phase1 = i;
+          if (rock::triangle_count(p) <= served.max_triangles) n = i;
+        }
+        by_base[std::string(rock::to_string(base))] = n;
+        most = std::max(most, n);
+      }
+      row["served"] = {{"maximum", most}, {"maximum_by_base", by_base}};
+    }
+  }
+}
+
+}  // namespace
+
+nlohmann::json params_schema_json(const ServedLimits* served) {
   nlohmann::json presets = nlohmann::json::array();
   for (const auto& p : rock::presets()) presets.push_back(preset_json(p));
-  return {
+  nlohmann::json j = {
       {"generator", rock::kGeneratorVersion},
       {"version", rock::kRockdVersion},
       {"mesh", table_json(rock::param_fields())},
       {"preview", table_json(rock::render::preview_fields())},
       {"presets", presets},
   };
+  if (served != nullptr) {
+    add_served(j["mesh"], *served);
+    j["server"] = {{"max_triangles", served->max_triangles},
+                   {"max_lod_triangles", served->max_lod_triangles},
+                   {"max_texture_pixels", served->max_texture_pixels}};
+  }
+  return j;
 }
 
 }  // namespace rockd

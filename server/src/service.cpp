@@ -130,7 +130,12 @@ RockService::RockService(ServiceConfig config, std::shared_ptr<rock::render::Ren
       occlusions_(config_.memory.occlusions),
       admission_(std::max<std::size_t>(1, config_.max_inflight), config_.queue, config_.memory.work,
                  [this] { return bodies_outside_caches(); }),
-      renderer_(std::move(renderer)) {}
+      renderer_(std::move(renderer)) {
+  const ServedLimits served{config_.max_triangles, config_.max_lod_triangles, config_.max_texture_pixels};
+  params_body_ = params_schema_json(&served).dump(2) + "\n";
+  params_etag_ = "\"params-" + std::string(rock::kRockdVersion) + "-" + std::to_string(rock::kGeneratorVersion) + "-" +
+                 rock::hex16(rock::hash_text(params_body_)).substr(0, 8) + "\"";
+}
 
 MemoryShares default_memory() {
   std::string error;
@@ -676,12 +681,11 @@ void RockService::handle_openapi(const httplib::Request&, httplib::Response& res
 }
 
 void RockService::handle_params(const httplib::Request&, httplib::Response& res) {
-  // The schema changes only with the binary: cacheable for a while, revalidated by version.
-  static const std::string body = params_schema_json().dump(2) + "\n";
+  // The schema changes only with the binary and the server's limits: cacheable for a while,
+  // revalidated by a tag of its bytes.
   res.set_header("Cache-Control", "public, max-age=3600");
-  res.set_header("ETag",
-                 "\"params-" + std::string(rock::kRockdVersion) + "-" + std::to_string(rock::kGeneratorVersion) + "\"");
-  res.set_content(body, "application/json");
+  res.set_header("ETag", params_etag_);
+  res.set_content(params_body_, "application/json");
 }
 
 void RockService::handle_preview(const httplib::Request& req, httplib::Response& res) {

@@ -193,7 +193,9 @@ class RockService {
   SingleFlight<Outcome> flights_;
   SingleFlight<Made<rock::Mesh>> mesh_flights_;
   std::shared_ptr<rock::render::RenderPool> renderer_;
-  std::optional<VendorFiles> vendor_;  // three.js for the gallery, when config_.three_dir has it
+  std::optional<VendorFiles> vendor_;
+  std::string params_body_, params_etag_;  // GET /params.json, with this server's limits  // three.js for the gallery,
+                                           // when config_.three_dir has it
   Metrics metrics_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::atomic<bool> draining_{false};
