@@ -329,15 +329,16 @@ json material(const ExportInfo& info, const MaterialLook& look) {
   return m;
 }
 
-json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& binary, json buffer) {
-  json params = json::object();
-  for (const auto& [name, value] : info.fields) params[name] = value;
-  const MaterialLook look = material_look(info.material);
-  const std::string name = "rock-" + info.key.hex();
+// The accessors of every part and the meshes over them: the rock, its levels, the collider last.
+struct MeshTables {
   json accessors = json::array(), meshes = json::array();
+};
+
+MeshTables mesh_tables(const std::vector<Part>& parts, const ExportInfo& info) {
+  MeshTables t;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const Part& part = parts[i];
-    const std::size_t view = part.first_view, accessor = accessors.size();
+    const std::size_t view = part.first_view, accessor = t.accessors.size();
     json position = {{"bufferView", view},
                      {"componentType", part.position_type},
                      {"count", part.positions.count},
@@ -347,8 +348,8 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
     json normal = {
         {"bufferView", view + 1}, {"componentType", part.normal_type}, {"count", part.normals.count}, {"type", "VEC3"}};
     if (part.quantized) position["normalized"] = normal["normalized"] = true;
-    accessors.push_back(std::move(position));
-    accessors.push_back(std::move(normal));
+    t.accessors.push_back(std::move(position));
+    t.accessors.push_back(std::move(normal));
     json attributes = {{"POSITION", accessor}, {"NORMAL", accessor + 1}};
     if (part.textured) {
       json uv = {
@@ -358,34 +359,40 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
                       {"count", part.tangents.count},
                       {"type", "VEC4"}};
       if (part.quantized) uv["normalized"] = tangent["normalized"] = true;
-      attributes["TEXCOORD_0"] = accessors.size();
-      accessors.push_back(std::move(uv));
-      attributes["TANGENT"] = accessors.size();
-      accessors.push_back(std::move(tangent));
+      attributes["TEXCOORD_0"] = t.accessors.size();
+      t.accessors.push_back(std::move(uv));
+      attributes["TANGENT"] = t.accessors.size();
+      t.accessors.push_back(std::move(tangent));
     }
-    const std::size_t indices = accessors.size();
-    accessors.push_back({{"bufferView", view + part.blocks().size() - 1},
-                         {"componentType", part.index_type},
-                         {"count", part.indices.count},
-                         {"type", "SCALAR"}});
+    const std::size_t indices = t.accessors.size();
+    t.accessors.push_back({{"bufferView", view + part.blocks().size() - 1},
+                           {"componentType", part.index_type},
+                           {"count", part.indices.count},
+                           {"type", "SCALAR"}});
     const bool collider = info.collider && i + 1 == parts.size();
     json primitive = {{"attributes", std::move(attributes)}, {"indices", indices}, {"mode", 4}};
     if (!collider) primitive["material"] = 0;
-    meshes.push_back({{"name", collider ? "collider"
-                               : i == 0 ? "rock"
-                                        : "rock_LOD" + std::to_string(i)},
-                      {"primitives", json::array({primitive})}});
+    t.meshes.push_back({{"name", collider ? "collider"
+                                 : i == 0 ? "rock"
+                                          : "rock_LOD" + std::to_string(i)},
+                        {"primitives", json::array({primitive})}});
   }
+  return t;
+}
+
+// The scene's nodes: the rock's (the rigid body), a quantized mesh's own node, the levels of
+// detail (MSFT_lod) and the collider; the extensions they use are added to `used`, in order.
+json scene_nodes(const std::vector<Part>& parts, const ExportInfo& info, std::size_t mesh_count, json& used,
+                 json& extensions) {
+  const std::string name = "rock-" + info.key.hex();
   // A quantized mesh hangs from its own node with the transform back to metres, so that the
   // rock's node, the rigid body, stays in metres.
   auto mesh_node = [&](json node, std::size_t mesh) {
     const Part& part = parts[mesh];
-    if (!part.quantized) {
-      node["mesh"] = mesh;
-      return node;
+    if (part.quantized) {
+      node["translation"] = vec3(part.translation);
+      node["scale"] = {part.scale, part.scale, part.scale};
     }
-    node["translation"] = vec3(part.translation);
-    node["scale"] = {part.scale, part.scale, part.scale};
     node["mesh"] = mesh;
     return node;
   };
@@ -395,9 +402,6 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
     nodes[0]["children"] = json::array({1});
     nodes.push_back(mesh_node({{"name", name + "-mesh"}}, 0));
   }
-  json used = info.body ? json::array({"OMI_physics_body"}) : json::array();
-  json required = json::array();
-  json extensions = json::object();
   if (!info.lods.empty()) {
     // MSFT_lod: the rock's node lists the coarser nodes; each level is drawn while the rock covers
     // at least its share of the screen's height (halving with each level, the last one down to 0).
@@ -418,13 +422,36 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
     // A child of the rock's body node, so engines take it as that body's shape.
     nodes[0]["children"].push_back(nodes.size());
     nodes.push_back({{"name", name + "-convcolonly"},
-                     {"mesh", meshes.size() - 1},
+                     {"mesh", mesh_count - 1},
                      {"extensions", {{"OMI_physics_body", {{"collider", {{"shape", 0}}}}}}}});
     extensions["OMI_physics_shape"]["shapes"] =
-        json::array({{{"type", "convex"}, {"convex", {{"mesh", meshes.size() - 1}}}}});
+        json::array({{{"type", "convex"}, {"convex", {{"mesh", mesh_count - 1}}}}});
     if (!info.body) used.push_back("OMI_physics_body");
     used.push_back("OMI_physics_shape");
   }
+  return nodes;
+}
+
+// The baked maps as images over the last three buffer views, mip-mapped, clamped at the atlas
+// border (the dilation fills every texel).
+void add_textures(json& doc, const std::string& name) {
+  const std::size_t first_view = doc["bufferViews"].size() - 3;
+  const char* names[3] = {"baseColor", "normal", "occlusionRoughnessMetallic"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    doc["images"].push_back(
+        {{"name", name + "-" + names[i]}, {"bufferView", first_view + i}, {"mimeType", "image/png"}});
+    doc["textures"].push_back({{"sampler", 0}, {"source", i}});
+  }
+  doc["samplers"] = json::array({{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}});
+}
+
+json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& binary, json buffer) {
+  json params = json::object();
+  for (const auto& [name, value] : info.fields) params[name] = value;
+  MeshTables tables = mesh_tables(parts, info);
+  json used = info.body ? json::array({"OMI_physics_body"}) : json::array();
+  json required = json::array(), extensions = json::object();
+  json nodes = scene_nodes(parts, info, tables.meshes.size(), used, extensions);
   if (info.compress != Compress::none) {
     used.push_back("KHR_mesh_quantization");
     required.push_back("KHR_mesh_quantization");
@@ -444,23 +471,13 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
       {"scene", 0},
       {"scenes", json::array({{{"nodes", {0}}}})},
       {"nodes", nodes},
-      {"meshes", meshes},
-      {"materials", json::array({material(info, look)})},
-      {"accessors", accessors},
+      {"meshes", std::move(tables.meshes)},
+      {"materials", json::array({material(info, material_look(info.material))})},
+      {"accessors", std::move(tables.accessors)},
       {"bufferViews", std::move(binary.views)},
       {"buffers", buffers},
   };
-  if (info.textures) {
-    // The maps, mip-mapped, clamped at the atlas border (the dilation fills every texel).
-    const std::size_t first_view = doc["bufferViews"].size() - 3;
-    const char* names[3] = {"baseColor", "normal", "occlusionRoughnessMetallic"};
-    for (std::size_t i = 0; i < 3; ++i) {
-      doc["images"].push_back(
-          {{"name", name + "-" + names[i]}, {"bufferView", first_view + i}, {"mimeType", "image/png"}});
-      doc["textures"].push_back({{"sampler", 0}, {"source", i}});
-    }
-    doc["samplers"] = json::array({{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}});
-  }
+  if (info.textures) add_textures(doc, "rock-" + info.key.hex());
   if (!used.empty()) doc["extensionsUsed"] = used;
   if (!required.empty()) doc["extensionsRequired"] = required;
   if (!extensions.empty()) doc["extensions"] = extensions;
