@@ -145,19 +145,98 @@ class Triangulation {
   }
 };
 
-PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vector<std::size_t>* encroached) {
-  Triangulation T;
-  const std::size_t B = boundary.size();
-  T.pts = boundary;
-  Point2 lo = boundary[0], hi = boundary[0], centre{0, 0};
-  for (const Point2& q : boundary) {
-    lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
-    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
-    centre = {centre.x + q.x / B, centre.y + q.y / B};
+// Which boundary segment a point encroaches on: inside the segment's diametral circle (a little
+// enlarged), or beyond the segment. Refinement must not insert such a point: it would call for
+// splitting the segment, which belongs to the neighbour face too.
+//
+// Cells about S_unit wide over the polygon's box, grown by one cell: a cell that no segment's
+// diametral circle (its box) reaches holds no boundary point, so it lies wholly inside or wholly
+// outside the polygon; a flood fill from the outer ring tells which. A point in an inside cell is
+// strictly inside and at least a circle's margin from every segment: it encroaches on none, and
+// needs no scan of the boundary. Elsewhere the scan answers.
+class EncroachmentGrid {
+ public:
+  EncroachmentGrid(const std::vector<Point2>& boundary, Point2 lo, Point2 hi, double unit, double scale2)
+      : boundary_(boundary), lo_(lo), cell_(unit) {
+    nx_ = std::min(512, static_cast<int>((hi.x - lo.x) / cell_) + 3);
+    ny_ = std::min(512, static_cast<int>((hi.y - lo.y) / cell_) + 3);
+    cell_x_ = (hi.x - lo.x + 2 * cell_) / (nx_ - 1);
+    cell_y_ = (hi.y - lo.y + 2 * cell_) / (ny_ - 1);
+    cells_.assign(static_cast<std::size_t>(nx_) * ny_, kUnknown);
+    mark_near_boundary(scale2);
+    mark_outside();
   }
-  T.scale2 = std::max(dist2(lo, hi), 1e-30);
-  // A fan from an interior point: valid for any convex polygon, collinear side points included.
+
+  // The segment whose diametral circle holds q (or that q is beyond), or boundary.size() for none.
+  std::size_t encroached_by(Point2 q) const {
+    const std::size_t B = boundary_.size();
+    int cx, cy;
+    if (cell_of(q.x, q.y, cx, cy) && cells_[static_cast<std::size_t>(cy) * nx_ + cx] == kUnknown) return B;
+    for (std::size_t k = 0; k < B; ++k) {
+      const Point2 a = boundary_[k], b = boundary_[(k + 1) % B];
+      const Point2 m{(a.x + b.x) / 2, (a.y + b.y) / 2};
+      if (dist2(q, m) < dist2(a, b) / 4 * 1.02 || orient(a, b, q) <= 0) return k;
+    }
+    return B;
+  }
+
+ private:
+  enum : std::uint8_t { kUnknown, kNearBoundary, kOutside };
+
+  bool cell_of(double x, double y, int& cx, int& cy) const {
+    cx = static_cast<int>(std::floor((x - lo_.x + cell_) / cell_x_));
+    cy = static_cast<int>(std::floor((y - lo_.y + cell_) / cell_y_));
+    return cx >= 0 && cy >= 0 && cx < nx_ && cy < ny_;
+  }
+
+  void mark_near_boundary(double scale2) {
+    const std::size_t B = boundary_.size();
+    for (std::size_t k = 0; k < B; ++k) {
+      const Point2 a = boundary_[k], b = boundary_[(k + 1) % B];
+      const Point2 m{(a.x + b.x) / 2, (a.y + b.y) / 2};
+      const double r = std::sqrt(dist2(a, b) / 4 * 1.02) * 1.01 + 1e-9 * std::sqrt(scale2);
+      int x0, y0, x1, y1;
+      cell_of(m.x - r, m.y - r, x0, y0);
+      cell_of(m.x + r, m.y + r, x1, y1);
+      for (int y = std::max(0, y0); y <= std::min(ny_ - 1, y1); ++y)
+        for (int x = std::max(0, x0); x <= std::min(nx_ - 1, x1); ++x)
+          cells_[static_cast<std::size_t>(y) * nx_ + x] = kNearBoundary;
+    }
+  }
+
+  void mark_outside() {
+    std::vector<std::uint32_t> fill;
+    auto reach = [&](int x, int y) {
+      std::uint8_t& state = cells_[static_cast<std::size_t>(y) * nx_ + x];
+      if (state != kUnknown) return;
+      state = kOutside;
+      fill.push_back(static_cast<std::uint32_t>(y * nx_ + x));
+    };
+    for (int x = 0; x < nx_; ++x) reach(x, 0), reach(x, ny_ - 1);
+    for (int y = 0; y < ny_; ++y) reach(0, y), reach(nx_ - 1, y);
+    while (!fill.empty()) {
+      const int at = static_cast<int>(fill.back()), x = at % nx_, y = at / nx_;
+      fill.pop_back();
+      if (x > 0) reach(x - 1, y);
+      if (x + 1 < nx_) reach(x + 1, y);
+      if (y > 0) reach(x, y - 1);
+      if (y + 1 < ny_) reach(x, y + 1);
+    }
+  }
+
+  const std::vector<Point2>& boundary_;
+  Point2 lo_;
+  double cell_, cell_x_ = 0, cell_y_ = 0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint8_t> cells_;
+};
+
+// A fan from the boundary's centroid (valid for any convex polygon, collinear side points
+// included), made Delaunay by edge flips.
+void triangulate_fan(Triangulation& T, const std::vector<Point2>& boundary, Point2 centre) {
+  const std::size_t B = boundary.size();
   const std::uint32_t c = static_cast<std::uint32_t>(B);
+  T.pts = boundary;
   T.pts.push_back(centre);
   for (std::uint32_t k = 0; k < B; ++k) {
     const std::uint32_t next = static_cast<std::uint32_t>((k + 1) % B);
@@ -168,68 +247,14 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
   for (std::size_t t = 0; t < T.tris.size(); ++t)
     for (int i = 0; i < 3; ++i) T.work.emplace_back(static_cast<std::int32_t>(t), i);
   T.legalize_work();
+}
 
-  // Refinement. A circumcentre within the diametral circle of a boundary segment is not used:
-  // it would call for splitting the segment, which belongs to the neighbour face too.
+// Refinement: circumcentres of triangles too large (circumradius over 0.8·S_unit) or too sharp
+// (an angle under 25°) are inserted, except where they encroach on the boundary.
+void refine(Triangulation& T, const EncroachmentGrid& grid, std::size_t B, double unit, std::size_t max_points,
+            std::vector<std::size_t>* encroached) {
   const double max_radius = 0.8 * unit;
   const double cos_min_angle = std::cos(25.0 * 3.14159265358979323846 / 180.0);
-  // Cells about S_unit wide over the polygon's box, grown by one cell: a cell that no segment's
-  // diametral circle (its box) reaches holds no boundary point, so it lies wholly inside or
-  // wholly outside the polygon; a flood fill from the outer ring tells which. A point in an inside
-  // cell is strictly inside and at least a circle's margin from every segment: it encroaches on
-  // none, and needs no scan of the boundary. Elsewhere the scan below answers as before.
-  const double cell = unit;
-  const int nx = std::min(512, static_cast<int>((hi.x - lo.x) / cell) + 3);
-  const int ny = std::min(512, static_cast<int>((hi.y - lo.y) / cell) + 3);
-  const double cell_x = (hi.x - lo.x + 2 * cell) / (nx - 1), cell_y = (hi.y - lo.y + 2 * cell) / (ny - 1);
-  enum : std::uint8_t { kUnknown, kNearBoundary, kOutside };
-  std::vector<std::uint8_t> cells(static_cast<std::size_t>(nx) * ny, kUnknown);
-  auto cell_of = [&](double x, double y, int& cx, int& cy) {
-    cx = static_cast<int>(std::floor((x - lo.x + cell) / cell_x));
-    cy = static_cast<int>(std::floor((y - lo.y + cell) / cell_y));
-    return cx >= 0 && cy >= 0 && cx < nx && cy < ny;
-  };
-  for (std::size_t k = 0; k < B; ++k) {
-    const Point2 a = boundary[k], b = boundary[(k + 1) % B];
-    const Point2 m{(a.x + b.x) / 2, (a.y + b.y) / 2};
-    const double r = std::sqrt(dist2(a, b) / 4 * 1.02) * 1.01 + 1e-9 * std::sqrt(T.scale2);
-    int x0, y0, x1, y1;
-    cell_of(m.x - r, m.y - r, x0, y0);
-    cell_of(m.x + r, m.y + r, x1, y1);
-    for (int y = std::max(0, y0); y <= std::min(ny - 1, y1); ++y)
-      for (int x = std::max(0, x0); x <= std::min(nx - 1, x1); ++x)
-        cells[static_cast<std::size_t>(y) * nx + x] = kNearBoundary;
-  }
-  {
-    std::vector<std::uint32_t> fill;
-    auto reach = [&](int x, int y) {
-      std::uint8_t& state = cells[static_cast<std::size_t>(y) * nx + x];
-      if (state != kUnknown) return;
-      state = kOutside;
-      fill.push_back(static_cast<std::uint32_t>(y * nx + x));
-    };
-    for (int x = 0; x < nx; ++x) reach(x, 0), reach(x, ny - 1);
-    for (int y = 0; y < ny; ++y) reach(0, y), reach(nx - 1, y);
-    while (!fill.empty()) {
-      const int at = static_cast<int>(fill.back()), x = at % nx, y = at / nx;
-      fill.pop_back();
-      if (x > 0) reach(x - 1, y);
-      if (x + 1 < nx) reach(x + 1, y);
-      if (y > 0) reach(x, y - 1);
-      if (y + 1 < ny) reach(x, y + 1);
-    }
-  }
-  // The boundary segment whose diametral circle holds q (or that q is beyond), or B for none.
-  auto encroaches = [&](Point2 q) {
-    int cx, cy;
-    if (cell_of(q.x, q.y, cx, cy) && cells[static_cast<std::size_t>(cy) * nx + cx] == kUnknown) return B;
-    for (std::size_t k = 0; k < B; ++k) {
-      const Point2 a = boundary[k], b = boundary[(k + 1) % B];
-      const Point2 m{(a.x + b.x) / 2, (a.y + b.y) / 2};
-      if (dist2(q, m) < dist2(a, b) / 4 * 1.02 || orient(a, b, q) <= 0) return k;
-    }
-    return B;
-  };
   // A triangle whose circumcentre was refused stays refused until the next insertion changes the
   // mesh: an epoch per insertion instead of clearing a flag per triangle each time.
   std::vector<std::uint32_t> rejected;
@@ -239,10 +264,8 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
   // corners alone, so skipping it changes nothing).
   std::vector<Tri> good;
   // Likewise a triangle whose circumcentre encroaches on the boundary: that depends on its corners
-  // and the boundary alone, which no insertion changes (before, every insertion sent every such
-  // triangle through the O(B) boundary test again).
+  // and the boundary alone, which no insertion changes.
   std::vector<Tri> encroaching;
-  const std::size_t max_points = B + 40 + static_cast<std::size_t>(8 * (hi.x - lo.x) * (hi.y - lo.y) / (unit * unit));
   for (bool changed = true; changed && T.pts.size() < max_points;) {
     changed = false;
     for (std::size_t t = 0; t < T.tris.size() && T.pts.size() < max_points; ++t) {
@@ -262,7 +285,7 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
         good[t] = T.tris[t];
         continue;
       }
-      const std::size_t segment = encroaches(centre_t);
+      const std::size_t segment = grid.encroached_by(centre_t);
       const std::int32_t where = segment < B ? kNone : T.locate(centre_t, static_cast<std::int32_t>(t));
       if (where == kNone) {
         // Only sharp triangles ask for the boundary to be split; large ones stay as they are.
@@ -278,6 +301,22 @@ PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vect
       changed = true;
     }
   }
+}
+
+PolygonMesh delaunay(const std::vector<Point2>& boundary, double unit, std::vector<std::size_t>* encroached) {
+  Triangulation T;
+  const std::size_t B = boundary.size();
+  Point2 lo = boundary[0], hi = boundary[0], centre{0, 0};
+  for (const Point2& q : boundary) {
+    lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
+    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
+    centre = {centre.x + q.x / B, centre.y + q.y / B};
+  }
+  T.scale2 = std::max(dist2(lo, hi), 1e-30);
+  triangulate_fan(T, boundary, centre);
+  const EncroachmentGrid grid(boundary, lo, hi, unit, T.scale2);
+  const std::size_t max_points = B + 40 + static_cast<std::size_t>(8 * (hi.x - lo.x) * (hi.y - lo.y) / (unit * unit));
+  refine(T, grid, B, unit, max_points, encroached);
   return {std::move(T.pts), std::move(T.tris)};
 }
 
