@@ -68,74 +68,78 @@ struct Part {
   }
 };
 
-Part encode_part(const VertexBuffer& vb, bool quantize) {
-  Part part;
+// The attributes as the vertex buffer holds them: floats, referenced, not copied.
+void float_attributes(Part& part, const VertexBuffer& vb) {
+  part.positions.bytes = {reinterpret_cast<const char*>(vb.positions.data()), vb.positions.size() * sizeof(float)};
+  part.normals.bytes = {reinterpret_cast<const char*>(vb.normals.data()), vb.normals.size() * sizeof(float)};
+  part.uvs.bytes = {reinterpret_cast<const char*>(vb.uvs.data()), vb.uvs.size() * sizeof(float)};
+  part.tangents.bytes = {reinterpret_cast<const char*>(vb.tangents.data()), vb.tangents.size() * sizeof(float)};
+  part.positions.stride = part.normals.stride = 12;
+  part.uvs.stride = 8;
+  part.tangents.stride = 16;
+  for (int a = 0; a < 3; ++a) {
+    part.min[a] = vb.min[a];
+    part.max[a] = vb.max[a];
+  }
+}
+
+// The attributes as normalized integers (KHR_mesh_quantization).
+void quantized_attributes(Part& part, const VertexBuffer& vb) {
   const std::size_t n = vb.vertex_count();
-  part.textured = !vb.uvs.empty();
-  for (Block* b : {&part.positions, &part.normals, &part.uvs, &part.tangents}) b->count = n;
-  if (!quantize) {
-    part.positions.bytes = {reinterpret_cast<const char*>(vb.positions.data()), vb.positions.size() * sizeof(float)};
-    part.normals.bytes = {reinterpret_cast<const char*>(vb.normals.data()), vb.normals.size() * sizeof(float)};
-    part.uvs.bytes = {reinterpret_cast<const char*>(vb.uvs.data()), vb.uvs.size() * sizeof(float)};
-    part.tangents.bytes = {reinterpret_cast<const char*>(vb.tangents.data()), vb.tangents.size() * sizeof(float)};
-    part.positions.stride = part.normals.stride = 12;
-    part.uvs.stride = 8;
-    part.tangents.stride = 16;
+  // Positions: (p − centre) / half the longest side, as 16-bit normalized integers. One scale
+  // for all axes, so normals need no correction for the node's transform.
+  part.quantized = true;
+  part.position_type = kShort;
+  part.normal_type = kByte;
+  part.translation = {0.5 * (double(vb.min[0]) + vb.max[0]), 0.5 * (double(vb.min[1]) + vb.max[1]),
+                      0.5 * (double(vb.min[2]) + vb.max[2])};
+  const double centre[3] = {part.translation.x, part.translation.y, part.translation.z};
+  part.scale = 0;
+  for (int a = 0; a < 3; ++a) part.scale = std::max(part.scale, 0.5 * (double(vb.max[a]) - vb.min[a]));
+  if (part.scale <= 0) part.scale = 1;
+  part.positions.stride = 8;
+  part.normals.stride = 4;
+  part.positions.own(8 * n);
+  part.normals.own(4 * n);
+  for (int a = 0; a < 3; ++a) {
+    part.min[a] = 32767;
+    part.max[a] = -32767;
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    std::int16_t q[4] = {0, 0, 0, 0};
+    std::int8_t m[4] = {0, 0, 0, 0};
     for (int a = 0; a < 3; ++a) {
-      part.min[a] = vb.min[a];
-      part.max[a] = vb.max[a];
+      const double x = (vb.positions[3 * v + a] - centre[a]) / part.scale * 32767;
+      q[a] = static_cast<std::int16_t>(std::clamp(std::llround(x), -32767LL, 32767LL));
+      part.min[a] = std::min(part.min[a], double(q[a]));
+      part.max[a] = std::max(part.max[a], double(q[a]));
+      m[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.normals[3 * v + a] * 127.0), -127LL, 127LL));
     }
-  } else {
-    // Positions: (p − centre) / half the longest side, as 16-bit normalized integers. One scale
-    // for all axes, so normals need no correction for the node's transform.
-    part.quantized = true;
-    part.position_type = kShort;
-    part.normal_type = kByte;
-    part.translation = {0.5 * (double(vb.min[0]) + vb.max[0]), 0.5 * (double(vb.min[1]) + vb.max[1]),
-                        0.5 * (double(vb.min[2]) + vb.max[2])};
-    const double centre[3] = {part.translation.x, part.translation.y, part.translation.z};
-    part.scale = 0;
-    for (int a = 0; a < 3; ++a) part.scale = std::max(part.scale, 0.5 * (double(vb.max[a]) - vb.min[a]));
-    if (part.scale <= 0) part.scale = 1;
-    part.positions.stride = 8;
-    part.normals.stride = 4;
-    part.positions.own(8 * n);
-    part.normals.own(4 * n);
-    for (int a = 0; a < 3; ++a) {
-      part.min[a] = 32767;
-      part.max[a] = -32767;
-    }
+    std::memcpy(&part.positions.owned[8 * v], q, 8);
+    std::memcpy(&part.normals.owned[4 * v], m, 4);
+  }
+  if (part.textured) {  // UVs as 16-bit unsigned, tangents as 8-bit signed normalized integers
+    part.uv_type = kUnsignedShort;
+    part.tangent_type = kByte;
+    part.uvs.stride = part.tangents.stride = 4;
+    part.uvs.own(4 * n);
+    part.tangents.own(4 * n);
     for (std::size_t v = 0; v < n; ++v) {
-      std::int16_t q[4] = {0, 0, 0, 0};
-      std::int8_t m[4] = {0, 0, 0, 0};
-      for (int a = 0; a < 3; ++a) {
-        const double x = (vb.positions[3 * v + a] - centre[a]) / part.scale * 32767;
-        q[a] = static_cast<std::int16_t>(std::clamp(std::llround(x), -32767LL, 32767LL));
-        part.min[a] = std::min(part.min[a], double(q[a]));
-        part.max[a] = std::max(part.max[a], double(q[a]));
-        m[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.normals[3 * v + a] * 127.0), -127LL, 127LL));
-      }
-      std::memcpy(&part.positions.owned[8 * v], q, 8);
-      std::memcpy(&part.normals.owned[4 * v], m, 4);
-    }
-    if (part.textured) {  // UVs as 16-bit unsigned, tangents as 8-bit signed normalized integers
-      part.uv_type = kUnsignedShort;
-      part.tangent_type = kByte;
-      part.uvs.stride = part.tangents.stride = 4;
-      part.uvs.own(4 * n);
-      part.tangents.own(4 * n);
-      for (std::size_t v = 0; v < n; ++v) {
-        const std::uint16_t uv[2] = {
-            static_cast<std::uint16_t>(std::clamp(std::llround(vb.uvs[2 * v] * 65535.0), 0LL, 65535LL)),
-            static_cast<std::uint16_t>(std::clamp(std::llround(vb.uvs[2 * v + 1] * 65535.0), 0LL, 65535LL))};
-        std::int8_t t[4];
-        for (int a = 0; a < 4; ++a)
-          t[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.tangents[4 * v + a] * 127.0), -127LL, 127LL));
-        std::memcpy(&part.uvs.owned[4 * v], uv, 4);
-        std::memcpy(&part.tangents.owned[4 * v], t, 4);
-      }
+      const std::uint16_t uv[2] = {
+          static_cast<std::uint16_t>(std::clamp(std::llround(vb.uvs[2 * v] * 65535.0), 0LL, 65535LL)),
+          static_cast<std::uint16_t>(std::clamp(std::llround(vb.uvs[2 * v + 1] * 65535.0), 0LL, 65535LL))};
+      std::int8_t t[4];
+      for (int a = 0; a < 4; ++a)
+        t[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.tangents[4 * v + a] * 127.0), -127LL, 127LL));
+      std::memcpy(&part.uvs.owned[4 * v], uv, 4);
+      std::memcpy(&part.tangents.owned[4 * v], t, 4);
     }
   }
+}
+
+// The indices: 16-bit where every vertex number fits, else the buffer's own 32-bit ones.
+void index_block(Part& part, const VertexBuffer& vb) {
+  const std::size_t n = vb.vertex_count();
   // 65535 is the primitive-restart value of 16-bit indices; stay below it.
   const bool short_indices = n < 65535;
   part.index_type = short_indices ? kUnsignedShort : kUnsignedInt;
@@ -151,6 +155,18 @@ Part encode_part(const VertexBuffer& vb, bool quantize) {
   } else {
     part.indices.bytes = {reinterpret_cast<const char*>(vb.indices.data()), vb.indices.size() * 4};
   }
+}
+
+Part encode_part(const VertexBuffer& vb, bool quantize) {
+  Part part;
+  const std::size_t n = vb.vertex_count();
+  part.textured = !vb.uvs.empty();
+  for (Block* b : {&part.positions, &part.normals, &part.uvs, &part.tangents}) b->count = n;
+  if (quantize)
+    quantized_attributes(part, vb);
+  else
+    float_attributes(part, vb);
+  index_block(part, vb);
   return part;
 }
 
