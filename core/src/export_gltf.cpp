@@ -218,6 +218,31 @@ void append_blocks(const std::vector<Part>& parts, const ExportInfo& info, std::
 // The views and, with `with_data` or under meshopt (whose sizes are known only once packed),
 // the bytes. Without, a GLB writes the blocks straight into its output: one copy fewer.
 // Images follow the meshes as plain views of buffer 0 (PNG is compressed already).
+// A block as EXT_meshopt_compression stores it: meshoptimizer's index or vertex codec.
+std::string meshopt_packed(const Block& b) {
+  std::string packed;
+  if (b.indices) {
+    std::vector<unsigned int> indices(b.count);
+    for (std::size_t i = 0; i < b.count; ++i) {
+      if (b.stride == 2) {
+        std::uint16_t v;
+        std::memcpy(&v, &b.bytes[2 * i], 2);
+        indices[i] = v;
+      } else {
+        std::memcpy(&indices[i], &b.bytes[4 * i], 4);
+      }
+    }
+    packed.resize(meshopt_encodeIndexBufferBound(b.count, b.count));
+    packed.resize(meshopt_encodeIndexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
+                                            indices.data(), indices.size()));
+  } else {
+    packed.resize(meshopt_encodeVertexBufferBound(b.count, b.stride));
+    packed.resize(meshopt_encodeVertexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
+                                             b.bytes.data(), b.count, b.stride));
+  }
+  return packed;
+}
+
 Binary binary_of(const std::vector<Part>& parts, const ExportInfo& info, bool with_data = true) {
   Binary out;
   const bool meshopt = info.compress == Compress::meshopt;
@@ -256,26 +281,7 @@ Binary binary_of(const std::vector<Part>& parts, const ExportInfo& info, bool wi
       if (meshopt) {
         view["byteOffset"] = out.fallback_bytes;
         out.fallback_bytes = pad4(out.fallback_bytes + b->bytes.size());
-        std::string packed;
-        if (b->indices) {
-          std::vector<unsigned int> indices(b->count);
-          for (std::size_t i = 0; i < b->count; ++i) {
-            if (b->stride == 2) {
-              std::uint16_t v;
-              std::memcpy(&v, &b->bytes[2 * i], 2);
-              indices[i] = v;
-            } else {
-              std::memcpy(&indices[i], &b->bytes[4 * i], 4);
-            }
-          }
-          packed.resize(meshopt_encodeIndexBufferBound(b->count, b->count));
-          packed.resize(meshopt_encodeIndexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
-                                                  indices.data(), indices.size()));
-        } else {
-          packed.resize(meshopt_encodeVertexBufferBound(b->count, b->stride));
-          packed.resize(meshopt_encodeVertexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
-                                                   b->bytes.data(), b->count, b->stride));
-        }
+        const std::string packed = meshopt_packed(*b);
         view["extensions"]["EXT_meshopt_compression"] = {{"buffer", 0},
                                                          {"byteOffset", out.bytes.size()},
                                                          {"byteLength", packed.size()},
