@@ -205,89 +205,110 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh) {
   return n;
 }
 
+namespace {
+
+void put(float* out, Vec3 v) {
+  out[0] = static_cast<float>(v.x);
+  out[1] = static_cast<float>(v.y);
+  out[2] = static_cast<float>(v.z);
+}
+
+void size_texturing(VertexBuffer& vb, std::size_t n) {
+  vb.uvs.resize(2 * n);
+  vb.tangents.resize(4 * n);
+  vb.source.resize(n);
+}
+
+// Vertex v takes the atlas's UV of `corner`, a tangent along its chart, and its source vertex.
+void add_texturing(VertexBuffer& vb, const UvAtlas& atlas, std::size_t v, std::size_t corner, std::uint32_t source,
+                   Vec3 normal) {
+  const auto& uv = atlas.corner_uv[corner];
+  vb.uvs[2 * v] = uv[0];
+  vb.uvs[2 * v + 1] = uv[1];
+  put_tangent(&vb.tangents[4 * v], normal, atlas.charts[atlas.chart[corner / 3]]);
+  vb.source[v] = source;
+}
+
+// Smooth and textured: one vertex per (split vertex, chart), so seams only at chart borders and
+// creases. Each split vertex lists its vertices, each known by the first corner that used it.
+void chart_vertices(VertexBuffer& vb, const Mesh& mesh, const CreasedVertices& smooth, const UvAtlas& atlas) {
+  struct Entry {
+    std::uint32_t split, corner, next;
+  };
+  std::vector<std::uint32_t> head(smooth.source.size(), UINT32_MAX);
+  std::vector<Entry> vertices;
+  vertices.reserve(smooth.source.size() + smooth.source.size() / 4);
+  vb.indices.resize(smooth.corner_vertex.size());
+  for (std::uint32_t k = 0; k < smooth.corner_vertex.size(); ++k) {
+    const std::uint32_t s = smooth.corner_vertex[k], chart = atlas.chart[k / 3];
+    std::uint32_t e = head[s];
+    while (e != UINT32_MAX && atlas.chart[vertices[e].corner / 3] != chart) e = vertices[e].next;
+    if (e == UINT32_MAX) {
+      e = static_cast<std::uint32_t>(vertices.size());
+      vertices.push_back({s, k, head[s]});
+      head[s] = e;
+    }
+    vb.indices[k] = e;
+  }
+  vb.positions.resize(3 * vertices.size());
+  vb.normals.resize(3 * vertices.size());
+  size_texturing(vb, vertices.size());
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    const std::uint32_t s = vertices[v].split;
+    put(&vb.positions[3 * v], mesh.positions[smooth.source[s]]);
+    put(&vb.normals[3 * v], smooth.normals[s]);
+    add_texturing(vb, atlas, v, vertices[v].corner, smooth.source[s], smooth.normals[s]);
+  }
+}
+
+// Smooth without an atlas: the split vertices as they are.
+void split_vertices(VertexBuffer& vb, const Mesh& mesh, CreasedVertices& smooth) {
+  const std::size_t n = smooth.source.size();
+  vb.positions.resize(3 * n);
+  vb.normals.resize(3 * n);
+  for (std::size_t v = 0; v < n; ++v) {
+    put(&vb.positions[3 * v], mesh.positions[smooth.source[v]]);
+    put(&vb.normals[3 * v], smooth.normals[v]);
+  }
+  vb.indices = std::move(smooth.corner_vertex);  // not needed after this
+}
+
+// Flat or mixed: a vertex per corner, its normal the face's, or mixed with the smooth one by w.
+void corner_vertices(VertexBuffer& vb, const Mesh& mesh, const CreasedVertices& smooth, double w,
+                     const UvAtlas* atlas) {
+  const std::size_t n = 3 * mesh.triangles.size();
+  vb.positions.resize(3 * n);
+  vb.normals.resize(3 * n);
+  vb.indices.resize(n);
+  if (atlas) size_texturing(vb, n);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3 face = normalize(area_normal(mesh, t));
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t v = 3 * f + c;
+      const Vec3 normal = w == 0 ? face : normalize(face * (1 - w) + smooth.normals[smooth.corner_vertex[v]] * w);
+      put(&vb.positions[3 * v], mesh.positions[t[c]]);
+      put(&vb.normals[3 * v], normal);
+      vb.indices[v] = static_cast<std::uint32_t>(v);
+      if (atlas) add_texturing(vb, *atlas, v, v, t[c], normal);
+    }
+  }
+}
+
+}  // namespace
+
 VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix, const UvAtlas* atlas) {
   VertexBuffer vb;
   // Flat normals need no vertex normals at all.
   CreasedVertices smooth = mode == Normals::flat ? CreasedVertices{} : split_at_creases(mesh);
-  auto put = [](float* out, Vec3 v) {
-    out[0] = static_cast<float>(v.x);
-    out[1] = static_cast<float>(v.y);
-    out[2] = static_cast<float>(v.z);
-  };
-  auto add_texturing = [&](std::size_t v, std::size_t corner, std::uint32_t source, Vec3 normal) {
-    const auto& uv = atlas->corner_uv[corner];
-    vb.uvs[2 * v] = uv[0];
-    vb.uvs[2 * v + 1] = uv[1];
-    put_tangent(&vb.tangents[4 * v], normal, atlas->charts[atlas->chart[corner / 3]]);
-    vb.source[v] = source;
-  };
-  auto size_texturing = [&](std::size_t n) {
-    vb.uvs.resize(2 * n);
-    vb.tangents.resize(4 * n);
-    vb.source.resize(n);
-  };
-  if (mode == Normals::smooth && atlas) {
-    // One vertex per (split vertex, chart): seams only at chart borders and creases. Each split
-    // vertex lists its vertices, each known by the first corner that used it.
-    struct Entry {
-      std::uint32_t split, corner, next;
-    };
-    std::vector<std::uint32_t> head(smooth.source.size(), UINT32_MAX);
-    std::vector<Entry> vertices;
-    vertices.reserve(smooth.source.size() + smooth.source.size() / 4);
-    vb.indices.resize(smooth.corner_vertex.size());
-    for (std::uint32_t k = 0; k < smooth.corner_vertex.size(); ++k) {
-      const std::uint32_t s = smooth.corner_vertex[k], chart = atlas->chart[k / 3];
-      std::uint32_t e = head[s];
-      while (e != UINT32_MAX && atlas->chart[vertices[e].corner / 3] != chart) e = vertices[e].next;
-      if (e == UINT32_MAX) {
-        e = static_cast<std::uint32_t>(vertices.size());
-        vertices.push_back({s, k, head[s]});
-        head[s] = e;
-      }
-      vb.indices[k] = e;
-    }
-    vb.positions.resize(3 * vertices.size());
-    vb.normals.resize(3 * vertices.size());
-    size_texturing(vertices.size());
-    for (std::size_t v = 0; v < vertices.size(); ++v) {
-      const std::uint32_t s = vertices[v].split;
-      put(&vb.positions[3 * v], mesh.positions[smooth.source[s]]);
-      put(&vb.normals[3 * v], smooth.normals[s]);
-      add_texturing(v, vertices[v].corner, smooth.source[s], smooth.normals[s]);
-    }
-  } else if (mode == Normals::smooth) {
-    const std::size_t n = smooth.source.size();
-    vb.positions.resize(3 * n);
-    vb.normals.resize(3 * n);
-    for (std::size_t v = 0; v < n; ++v) {
-      put(&vb.positions[3 * v], mesh.positions[smooth.source[v]]);
-      put(&vb.normals[3 * v], smooth.normals[v]);
-    }
-    vb.indices = std::move(smooth.corner_vertex);  // not needed after this
-  } else {
-    const double w = mode == Normals::mix ? mix : 0.0;
-    const std::size_t n = 3 * mesh.triangles.size();
-    vb.positions.resize(3 * n);
-    vb.normals.resize(3 * n);
-    vb.indices.resize(n);
-    if (atlas) size_texturing(n);
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-      const Triangle& t = mesh.triangles[f];
-      const Vec3 face = normalize(area_normal(mesh, t));
-      for (std::size_t c = 0; c < 3; ++c) {
-        const std::size_t v = 3 * f + c;
-        const Vec3 normal = w == 0 ? face : normalize(face * (1 - w) + smooth.normals[smooth.corner_vertex[v]] * w);
-        put(&vb.positions[3 * v], mesh.positions[t[c]]);
-        put(&vb.normals[3 * v], normal);
-        vb.indices[v] = static_cast<std::uint32_t>(v);
-        if (atlas) add_texturing(v, v, t[c], normal);
-      }
-    }
-  }
+  if (mode == Normals::smooth && atlas)
+    chart_vertices(vb, mesh, smooth, *atlas);
+  else if (mode == Normals::smooth)
+    split_vertices(vb, mesh, smooth);
+  else
+    corner_vertices(vb, mesh, smooth, mode == Normals::mix ? mix : 0.0, atlas);
   // The split vertices' normals and sources are in the buffer now: their memory goes back before
-  // the GPU order's own large temporaries are made, not after (a one-shot rockgen at 327,680
-  // triangles touched 3.9 MB less of fresh memory).
+  // the GPU order's own large temporaries are made, not after.
   smooth = CreasedVertices{};
   optimize_for_gpu(vb);
   set_bounds(vb);
