@@ -110,29 +110,15 @@ bool apart(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
 
 }  // namespace
 
-std::string check_no_self_intersections(const Mesh& m) {
-  const std::size_t F = m.triangles.size();
-  if (F == 0) return {};
-  // A uniform grid of cells as long as the mean edge (0.7× and 2× were slower), each triangle
-  // listed in every cell its box touches (counting sort, no hashing). A pair is tested only in
-  // the cell that holds the lowest corner of the overlap of their boxes, so each pair once,
-  // without a pair list. That cell is, axis by axis, the larger of the two boxes' first cells
-  // (the cell of a coordinate grows with it), so a cell's entries carry their box's first cell
-  // and most pairs are dropped on three integer comparisons before any coordinate is read.
-  Vec3 min = m.positions[m.triangles[0][0]], max = min;
-  for (const Triangle& t : m.triangles)
-    for (std::uint32_t v : t) {
-      const Vec3 p = m.positions[v];
-      min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
-      max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
-    }
-  double edges = 0;
-  for (const Triangle& t : m.triangles) edges += length(m.positions[t[1]] - m.positions[t[0]]);
-  const double cell = std::max(edges / static_cast<double>(F), 1e-12), per_cell = 1 / cell;
-  const Vec3 extent = max - min;
-  const int nx = static_cast<int>(extent.x * per_cell) + 1, ny = static_cast<int>(extent.y * per_cell) + 1,
-            nz = static_cast<int>(extent.z * per_cell) + 1;
-  auto index = [&](double v, double lo, int n) { return std::min(static_cast<int>((v - lo) * per_cell), n - 1); };
+namespace {
+
+// A uniform grid of cells as long as the mean edge (0.7× and 2× were slower), each triangle
+// listed in every cell its box touches (counting sort, no hashing). A pair is tested only in the
+// cell that holds the lowest corner of the overlap of their boxes, so each pair once, without a
+// pair list. That cell is, axis by axis, the larger of the two boxes' first cells (the cell of a
+// coordinate grows with it), so a cell's entries carry their box's first cell and most pairs are
+// dropped on three integer comparisons before any coordinate is read.
+struct TriangleGrid {
   struct Box {
     Vec3 lo, hi;
   };
@@ -140,56 +126,93 @@ std::string check_no_self_intersections(const Mesh& m) {
     std::int32_t x, y, z;  // the first cell of the triangle's box
     std::uint32_t f;
   };
-  std::vector<Box> box(F);
-  std::vector<std::array<int, 6>> range(F);  // cell ranges x0, x1, y0, y1, z0, z1
-  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
-  for (std::uint32_t f = 0; f < F; ++f) {
-    Vec3 a = m.positions[m.triangles[f][0]], b = a;
-    for (std::uint32_t v : m.triangles[f]) {
-      const Vec3 p = m.positions[v];
-      a = {std::min(a.x, p.x), std::min(a.y, p.y), std::min(a.z, p.z)};
-      b = {std::max(b.x, p.x), std::max(b.y, p.y), std::max(b.z, p.z)};
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<Box> box;              // per triangle
+  std::vector<std::uint32_t> start;  // per cell, into items (one past the end last)
+  std::vector<Entry> items;
+
+  std::size_t cell(int x, int y, int z) const { return (static_cast<std::size_t>(z) * ny + y) * nx + x; }
+
+  explicit TriangleGrid(const Mesh& m) {
+    const std::size_t F = m.triangles.size();
+    Vec3 min = m.positions[m.triangles[0][0]], max = min;
+    for (const Triangle& t : m.triangles)
+      for (std::uint32_t v : t) {
+        const Vec3 p = m.positions[v];
+        min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
+        max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
+      }
+    double edges = 0;
+    for (const Triangle& t : m.triangles) edges += length(m.positions[t[1]] - m.positions[t[0]]);
+    const double per_cell = 1 / std::max(edges / static_cast<double>(F), 1e-12);
+    const Vec3 extent = max - min;
+    nx = static_cast<int>(extent.x * per_cell) + 1;
+    ny = static_cast<int>(extent.y * per_cell) + 1;
+    nz = static_cast<int>(extent.z * per_cell) + 1;
+    auto index = [&](double v, double lo, int n) { return std::min(static_cast<int>((v - lo) * per_cell), n - 1); };
+    box.resize(F);
+    std::vector<std::array<int, 6>> range(F);  // cell ranges x0, x1, y0, y1, z0, z1
+    start.assign(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
+    for (std::uint32_t f = 0; f < F; ++f) {
+      Vec3 a = m.positions[m.triangles[f][0]], b = a;
+      for (std::uint32_t v : m.triangles[f]) {
+        const Vec3 p = m.positions[v];
+        a = {std::min(a.x, p.x), std::min(a.y, p.y), std::min(a.z, p.z)};
+        b = {std::max(b.x, p.x), std::max(b.y, p.y), std::max(b.z, p.z)};
+      }
+      box[f] = {a, b};
+      range[f] = {index(a.x, min.x, nx), index(b.x, min.x, nx), index(a.y, min.y, ny),
+                  index(b.y, min.y, ny), index(a.z, min.z, nz), index(b.z, min.z, nz)};
+      for (int z = range[f][4]; z <= range[f][5]; ++z)
+        for (int y = range[f][2]; y <= range[f][3]; ++y)
+          for (int x = range[f][0]; x <= range[f][1]; ++x) ++start[cell(x, y, z) + 1];
     }
-    box[f] = {a, b};
-    range[f] = {index(a.x, min.x, nx), index(b.x, min.x, nx), index(a.y, min.y, ny),
-                index(b.y, min.y, ny), index(a.z, min.z, nz), index(b.z, min.z, nz)};
-    for (int z = range[f][4]; z <= range[f][5]; ++z)
-      for (int y = range[f][2]; y <= range[f][3]; ++y)
-        for (int x = range[f][0]; x <= range[f][1]; ++x) ++start[(static_cast<std::size_t>(z) * ny + y) * nx + x + 1];
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    items.resize(start.back());
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t f = 0; f < F; ++f)
+      for (int z = range[f][4]; z <= range[f][5]; ++z)
+        for (int y = range[f][2]; y <= range[f][3]; ++y)
+          for (int x = range[f][0]; x <= range[f][1]; ++x)
+            items[fill[cell(x, y, z)]++] = {range[f][0], range[f][2], range[f][4], f};
   }
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  std::vector<Entry> items(start.back());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::uint32_t f = 0; f < F; ++f)
-    for (int z = range[f][4]; z <= range[f][5]; ++z)
-      for (int y = range[f][2]; y <= range[f][3]; ++y)
-        for (int x = range[f][0]; x <= range[f][1]; ++x)
-          items[fill[(static_cast<std::size_t>(z) * ny + y) * nx + x]++] = {range[f][0], range[f][2], range[f][4], f};
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        const std::size_t c = (static_cast<std::size_t>(z) * ny + y) * nx + x;
-        for (std::uint32_t i = start[c]; i < start[c + 1]; ++i)
-          for (std::uint32_t j = i + 1; j < start[c + 1]; ++j) {
-            const Entry& ea = items[i];
-            const Entry& eb = items[j];
-            if (std::max(ea.x, eb.x) != x || std::max(ea.y, eb.y) != y || std::max(ea.z, eb.z) != z)
-              continue;  // tested in another cell, or the boxes are apart
-            const Box& ba = box[ea.f];
-            const Box& bb = box[eb.f];
-            if (std::max(ba.lo.x, bb.lo.x) > std::min(ba.hi.x, bb.hi.x) ||
-                std::max(ba.lo.y, bb.lo.y) > std::min(ba.hi.y, bb.hi.y) ||
-                std::max(ba.lo.z, bb.lo.z) > std::min(ba.hi.z, bb.hi.z))
-              continue;  // boxes apart
-            const Triangle& ta = m.triangles[ea.f];
-            const Triangle& tb = m.triangles[eb.f];
-            bool shared = false;
-            for (std::uint32_t u : ta)
-              for (std::uint32_t v : tb) shared |= u == v;
-            if (shared) continue;  // neighbours touch by construction
-            const std::array<Vec3, 3> a = {m.positions[ta[0]], m.positions[ta[1]], m.positions[ta[2]]};
-            const std::array<Vec3, 3> b = {m.positions[tb[0]], m.positions[tb[1]], m.positions[tb[2]]};
-            if (!apart(a, b))
+
+  // Whether two triangles listed in cell (x, y, z) are tested there and intersect.
+  bool intersect_here(const Mesh& m, const Entry& ea, const Entry& eb, int x, int y, int z) const {
+    if (std::max(ea.x, eb.x) != x || std::max(ea.y, eb.y) != y || std::max(ea.z, eb.z) != z)
+      return false;  // tested in another cell, or the boxes are apart
+    const Box& ba = box[ea.f];
+    const Box& bb = box[eb.f];
+    if (std::max(ba.lo.x, bb.lo.x) > std::min(ba.hi.x, bb.hi.x) ||
+        std::max(ba.lo.y, bb.lo.y) > std::min(ba.hi.y, bb.hi.y) ||
+        std::max(ba.lo.z, bb.lo.z) > std::min(ba.hi.z, bb.hi.z))
+      return false;  // boxes apart
+    const Triangle& ta = m.triangles[ea.f];
+    const Triangle& tb = m.triangles[eb.f];
+    bool shared = false;
+    for (std::uint32_t u : ta)
+      for (std::uint32_t v : tb) shared |= u == v;
+    if (shared) return false;  // neighbours touch by construction
+    const std::array<Vec3, 3> a = {m.positions[ta[0]], m.positions[ta[1]], m.positions[ta[2]]};
+    const std::array<Vec3, 3> b = {m.positions[tb[0]], m.positions[tb[1]], m.positions[tb[2]]};
+    return !apart(a, b);
+  }
+};
+
+}  // namespace
+
+std::string check_no_self_intersections(const Mesh& m) {
+  if (m.triangles.empty()) return {};
+  const TriangleGrid grid(m);
+  for (int z = 0; z < grid.nz; ++z)
+    for (int y = 0; y < grid.ny; ++y)
+      for (int x = 0; x < grid.nx; ++x) {
+        const std::size_t c = grid.cell(x, y, z);
+        for (std::uint32_t i = grid.start[c]; i < grid.start[c + 1]; ++i)
+          for (std::uint32_t j = i + 1; j < grid.start[c + 1]; ++j) {
+            const auto& ea = grid.items[i];
+            const auto& eb = grid.items[j];
+            if (grid.intersect_here(m, ea, eb, x, y, z))
               return "triangles " + std::to_string(std::min(ea.f, eb.f)) + " and " +
                      std::to_string(std::max(ea.f, eb.f)) + " intersect";
           }
