@@ -11,6 +11,7 @@
 #include <cassert>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "rock/generate.hpp"
@@ -84,25 +85,37 @@ std::string check_features(const Polyhedron& p) {
   return {};
 }
 
-bool chip_corner(Polyhedron& p, std::uint32_t v, const std::array<double, 3>& t, double min_edge) {
-  // The three faces around v, and its three neighbours in ascending order.
+namespace {
+
+// A planned chip of corner v: the three faces around it, its neighbours in ascending order, and
+// the cut's points on the edges towards them.
+struct CornerCut {
   std::vector<std::size_t> around;
   std::vector<std::uint32_t> ns;
+  Vec3 q[3];
+};
+
+// Where the cut meets v's three edges (at fractions t of them), or nullopt when no well-shaped
+// cut fits: every angle of the cap and of the faces it shortens at least 30°, no edge shorter
+// than min_edge.
+std::optional<CornerCut> plan_cut(const Polyhedron& p, std::uint32_t v, const std::array<double, 3>& t,
+                                  double min_edge) {
+  CornerCut cut;
   for (std::size_t fi = 0; fi < p.faces.size(); ++fi) {
     const auto& f = p.faces[fi];
     const auto it = std::find(f.begin(), f.end(), v);
     if (it == f.end()) continue;
-    around.push_back(fi);
-    ns.push_back(f[(static_cast<std::size_t>(it - f.begin()) + 1) % f.size()]);
+    cut.around.push_back(fi);
+    cut.ns.push_back(f[(static_cast<std::size_t>(it - f.begin()) + 1) % f.size()]);
   }
-  if (around.size() != 3) return false;
-  std::sort(ns.begin(), ns.end());
+  if (cut.around.size() != 3) return std::nullopt;
+  std::sort(cut.ns.begin(), cut.ns.end());
   const Vec3 pv = p.vertices[v];
   Vec3 dir[3];
   double len[3], d[3];
   for (int i = 0; i < 3; ++i) {
-    dir[i] = normalize(p.vertices[ns[i]] - pv);
-    len[i] = length(p.vertices[ns[i]] - pv);
+    dir[i] = normalize(p.vertices[cut.ns[i]] - pv);
+    len[i] = length(p.vertices[cut.ns[i]] - pv);
     d[i] = t[i] * len[i];
   }
   // The smallest angle of the cut: at the cap's corners and where the cut meets each old face.
@@ -126,17 +139,44 @@ bool chip_corner(Polyhedron& p, std::uint32_t v, const std::array<double, 3>& t,
     // cap; equal distances along the three edges give a well-shaped one.
     const double mean = (d[0] + d[1] + d[2]) / 3;
     for (int i = 0; i < 3; ++i) d[i] = std::min(mean, 0.45 * std::min({len[0], len[1], len[2]}));
-    if (sharpest_corner(d) > kCos30) return false;
+    if (sharpest_corner(d) > kCos30) return std::nullopt;
   }
-  Vec3 q[3];
   for (int i = 0; i < 3; ++i) {
-    q[i] = pv + dir[i] * d[i];
-    if (len[i] - d[i] < min_edge) return false;
+    cut.q[i] = pv + dir[i] * d[i];
+    if (len[i] - d[i] < min_edge) return std::nullopt;
   }
   for (int i = 0; i < 3; ++i)
-    if (length(q[i] - q[(i + 1) % 3]) < min_edge) return false;
+    if (length(cut.q[i] - cut.q[(i + 1) % 3]) < min_edge) return std::nullopt;
+  return cut;
+}
+
+// Replaces v by the cut: each face around it gets the two cut points in v's place, and the cap
+// closes the hole, counter-clockwise seen from outside (from the side v was on).
+void apply_cut(Polyhedron& p, std::uint32_t v, const CornerCut& cut, bool flipped) {
+  const std::uint32_t first = static_cast<std::uint32_t>(p.vertices.size());
+  for (const Vec3& x : cut.q) p.vertices.push_back(x);
+  auto cut_on = [&](std::uint32_t n) {
+    return first + static_cast<std::uint32_t>(std::find(cut.ns.begin(), cut.ns.end(), n) - cut.ns.begin());
+  };
+  for (std::size_t fi : cut.around) {
+    auto& f = p.faces[fi];
+    const std::size_t k = static_cast<std::size_t>(std::find(f.begin(), f.end(), v) - f.begin());
+    const std::uint32_t prev = f[(k + f.size() - 1) % f.size()], next = f[(k + 1) % f.size()];
+    f[k] = cut_on(prev);  // … prev → (cut on v–prev) → (cut on v–next) → next …
+    f.insert(f.begin() + static_cast<std::ptrdiff_t>(k) + 1, cut_on(next));
+  }
+  p.faces.push_back(flipped ? std::vector<std::uint32_t>{first, first + 2, first + 1}
+                            : std::vector<std::uint32_t>{first, first + 1, first + 2});
+}
+
+}  // namespace
+
+bool chip_corner(Polyhedron& p, std::uint32_t v, const std::array<double, 3>& t, double min_edge) {
+  const auto cut = plan_cut(p, v, t, min_edge);
+  if (!cut) return false;
+  const Vec3* q = cut->q;
   Vec3 normal = normalize(cross(q[1] - q[0], q[2] - q[0]));
-  const bool flipped = dot(normal, pv - q[0]) < 0;
+  const bool flipped = dot(normal, p.vertices[v] - q[0]) < 0;
   if (flipped) normal = normal * -1.0;
   // Only v may lie outside the cut, with a margin, and the origin must stay well inside: the
   // rock stays star-shaped about it.
@@ -146,22 +186,7 @@ bool chip_corner(Polyhedron& p, std::uint32_t v, const std::array<double, 3>& t,
   for (const auto& f : p.faces) used.insert(f.begin(), f.end());
   for (std::uint32_t w : used)
     if (w != v && dot(normal, p.vertices[w] - q[0]) > -margin) return false;
-
-  const std::uint32_t first = static_cast<std::uint32_t>(p.vertices.size());
-  for (const Vec3& x : q) p.vertices.push_back(x);
-  auto cut_on = [&](std::uint32_t n) {
-    return first + static_cast<std::uint32_t>(std::find(ns.begin(), ns.end(), n) - ns.begin());
-  };
-  for (std::size_t fi : around) {
-    auto& f = p.faces[fi];
-    const std::size_t k = static_cast<std::size_t>(std::find(f.begin(), f.end(), v) - f.begin());
-    const std::uint32_t prev = f[(k + f.size() - 1) % f.size()], next = f[(k + 1) % f.size()];
-    f[k] = cut_on(prev);  // … prev → (cut on v–prev) → (cut on v–next) → next …
-    f.insert(f.begin() + static_cast<std::ptrdiff_t>(k) + 1, cut_on(next));
-  }
-  // The cap: the cut triangle, counter-clockwise seen from outside (from the side v was on).
-  p.faces.push_back(flipped ? std::vector<std::uint32_t>{first, first + 2, first + 1}
-                            : std::vector<std::uint32_t>{first, first + 1, first + 2});
+  apply_cut(p, v, *cut, flipped);
   return true;
 }
 
