@@ -15,7 +15,7 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/lod.hpp"
-#include "rock/normals.hpp"
+#include "rock/vertex_buffer.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"

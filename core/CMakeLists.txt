@@ -8,6 +8,8 @@ add_library(rock_core STATIC
   src/inflate.cpp
   src/noise.cpp
   src/normals.cpp
+  src/topology.cpp
+  src/vertex_buffer.cpp
   src/mesh_stats.cpp
   src/shape.cpp
   src/material.cpp

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "rock/vertex_buffer.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/noise.hpp"

@@ -1,4 +1,5 @@
 // Levels of detail (rock/lod.hpp): the counts, the invariants of every level, the errors.
+#include "rock/vertex_buffer.hpp"
 #include "rock/lod.hpp"
 
 #include <gtest/gtest.h>

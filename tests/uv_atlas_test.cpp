@@ -11,7 +11,7 @@
 #include <set>
 
 #include "rock/generate.hpp"
-#include "rock/normals.hpp"
+#include "rock/vertex_buffer.hpp"
 #include "rock/params.hpp"
 
 namespace rock {

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
+#include "rock/vertex_buffer.hpp"
 #include "rock/collider.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <memory>
 
+#include "rock/vertex_buffer.hpp"
 #include "rock/export.hpp"
 
 namespace rock {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <optional>
 
-#include "rock/normals.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock {
 namespace {

@@ -1,5 +1,6 @@
 // UV atlas: cube-direction charts, the fold-over check, the smallest-rectangle turn and skyline
 // packing (see the header).
+#include "rock/topology.hpp"
 #include "rock/uv_atlas.hpp"
 
 #include <algorithm>

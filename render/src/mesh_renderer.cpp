@@ -14,7 +14,7 @@
 
 #include "rock/material.hpp"
 #include "rock/noise.hpp"
-#include "rock/normals.hpp"
+#include "rock/vertex_buffer.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/random.hpp"
 #include "rock/render/texture_bake.hpp"

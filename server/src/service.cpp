@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "rock/vertex_buffer.hpp"
 #include "rock/canonical_key.hpp"
 #include "rock/collider.hpp"
 #include "rock/export.hpp"

@@ -9,9 +9,9 @@
 #include <string>
 
 #include "rock/canonical_key.hpp"
-#include "rock/normals.hpp"
 #include "rock/params.hpp"
 #include "rock/physics.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock {
 

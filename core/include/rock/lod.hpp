@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "rock/mesh.hpp"
-#include "rock/normals.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock {
 

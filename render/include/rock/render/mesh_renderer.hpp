@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "rock/mesh.hpp"
-#include "rock/normals.hpp"
+#include "rock/vertex_buffer.hpp"
 #include "rock/render/preview_params.hpp"
 
 namespace rock::render {

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "rock/vertex_buffer.hpp"
 #include "rock/mesh.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/preview_params.hpp"

@@ -1,6 +1,6 @@
 // rock/render/texture_bake.hpp — the rock's material baked into its UV atlas as glTF PBR maps.
 //
-// MeshRenderer::bake draws every triangle of a textured vertex buffer (rock/normals.hpp, with an
+// MeshRenderer::bake draws every triangle of a textured vertex buffer (rock/vertex_buffer.hpp, with an
 // atlas from rock/uv_atlas.hpp) at its UVs with the preview's own material functions
 // (shaders/materials.glsl) evaluated at the surface point in object space, into three maps at
 // once: base colour (sRGB), the bumped normal in tangent space, and occlusion/roughness/metallic.
