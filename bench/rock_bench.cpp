@@ -15,13 +15,13 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/lod.hpp"
-#include "rock/vertex_buffer.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/png.hpp"
 #include "rock/render/texture_bake.hpp"
 #include "rock/uv_atlas.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace {
 

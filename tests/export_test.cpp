@@ -9,10 +9,10 @@
 #include <sstream>
 #include <thread>
 
-#include "rock/vertex_buffer.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/noise.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock {
 namespace {

@@ -1,5 +1,4 @@
 // Levels of detail (rock/lod.hpp): the counts, the invariants of every level, the errors.
-#include "rock/vertex_buffer.hpp"
 #include "rock/lod.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +10,7 @@
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock {
 namespace {

@@ -11,8 +11,8 @@
 #include <set>
 
 #include "rock/generate.hpp"
-#include "rock/vertex_buffer.hpp"
 #include "rock/params.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock {
 namespace {

@@ -12,11 +12,11 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
-#include "rock/vertex_buffer.hpp"
 #include "rock/collider.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/material.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock {
 namespace {

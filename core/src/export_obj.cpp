@@ -6,8 +6,8 @@
 #include <cstring>
 #include <memory>
 
-#include "rock/vertex_buffer.hpp"
 #include "rock/export.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock {
 namespace {

@@ -254,7 +254,9 @@ void triangulate_fan(Triangulation& T, const std::vector<Point2>& boundary, Poin
 void refine(Triangulation& T, const EncroachmentGrid& grid, std::size_t B, double unit, std::size_t max_points,
             std::vector<std::size_t>* encroached) {
   const double max_radius = 0.8 * unit;
-  const double cos_min_angle = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+  // cos 25°, correctly rounded, as a literal: no libm call in the geometry path (glibc's std::cos
+  // gave these very bits, so no rock changed).
+  constexpr double cos_min_angle = 0x1.d0079302dd767p-1;
   // A triangle whose circumcentre was refused stays refused until the next insertion changes the
   // mesh: an epoch per insertion instead of clearing a flag per triangle each time.
   std::vector<std::uint32_t> rejected;

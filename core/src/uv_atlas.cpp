@@ -1,6 +1,5 @@
 // UV atlas: cube-direction charts, the fold-over check, the smallest-rectangle turn and skyline
 // packing (see the header).
-#include "rock/topology.hpp"
 #include "rock/uv_atlas.hpp"
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 
 #include "rock/normals.hpp"
 #include "rock/random.hpp"
+#include "rock/topology.hpp"
 
 namespace rock {
 namespace {

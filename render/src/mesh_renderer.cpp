@@ -14,11 +14,11 @@
 
 #include "rock/material.hpp"
 #include "rock/noise.hpp"
-#include "rock/vertex_buffer.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/random.hpp"
 #include "rock/render/texture_bake.hpp"
 #include "rock/shape.hpp"
+#include "rock/vertex_buffer.hpp"
 #include "shaders_embedded.hpp"
 
 namespace rock::render {

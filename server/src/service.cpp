@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "rock/vertex_buffer.hpp"
 #include "rock/canonical_key.hpp"
 #include "rock/collider.hpp"
 #include "rock/export.hpp"
@@ -16,6 +15,7 @@
 #include "rock/render/preview_params.hpp"
 #include "rock/shape.hpp"
 #include "rock/uv_atlas.hpp"
+#include "rock/vertex_buffer.hpp"
 #include "rockd/embedded.hpp"
 #include "rockd/gzip.hpp"
 #include "rockd/logging.hpp"

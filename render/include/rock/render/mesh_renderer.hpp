@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "rock/mesh.hpp"
-#include "rock/vertex_buffer.hpp"
 #include "rock/render/preview_params.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock::render {
 

@@ -16,11 +16,11 @@
 #include <thread>
 #include <vector>
 
-#include "rock/vertex_buffer.hpp"
 #include "rock/mesh.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/preview_params.hpp"
 #include "rock/render/texture_bake.hpp"
+#include "rock/vertex_buffer.hpp"
 
 namespace rock::render {
 
