@@ -14,6 +14,7 @@ add_executable(rock_tests
   physics_test.cpp
   lod_test.cpp
   collider_test.cpp
+  schema_test.cpp
 )
 target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 gtest_discover_tests(rock_tests DISCOVERY_TIMEOUT 60)
@@ -27,7 +28,7 @@ add_test(NAME clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${
 add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
 
 if(ROCK_BUILD_RENDER AND ROCK_BUILD_CLI)
-  add_executable(render_tests render_test.cpp schema_test.cpp cli_schema_test.cpp)
+  add_executable(render_tests render_test.cpp preview_schema_test.cpp cli_schema_test.cpp)
   target_link_libraries(render_tests PRIVATE rock_render GTest::gtest_main PkgConfig::SPNG PkgConfig::XXHASH)
   target_compile_definitions(render_tests PRIVATE ROCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden" ROCKGEN_PATH="$<TARGET_FILE:rockgen>")
   add_dependencies(render_tests rockgen)
