@@ -156,20 +156,16 @@ int main(int argc, char** argv) {
   if (rock::texture_pixels(params.textures) > 0) {
 #ifdef ROCKGEN_WITH_RENDER
     if (!have_renderer("bake textures")) return 1;
-    rock::PreparedRock rock = rock::prepare_rock(mesh, params);
-    const rock::render::BakeParams bake = rock::render::bake_params(params);
-    rock::render::BakeTiming timing;
-    std::string gl_error;
-    const auto baked = renderer->bake(mesh, rock.vb, rock::vertex_occlusion(mesh), bake, &timing, &gl_error);
-    if (!gl_error.empty()) return fail("the textures could not be baked: " + gl_error);
-    rock.info.textures = rock::render::encode_maps(baked, &timing);
-    body = rock::encode(rock.vb, params.format, rock.info);
+    rock::render::RendererBaker baker(*renderer, !quiet);
+    auto textured = rock::encode_textured_rock(mesh, params, baker);
+    if (!textured) return fail("the textures could not be baked: " + baker.error);
+    body = std::move(*textured);
     if (!quiet)
       std::fprintf(stderr,
                    "rockgen: baked %d² maps into %zu charts (%.0f %% of the square) on %s: draw %.1f ms, "
                    "readback %.1f ms, dilation %.1f ms, PNG %.1f ms\n",
-                   bake.size, rock.atlas->charts.size(), 100 * rock::atlas_stats(mesh, *rock.atlas).utilisation,
-                   context->renderer().c_str(), timing.draw_ms, timing.readback_ms, timing.dilate_ms, timing.encode_ms);
+                   baker.params.size, baker.charts, 100 * baker.utilisation, context->renderer().c_str(),
+                   baker.timing.draw_ms, baker.timing.readback_ms, baker.timing.dilate_ms, baker.timing.encode_ms);
 #else
     return fail("textures need the renderer, and this rockgen was built without it (ROCK_BUILD_RENDER=OFF)");
 #endif

@@ -398,21 +398,19 @@ namespace {
 // The generator version the texture hashes below were recorded with (as in golden_test.cpp).
 constexpr int kGoldenTextureVersion = 6;
 
-// A textured GLB made as rockgen and rockd make it: atlas, bake, PNG maps, export.
+// A textured GLB made as rockgen and rockd make it: the one textured pipeline, with this renderer.
 std::string textured_glb(const std::vector<RawParam>& raw, MeshRenderer& renderer) {
   const auto p = parse_params(raw);
   EXPECT_TRUE(p) << p.error().detail;
-  const Mesh mesh = generate(p.value());
-  PreparedRock rock = prepare_rock(mesh, p.value());
-  std::string gl_error;
-  const BakedMaps maps =
-      renderer.bake(mesh, rock.vb, vertex_occlusion(mesh), bake_params(p.value()), nullptr, &gl_error);
-  EXPECT_EQ(gl_error, "");
-  rock.info.textures = encode_maps(maps);
-  return encode(rock.vb, p.value().format, rock.info);
+  RendererBaker baker(renderer);
+  const auto glb = encode_textured_rock(generate(p.value()), p.value(), baker);
+  EXPECT_EQ(baker.error, "");
+  return glb.value_or("");
 }
 
-// On llvmpipe the baked maps are exact bytes, the same on every x86-64 machine: the renderer
+// On llvmpipe the baked maps are exact bytes, the same on every x86-64 machine and from rockd
+// and rockgen alike (these are the bytes rockd serves; rockgen drew with a 64³ granite texture
+// until both took kNoiseSize): the renderer
 // pins llvmpipe's code generation to SSE4.1 (gl_context.cpp), so FMA and vector width no longer
 // follow the CPU. On a GPU, or with the pin overridden, bytes differ and this test skips.
 TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
@@ -424,9 +422,9 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
     std::uint64_t hash;
   };
   const Case cases[] = {
-      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x4af1dee00e174289ull},
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xf528ce414748c08ull},
-      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x3c107177943f113bull},
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x660967f7960e878ull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x4c5e43fd057fa2b0ull},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x5a305337204e740dull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

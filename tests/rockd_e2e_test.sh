@@ -26,6 +26,14 @@ for fmt in glb gltf obj; do
   "$rockgen" -q --seed 11 --base octa --iterations 4 -o "$dir/cli.$fmt"
   cmp "$dir/http.$fmt" "$dir/cli.$fmt" || fail "$fmt body differs from rockgen's"
 done
+# The renderer's bytes too: a textured GLB and a preview, from rockd's render pool and from
+# rockgen's own renderer (they once drew with different granite textures).
+curl -sf "$base/rock?seed=11&iterations=3&textures=256" -o "$dir/http-textured.glb" || fail "GET textured"
+"$rockgen" -q --seed 11 --iterations 3 --textures 256 -o "$dir/cli-textured.glb"
+cmp "$dir/http-textured.glb" "$dir/cli-textured.glb" || fail "the textured GLB differs from rockgen's"
+curl -sf "$base/rock/preview.png?seed=11&iterations=3&width=128&height=96" -o "$dir/http.png" || fail "GET preview"
+"$rockgen" -q --seed 11 --iterations 3 --width 128 --height 96 --preview "$dir/cli.png"
+cmp "$dir/http.png" "$dir/cli.png" || fail "the preview differs from rockgen's"
 # The access log is one JSON object per line.
 grep '"msg":"request"' "$dir/log" | head -1 | node -e 'JSON.parse(require("fs").readFileSync(0,"utf8"))' || fail "access log is not JSON"
 

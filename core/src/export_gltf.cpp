@@ -628,4 +628,14 @@ std::string encode_rock(const Mesh& mesh, const Params& params) {
   return encode(rock.vb, params.format, rock.info);
 }
 
+std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& params, TextureBaker& baker) {
+  PreparedRock rock = prepare_rock(mesh, params);
+  if (!rock.atlas) return encode(rock.vb, params.format, rock.info);  // OBJ has no place for maps
+  auto vb = std::make_shared<const VertexBuffer>(std::move(rock.vb));
+  auto maps = baker.bake(mesh, vb, *rock.atlas, params);
+  if (!maps) return std::nullopt;
+  rock.info.textures = std::move(*maps);
+  return encode(*vb, params.format, rock.info);
+}
+
 }  // namespace rock

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "rock/occlusion.hpp"
 #include "rock/render/png.hpp"
 
 namespace rock::render {
@@ -47,6 +48,19 @@ TextureMaps encode_maps(const BakedMaps& maps, BakeTiming* timing) {
   if (timing)
     timing->encode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+std::optional<TextureMaps> RendererBaker::bake(const Mesh& mesh, std::shared_ptr<const VertexBuffer> vb,
+                                               const UvAtlas& atlas, const Params& rock) {
+  params = bake_params(rock);
+  timing = {};
+  const BakedMaps baked = renderer_.bake(mesh, *vb, vertex_occlusion(mesh), params, &timing, &error);
+  if (!error.empty()) return std::nullopt;
+  if (measure_atlas_) {
+    charts = atlas.charts.size();
+    utilisation = atlas_stats(mesh, atlas).utilisation;
+  }
+  return encode_maps(baked, &timing);
 }
 
 }  // namespace rock::render

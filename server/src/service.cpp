@@ -115,6 +115,32 @@ void send_body(const httplib::Request& req, httplib::Response& res, const BodyPt
                            });
 }
 
+// rockd's texture baker: the bake on a render thread of the pool, waiting at most `wait`. The
+// thread may outlive the wait, so it gets the mesh and buffer as shared owners. After a failed
+// bake, `outcome` and `detail` say why.
+class PoolBaker final : public rock::TextureBaker {
+ public:
+  PoolBaker(rock::render::RenderPool& pool, std::shared_ptr<const rock::Mesh> mesh,
+            std::shared_ptr<const std::vector<float>> occlusion, std::chrono::milliseconds wait)
+      : pool_(pool), mesh_(std::move(mesh)), occlusion_(std::move(occlusion)), wait_(wait) {}
+  std::optional<rock::TextureMaps> bake(const rock::Mesh&, std::shared_ptr<const rock::VertexBuffer> vb,
+                                        const rock::UvAtlas&, const rock::Params& params) override {
+    auto baked = pool_.bake(mesh_, std::move(vb), occlusion_, rock::render::bake_params(params), wait_);
+    outcome = baked.outcome;
+    detail = baked.detail;
+    if (baked.outcome != rock::render::RenderOutcome::ok) return std::nullopt;
+    return rock::render::encode_maps(baked.maps);
+  }
+  rock::render::RenderOutcome outcome = rock::render::RenderOutcome::ok;
+  std::string detail;
+
+ private:
+  rock::render::RenderPool& pool_;
+  std::shared_ptr<const rock::Mesh> mesh_;
+  std::shared_ptr<const std::vector<float>> occlusion_;
+  std::chrono::milliseconds wait_;
+};
+
 }  // namespace
 
 std::string route_of(const std::string& path) {
@@ -397,14 +423,10 @@ RockService::Outcome RockService::rock_file(const RockRequest& rock, const MeshP
   if (rock.texture_pixels == 0) {
     body->bytes = rock::encode_rock(*mesh, params);
   } else {
-    rock::PreparedRock prepared = rock::prepare_rock(*mesh, params);
-    auto vb = std::make_shared<const rock::VertexBuffer>(std::move(prepared.vb));
-    auto baked = renderer_->bake(mesh, vb, occlusion_for(*mesh, rock.key.hex()), rock::render::bake_params(params),
-                                 config_.render_wait);
-    if (baked.outcome != rock::render::RenderOutcome::ok)
-      return render_trouble(baked.outcome, baked.detail, "textures " + identity_key);
-    prepared.info.textures = rock::render::encode_maps(baked.maps);
-    body->bytes = rock::encode(*vb, params.format, prepared.info);
+    PoolBaker baker(*renderer_, mesh, occlusion_for(*mesh, rock.key.hex()), config_.render_wait);
+    auto textured = rock::encode_textured_rock(*mesh, params, baker);
+    if (!textured) return render_trouble(baker.outcome, baker.detail, "textures " + identity_key);
+    body->bytes = std::move(*textured);
   }
   body->content_type = std::string(rock::mime_type(params.format));
   body->etag = "\"" + identity_key + "\"";

@@ -5,6 +5,7 @@
 // parameter text and the key: glTF in asset.extras.rockd, OBJ in its header comment.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -63,8 +64,24 @@ std::string encode(const VertexBuffer& vb, Format format, const ExportInfo& info
 
 // The whole last leg for a generated mesh: vertex buffer for params.normals, its rigid body at
 // params.density, then params.format. A textured rock encoded here carries its UVs and tangents
-// but no maps: baking needs the renderer (render/texture_baker.hpp).
+// but no maps: baking needs the renderer (encode_textured_rock).
 std::string encode_rock(const Mesh& mesh, const Params& params);
+
+// What bakes a textured rock's maps: the renderer, behind this interface so that the core knows
+// no GL (render/'s RendererBaker on the caller's thread for rockgen and the tests; rockd's over
+// its render pool). The maps of `vb` (a prepared rock's vertex buffer, with `atlas`'s UVs and
+// tangents), or nullopt when they could not be made: the baker keeps why. `vb` is shared so that
+// a baker may hand it to another thread that outlives the call.
+class TextureBaker {
+ public:
+  virtual ~TextureBaker() = default;
+  virtual std::optional<TextureMaps> bake(const Mesh& mesh, std::shared_ptr<const VertexBuffer> vb,
+                                          const UvAtlas& atlas, const Params& params) = 0;
+};
+
+// The textured rock's file (params.textures > 0): prepare_rock, the baker's maps, encode. The one
+// textured pipeline; nullopt when the baker failed.
+std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& params, TextureBaker& baker);
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info);
 std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info);

@@ -29,10 +29,16 @@ struct RenderTiming {
   double upload_ms = 0, draw_ms = 0, readback_ms = 0;
 };
 
+// The granite texture's size (texels a side, RGBA): one for every renderer, since the material's
+// noise is sampled from it and so decides the preview's and the baked maps' bytes. rockgen once
+// drew with 64³ and rockd with 128³, so their textured files and previews differed.
+constexpr int kNoiseSize = 128;
+
 class MeshRenderer {
  public:
   // nullptr with *error when the context lacks what is needed (shaders that fail to compile …).
-  static std::unique_ptr<MeshRenderer> create(std::string* error, int noise_size = 64);
+  // Another noise_size is for benchmarks only: it changes the images.
+  static std::unique_ptr<MeshRenderer> create(std::string* error, int noise_size = kNoiseSize);
   ~MeshRenderer();
 
   // Frames the mesh's bounding box from yaw/pitch and draws it. An empty mesh draws the background.

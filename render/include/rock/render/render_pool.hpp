@@ -37,8 +37,8 @@ class RenderPool {
  public:
   struct Options {
     std::size_t threads = 1;
-    std::size_t queue = 16;  // jobs waiting beyond the running ones before 503
-    int noise_size = 128;    // granite texture: 128³ RGBA
+    std::size_t queue = 16;       // jobs waiting beyond the running ones before 503
+    int noise_size = kNoiseSize;  // granite texture (another size changes the images)
   };
   struct Result {
     std::string png;  // empty unless outcome == ok

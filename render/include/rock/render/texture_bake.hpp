@@ -10,6 +10,9 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "rock/export.hpp"
@@ -46,5 +49,26 @@ void dilate(std::vector<Image*> maps, const std::vector<std::uint8_t>& covered, 
 
 // The three maps as PNG files (RGB; the level of compression is the previews').
 TextureMaps encode_maps(const BakedMaps& maps, BakeTiming* timing = nullptr);
+
+// The baker of one renderer on the caller's thread (rockgen, the tests): the mesh's occlusion,
+// the bake, the PNG maps. After a bake: `error` (GL's, empty when it succeeded), `timing`, and
+// the atlas's charts and utilisation when `measure_atlas` is set.
+class RendererBaker final : public TextureBaker {
+ public:
+  explicit RendererBaker(MeshRenderer& renderer, bool measure_atlas = false)
+      : renderer_(renderer), measure_atlas_(measure_atlas) {}
+  std::optional<TextureMaps> bake(const Mesh& mesh, std::shared_ptr<const VertexBuffer> vb, const UvAtlas& atlas,
+                                  const Params& params) override;
+
+  std::string error;
+  BakeTiming timing;
+  BakeParams params;
+  std::size_t charts = 0;
+  double utilisation = 0;
+
+ private:
+  MeshRenderer& renderer_;
+  bool measure_atlas_;
+};
 
 }  // namespace rock::render
