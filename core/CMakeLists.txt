@@ -20,6 +20,7 @@ add_library(rock_core STATIC
   src/chip.cpp
   src/polygon_mesh.cpp
   src/generate.cpp
+  src/export.cpp
   src/export_gltf.cpp
   src/export_obj.cpp
   src/uv_atlas.cpp
