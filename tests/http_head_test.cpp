@@ -126,8 +126,9 @@ TEST(HttpHead, WhatIsNoHttpIsRefusedBeforeItsHeadEnds) {
   EXPECT_TRUE(refuse_early("GET /\0"s, 0));                        // a NUL
   EXPECT_FALSE(refuse_early("GET / HTTP/1.1\r", 0));               // a CR whose LF may follow
   EXPECT_FALSE(refuse_early("GET / HTTP/1.1\r\nHost: x\r\n", 0));  // a head on its way
-  EXPECT_EQ(refuse_unfinished(std::string(9000, 'a')).status, 414);
-  EXPECT_EQ(refuse_unfinished("GET / HTTP/1.1\r\nX: " + std::string(60000, 'a')).status, 431);
+  EXPECT_EQ(refuse_unfinished(std::string(9000, 'a'))->status, 414);
+  EXPECT_EQ(refuse_unfinished("GET / HTTP/1.1\r\nX: " + std::string(60000, 'a'))->status, 431);
+  EXPECT_FALSE(refuse_unfinished("GET / HTTP/1.1\r\nX: " + std::string(40000, 'a')));  // may still end
 }
 
 }  // namespace

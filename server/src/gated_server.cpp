@@ -97,17 +97,14 @@ bool wait_for(int fd, short events, std::chrono::milliseconds timeout) {
 // take minutes to drain: progress is the queue shrinking, as nginx's send_timeout counts it.
 bool wait_writable(int fd, std::chrono::milliseconds timeout) {
   const auto slice = std::min(timeout, std::chrono::milliseconds(250));
-  auto last_progress = Clock::now();
+  const auto start = Clock::now();
   std::size_t queued = queued_bytes(fd);
   while (!wait_for(fd, POLLOUT, slice)) {
     const std::size_t now_queued = queued_bytes(fd);
-    if (now_queued < queued) {
-      last_progress = Clock::now();
-      // Room for at least this much: write it instead of waiting for the half-empty mark.
-      return true;
-    }
+    // Room for at least what left: write it instead of waiting for the half-empty mark.
+    if (now_queued < queued) return true;
     queued = now_queued;
-    if (Clock::now() - last_progress >= timeout) return false;
+    if (Clock::now() - start >= timeout) return false;
   }
   return true;
 }
@@ -354,6 +351,7 @@ class GateStream final : public httplib::Stream {
 class GatedServer::Gate {
  public:
   Gate(GatedServer& server, const GateConfig& config) : server_(server), config_(config) {
+    limits_.max_head = config_.max_head_bytes;
     epoll_ = epoll_create1(EPOLL_CLOEXEC);
     wake_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
     epoll_event ev{};
@@ -621,13 +619,9 @@ class GatedServer::Gate {
       const std::size_t end = http::head_end(bytes, c->scanned);
       if (end == std::string_view::npos) {
         c->scanned = bytes.size();
-        if (bytes.size() > config_.max_head_bytes ||
-            (bytes.find('\n') == std::string_view::npos && bytes.size() > limits_.max_target + 32)) {
+        if (const auto r = http::refuse_unfinished(bytes, limits_)) {
           ++oversize_;
-          const http::Refusal r = http::refuse_unfinished(bytes, limits_);
-          refuse(c, {r.status, r.status == 431 ? "the request head is larger than " +
-                                                     std::to_string(config_.max_head_bytes / 1024) + " KiB"
-                                               : r.detail});
+          refuse(c, *r);
           return false;
         }
         if (c->peer_done) return finish(take_parked(c)), false;  // gone before finishing its request

@@ -112,11 +112,14 @@ std::optional<Refusal> refuse_early(std::string_view bytes, std::size_t from) {
   return std::nullopt;
 }
 
-Refusal refuse_unfinished(std::string_view bytes, const Limits& limits) {
-  const std::size_t line = bytes.find('\n');
-  if (line == std::string_view::npos || line > limits.max_target + 32)
-    return {414, "the request target is longer than " + std::to_string(limits.max_target) + " bytes"};
-  return {431, "the request head is larger than " + std::to_string(bytes.size() / 1024) + " KiB"};
+std::optional<Refusal> refuse_unfinished(std::string_view bytes, const Limits& limits) {
+  // The request line's own slack beyond the target: method, two spaces and the version.
+  const std::size_t line = bytes.find('\n'), longest_line = limits.max_target + 32;
+  if (line == std::string_view::npos ? bytes.size() > longest_line : line > longest_line)
+    return Refusal{414, "the request target is longer than " + std::to_string(limits.max_target) + " bytes"};
+  if (bytes.size() > limits.max_head)
+    return Refusal{431, "the request head is larger than " + std::to_string(limits.max_head / 1024) + " KiB"};
+  return std::nullopt;
 }
 
 namespace {

@@ -28,6 +28,7 @@ struct Limits {
   std::size_t max_field_line = 8192;        // one field line with its CRLF; longer is 431
   std::size_t max_fields = 100;             // field lines; more is 431
   std::size_t max_field_bytes = 32 * 1024;  // name + value + 4 over all fields; more is 431
+  std::size_t max_head = 48 * 1024;         // a whole head; a longer one that has not ended is 431
 };
 
 // A head that cannot be served: the status to answer and a sentence saying why. The connection
@@ -58,9 +59,10 @@ std::size_t leading_empty_lines(std::string_view bytes);
 // instead of waiting for a blank line that may never come.
 std::optional<Refusal> refuse_early(std::string_view bytes, std::size_t from);
 
-// What a head that has not ended within `max_head` bytes is refused with: 414 while the request
-// line itself is that long, else 431.
-Refusal refuse_unfinished(std::string_view bytes, const Limits& limits = {});
+// What a head still arriving is refused with once it is too long to be one: 414 as soon as its
+// request line has passed the target limit without ending, 431 past `max_head`; nullopt while
+// it may still end in time.
+std::optional<Refusal> refuse_unfinished(std::string_view bytes, const Limits& limits = {});
 
 // Parses and checks a complete head, as head_end() delimits it.
 std::variant<Head, Refusal> parse_head(std::string_view head, const Limits& limits = {});
