@@ -60,12 +60,13 @@ TEST(HandlerFuzz, MutatedQueriesGetAKnownStatusAndProblemJson) {
     if (rng.below(4) == 0) req.headers.emplace("Accept", rng.below(2) ? "model/obj" : "text/html");
     if (rng.below(4) == 0) req.headers.emplace("Accept-Encoding", "gzip");
     httplib::Response res;
+    rockd::RequestScope scope;  // as on a worker
     if (req.path == "/rock.json")
-      service.handle_rock_json(req, res);
+      service.handle_rock_json(req, res, scope);
     else if (req.path == "/rock/preview.png")
-      service.handle_preview(req, res);
+      service.handle_preview(req, res, scope);
     else
-      service.handle_rock(req, res);
+      service.handle_rock(req, res, scope);
     ++statuses[res.status];
     ASSERT_TRUE(res.status == 200 || res.status == 400 || res.status == 406 || res.status == 503)
         << req.target << " → " << res.status;

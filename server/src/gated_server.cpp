@@ -51,16 +51,18 @@ const std::size_t kInlineCapacity = std::string().capacity();
 // client cannot keep the gate from the others.
 constexpr int kInlineRounds = 8;
 
-// The request this thread is processing: whether it runs on the gate's thread (inline), whether
-// its handler deferred it to a worker, the owner of the body it answers with, and what is to be
-// done once its answer has left (or the client stopped taking it).
-struct RequestState {
-  bool inline_attempt = false;
-  bool deferred = false;
-  std::shared_ptr<const void> owner;
-  std::function<void(std::uint64_t)> when_sent;
+// The request this thread is processing, for the router and logger that httplib calls with its
+// fixed signature; set around each process_request call and nowhere else.
+thread_local RequestScope* t_scope = nullptr;
+
+// Sets t_scope for one process_request call.
+class ScopeGuard {
+ public:
+  explicit ScopeGuard(RequestScope& scope) { t_scope = &scope; }
+  ~ScopeGuard() { t_scope = nullptr; }
+  ScopeGuard(const ScopeGuard&) = delete;
+  ScopeGuard& operator=(const ScopeGuard&) = delete;
 };
-thread_local RequestState t_request;
 
 // A complete answer written by the gate itself, for requests that never reach a worker. Every
 // one of them closes its connection.
@@ -246,7 +248,8 @@ struct Connection {
 // same way as on the gate, and the gate writes the rest as the client reads it.
 class GateStream final : public httplib::Stream {
  public:
-  GateStream(Connection& c, const GateConfig& config, bool on_gate) : c_(c), config_(config), on_gate_(on_gate) {}
+  GateStream(Connection& c, const GateConfig& config, const RequestScope& scope)
+      : c_(c), config_(config), scope_(scope), on_gate_(scope.on_gate_thread()) {}
 
   bool is_readable() const override { return c_.pos < c_.request_end; }
   bool is_writable() const override { return !broken_; }
@@ -260,7 +263,7 @@ class GateStream final : public httplib::Stream {
   }
 
   ssize_t write(const char* ptr, size_t size) override {
-    if (t_request.deferred) return static_cast<ssize_t>(size);  // a worker answers this request
+    if (scope_.deferred()) return static_cast<ssize_t>(size);  // a worker answers this request
     if (broken_) {
       dropped_ += size;
       return -1;
@@ -272,7 +275,7 @@ class GateStream final : public httplib::Stream {
       return static_cast<ssize_t>(size);
     }
     iovec iov[2] = {{out_.data(), out_.size()}, {const_cast<char*>(ptr), size}};
-    const bool keep = on_gate_ || (size > kSmallWrite && t_request.owner) || c_.has_unsent();
+    const bool keep = on_gate_ || (size > kSmallWrite && scope_.owner()) || c_.has_unsent();
     const bool ok = keep ? send_or_keep(iov, 2) : send_all(c_.fd, iov, 2, config_.write_timeout);
     if (!ok) {
       broken_ = true;
@@ -284,7 +287,7 @@ class GateStream final : public httplib::Stream {
 
   // Sends what is still buffered; false when the client stopped taking bytes.
   bool flush() {
-    if (!out_.empty() && !broken_ && !t_request.deferred) {
+    if (!out_.empty() && !broken_ && !scope_.deferred()) {
       iovec iov{out_.data(), out_.size()};
       const bool keep = on_gate_ || c_.has_unsent();
       if (!(keep ? send_or_keep(&iov, 1) : send_all(c_.fd, &iov, 1, config_.write_timeout))) {
@@ -328,9 +331,9 @@ class GateStream final : public httplib::Stream {
       const std::string_view rest(static_cast<const char*>(iov[i].iov_base) + skip, iov[i].iov_len - skip);
       sent -= skip;
       if (rest.empty()) continue;
-      if (i == count - 1 && iov[i].iov_len > kSmallWrite && t_request.owner) {
+      if (i == count - 1 && iov[i].iov_len > kSmallWrite && scope_.owner()) {
         c_.unsent_body = rest;
-        c_.unsent_owner = t_request.owner;
+        c_.unsent_owner = scope_.owner();
       } else {
         c_.unsent.append(rest);
       }
@@ -340,6 +343,7 @@ class GateStream final : public httplib::Stream {
 
   Connection& c_;
   const GateConfig& config_;
+  const RequestScope& scope_;
   const bool on_gate_;
   std::string out_;
   bool broken_ = false;
@@ -669,13 +673,13 @@ class GatedServer::Gate {
     const bool last = draining_ || stopping_ || c->served + 1 >= config_.keep_alive_max || !c->keep_alive;
     bool closed = false, ok, sent, deferred;
     {
-      t_request = {true, false, nullptr, nullptr};
-      GateStream stream(*c, config_, true);
+      RequestScope scope(true);
+      const ScopeGuard guard(scope);
+      GateStream stream(*c, config_, scope);
       ok = server_.process_request(stream, last, closed, nullptr);
       sent = stream.flush();
-      deferred = t_request.deferred;
-      if (!deferred) c->when_sent = std::move(t_request.when_sent);
-      t_request = {};
+      deferred = scope.deferred();
+      if (!deferred) c->when_sent = scope.take_when_sent();
     }
     if (deferred) {
       ++deferred_;
@@ -832,13 +836,13 @@ class GatedServer::Gate {
     bool closed = false, ok, sent;
     std::uint64_t dropped;
     {
-      t_request = {false, false, nullptr, nullptr};
-      GateStream stream(*c, config_, false);
+      RequestScope scope;
+      const ScopeGuard guard(scope);
+      GateStream stream(*c, config_, scope);
       ok = server_.process_request(stream, last, closed, nullptr);
       sent = stream.flush();
       dropped = stream.dropped();
-      c->when_sent = std::move(t_request.when_sent);
-      t_request = {};
+      c->when_sent = scope.take_when_sent();
     }
     ++c->served;
     c->pos = c->request_end;
@@ -925,17 +929,22 @@ void GatedServer::set_inline_filter(std::function<bool(std::string_view, std::st
   inline_filter_ = std::move(filter);
 }
 
-bool GatedServer::serving_inline() { return t_request.inline_attempt; }
-
-void GatedServer::defer_to_worker() {
-  if (t_request.inline_attempt) t_request.deferred = true;
+// httplib calls these two on the thread that runs process_request, where t_scope is set.
+void GatedServer::set_router(Router router) {
+  router_ = std::move(router);
+  set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    RequestScope& scope = *t_scope;
+    scope.routed_at = RequestScope::Clock::now();
+    return router_(req, res, scope) ? HandlerResponse::Handled : HandlerResponse::Unhandled;
+  });
 }
 
-void GatedServer::keep_until_sent(std::shared_ptr<const void> owner) { t_request.owner = std::move(owner); }
-
-void GatedServer::when_sent(std::function<void(std::uint64_t unsent)> done) { t_request.when_sent = std::move(done); }
-
-bool GatedServer::deferred() { return t_request.deferred; }
+void GatedServer::set_access_logger(AccessLogger logger) {
+  logger_ = std::move(logger);
+  set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+    logger_(req, res, *t_scope);
+  });
+}
 
 bool GatedServer::process_and_close_socket(socket_t sock) {
   gate_->admit(sock);

@@ -40,7 +40,7 @@ constexpr std::string_view kVendorPrefix = "/vendor/three/";
 // cached hit. `inline_ok`: the handler, run on the gate's thread, only parses, looks up and
 // sends, deferring to a worker (in obtain() and send_body()) whenever it would make something or
 // wait (GatedServer: inline requests).
-using Handler = void (RockService::*)(const httplib::Request&, httplib::Response&);
+using Handler = void (RockService::*)(const httplib::Request&, httplib::Response&, RequestScope&);
 struct Route {
   const char* path;
   Handler handler;
@@ -60,10 +60,6 @@ constexpr Route kRoutes[] = {
 };
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// When the current worker's request was routed; the logger runs on the same thread afterwards.
-thread_local Clock::time_point t_request_start;
-thread_local bool t_routed = false;
 
 // Whether an If-None-Match header names this ETag (weak comparison, RFC 9110 §13.1.2).
 bool etag_matches(const std::string& header, const std::string& etag) {
@@ -91,8 +87,9 @@ std::string canonical_query(const rock::Params& p) {
 }
 
 // Sends an immutable cached body: headers, then the bytes in chunks from the shared buffer.
-void send_body(const httplib::Request& req, httplib::Response& res, const BodyPtr& body, bool hit) {
-  if (GatedServer::serving_inline() && body->bytes.size() > kInlineBodyBytes) return GatedServer::defer_to_worker();
+void send_body(const httplib::Request& req, httplib::Response& res, RequestScope& scope, const BodyPtr& body,
+               bool hit) {
+  if (scope.on_gate_thread() && body->bytes.size() > kInlineBodyBytes) return scope.defer_to_worker();
   res.set_header("ETag", body->etag);
   res.set_header("Cache-Control", kImmutable);
   res.set_header("X-Cache", hit ? "HIT" : "MISS");
@@ -107,7 +104,7 @@ void send_body(const httplib::Request& req, httplib::Response& res, const BodyPt
   // The provider holds a reference, so an eviction during the send frees nothing.
   // One write of the whole rest: what the socket does not take at once, the gate writes from this
   // buffer as the client reads it (keep_until_sent), without a copy and without a worker.
-  GatedServer::keep_until_sent(body);
+  scope.keep_until_sent(body);
   res.set_content_provider(body->bytes.size(), body->content_type,
                            [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
                              sink.write(body->bytes.data() + offset, length);
@@ -192,11 +189,11 @@ RockService::Outcome RockService::overloaded() {
   return {Outcome::Kind::overloaded};
 }
 
-RockService::Outcome RockService::obtain(LruCache<Body>& cache, const std::string& cache_key,
+RockService::Outcome RockService::obtain(RequestScope& scope, LruCache<Body>& cache, const std::string& cache_key,
                                          const std::function<Outcome()>& produce) {
   if (BodyPtr hit = cache.get(cache_key)) return {Outcome::Kind::hit, std::move(hit)};
-  if (GatedServer::serving_inline()) {  // making it takes a worker
-    GatedServer::defer_to_worker();
+  if (scope.on_gate_thread()) {  // making it takes a worker
+    scope.defer_to_worker();
     return {Outcome::Kind::deferred};
   }
   auto flight = flights_.run(
@@ -214,10 +211,10 @@ RockService::Outcome RockService::obtain(LruCache<Body>& cache, const std::strin
   return *flight.value;
 }
 
-RockService::Outcome RockService::serve_made(LruCache<Body>& cache, const std::string& cache_key,
+RockService::Outcome RockService::serve_made(RequestScope& scope, LruCache<Body>& cache, const std::string& cache_key,
                                              const RockRequest& rock, std::size_t work,
                                              const std::function<Outcome(const MeshPtr&)>& make) {
-  return obtain(cache, cache_key, [&]() -> Outcome {
+  return obtain(scope, cache, cache_key, [&]() -> Outcome {
     const Admission::Slot slot = admission_.acquire(config_.queue_wait, work);
     if (!slot) return overloaded();
     const auto mesh = mesh_for(rock.params, rock.key.hex());
@@ -236,12 +233,13 @@ RockService::Outcome RockService::render_trouble(rock::render::RenderOutcome out
   return {Outcome::Kind::render_busy, nullptr, detail};
 }
 
-void RockService::answer(const httplib::Request& req, httplib::Response& res, const Outcome& outcome) const {
+void RockService::answer(const httplib::Request& req, httplib::Response& res, RequestScope& scope,
+                         const Outcome& outcome) const {
   using Kind = Outcome::Kind;
   switch (outcome.kind) {
     case Kind::hit:
     case Kind::made:
-      return send_body(req, res, outcome.body, outcome.kind == Kind::hit);
+      return send_body(req, res, scope, outcome.body, outcome.kind == Kind::hit);
     case Kind::deferred:
       return;  // a worker answers
     case Kind::overloaded:
@@ -352,7 +350,7 @@ bool RockService::renderer_ready(httplib::Response& res, const std::string& what
   return false;
 }
 
-void RockService::handle_rock(const httplib::Request& req, httplib::Response& res) {
+void RockService::handle_rock(const httplib::Request& req, httplib::Response& res, RequestScope& scope) {
   auto raw = parse_query(req.target);
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
   bool has_format = false;
@@ -390,12 +388,12 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
                     : rock.params.format == rock::Format::gltf ? Work::gltf
                                                                : Work::glb;
   auto identity = [&] {
-    return serve_made(cache_, identity_key, rock,
+    return serve_made(scope, cache_, identity_key, rock,
                       work_estimate(rock.triangles, work) + texture_work(rock.texture_pixels),
                       [&](const MeshPtr& mesh) { return rock_file(rock, mesh, identity_key); });
   };
-  if (!want_gzip) return answer(req, res, identity());
-  answer(req, res, obtain(cache_, identity_key + ".gz", [&]() -> Outcome {
+  if (!want_gzip) return answer(req, res, scope, identity());
+  answer(req, res, scope, obtain(scope, cache_, identity_key + ".gz", [&]() -> Outcome {
            const Outcome plain = identity();
            if (!plain.ok()) return plain;
            // Compressing is work too: admitted by its memory (the compressed bytes twice at most,
@@ -509,17 +507,17 @@ nlohmann::json RockService::embedded_lods_json(const rock::Params& params, const
   return out;
 }
 
-void RockService::handle_rock_json(const httplib::Request& req, httplib::Response& res) {
+void RockService::handle_rock_json(const httplib::Request& req, httplib::Response& res, RequestScope& scope) {
   const auto accepted = accept_query(req, res);
   if (!accepted) return;
   const RockRequest& rock = *accepted;
   const std::string host = link_host(req, config_.public_host);
   res.set_header("X-Rock-Key", rock.key.hex());
   const Outcome got =
-      serve_made(cache_, rock.key.hex() + ".json@" + host, rock, work_estimate(rock.triangles, Work::json),
+      serve_made(scope, cache_, rock.key.hex() + ".json@" + host, rock, work_estimate(rock.triangles, Work::json),
                  [&](const MeshPtr& mesh) { return rock_metadata(rock, *mesh, host); });
   if (got.ok()) res.set_header("Vary", "Host");
-  answer(req, res, got);
+  answer(req, res, scope, got);
 }
 
 // /rock.json's body: the key, the parameters, the measures of the mesh, its levels and links.
@@ -567,7 +565,7 @@ RockService::Outcome RockService::rock_metadata(const RockRequest& rock, const r
 
 // The collider alone, for physics engines on the server side: collider=hull (also when the query
 // leaves it at none) or box, as plain arrays or as OBJ.
-void RockService::handle_collider(const httplib::Request& req, httplib::Response& res) {
+void RockService::handle_collider(const httplib::Request& req, httplib::Response& res, RequestScope& scope) {
   const auto accepted = accept_query(req, res);
   if (!accepted) return;
   const RockRequest& rock = *accepted;
@@ -579,8 +577,8 @@ void RockService::handle_collider(const httplib::Request& req, httplib::Response
                            (kind == rock::ColliderKind::hull ? std::to_string(rock.params.hull_vertices) : "") +
                            (obj ? ".obj" : ".json");
   res.set_header("X-Rock-Key", rock.key.hex());
-  answer(req, res,
-         serve_made(cache_, rock.key.hex() + name, rock, work_estimate(rock.triangles, Work::collider),
+  answer(req, res, scope,
+         serve_made(scope, cache_, rock.key.hex() + name, rock, work_estimate(rock.triangles, Work::collider),
                     [&](const MeshPtr& mesh) { return collider_file(rock, *mesh, kind, obj, name); }));
 }
 
@@ -627,7 +625,7 @@ nlohmann::json RockService::renderer_state() const {
           {"noise_ms", renderer_->noise_ms()}};
 }
 
-void RockService::handle_healthz(const httplib::Request&, httplib::Response& res) {
+void RockService::handle_healthz(const httplib::Request&, httplib::Response& res, RequestScope&) {
   const auto c = cache_.stats();
   const auto pc = previews_.stats();
   const nlohmann::json j = {
@@ -681,7 +679,7 @@ nlohmann::json RockService::connections_json() const {
           {"limit", gate_->gate_config().max_connections}};
 }
 
-void RockService::handle_metrics(const httplib::Request&, httplib::Response& res) {
+void RockService::handle_metrics(const httplib::Request&, httplib::Response& res, RequestScope&) {
   Metrics::Snapshot s{};
   s.bodies = cache_.stats();
   s.previews = previews_.stats();
@@ -698,12 +696,12 @@ void RockService::handle_metrics(const httplib::Request&, httplib::Response& res
   res.set_content(metrics_.prometheus_text(s), "text/plain; version=0.0.4; charset=utf-8");
 }
 
-void RockService::handle_openapi(const httplib::Request&, httplib::Response& res) {
+void RockService::handle_openapi(const httplib::Request&, httplib::Response& res, RequestScope&) {
   res.set_header("Cache-Control", "public, max-age=3600");
   res.set_content(std::string(embedded::openapi_yaml), "application/yaml");
 }
 
-void RockService::handle_params(const httplib::Request&, httplib::Response& res) {
+void RockService::handle_params(const httplib::Request&, httplib::Response& res, RequestScope&) {
   // The schema changes only with the binary and the server's limits: cacheable for a while,
   // revalidated by a tag of its bytes.
   res.set_header("Cache-Control", "public, max-age=3600");
@@ -711,7 +709,7 @@ void RockService::handle_params(const httplib::Request&, httplib::Response& res)
   res.set_content(params_body_, "application/json");
 }
 
-void RockService::handle_preview(const httplib::Request& req, httplib::Response& res) {
+void RockService::handle_preview(const httplib::Request& req, httplib::Response& res, RequestScope& scope) {
   auto raw = parse_query(req.target);
   if (!raw) return send_problem(res, 400, raw.error().detail, raw.error().param);
   const auto [mesh_raw, preview_raw] = rock::render::split_preview_params(raw.value());
@@ -737,7 +735,7 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
   }
   if (!renderer_ready(res, "previews")) return;
   const std::size_t work = work_estimate(rock.triangles, Work::preview) + preview_pixels_work(view.width, view.height);
-  answer(req, res, serve_made(previews_, cache_key, rock, work, [&](const MeshPtr& mesh) {
+  answer(req, res, scope, serve_made(scope, previews_, cache_key, rock, work, [&](const MeshPtr& mesh) {
            return preview_image(rock, mesh, view, cache_key);
          }));
 }
@@ -757,12 +755,12 @@ RockService::Outcome RockService::preview_image(const RockRequest& rock, const M
   return {Outcome::Kind::made, std::move(body)};
 }
 
-void RockService::handle_gallery(const httplib::Request&, httplib::Response& res) {
+void RockService::handle_gallery(const httplib::Request&, httplib::Response& res, RequestScope&) {
   res.set_header("Cache-Control", "no-cache");
   res.set_content(std::string(embedded::gallery_html), "text/html; charset=utf-8");
 }
 
-void RockService::handle_vendor(const httplib::Request& req, httplib::Response& res) {
+void RockService::handle_vendor(const httplib::Request& req, httplib::Response& res, RequestScope& scope) {
   // The path as the client wrote it (req.target), not httplib's decoding of it: "%00", "%2e%2e"
   // or any other escape names no file here.
   const std::string_view target = std::string_view(req.target).substr(0, req.target.find('?'));
@@ -770,7 +768,7 @@ void RockService::handle_vendor(const httplib::Request& req, httplib::Response& 
   if (file == nullptr) return send_problem(res, 404, "no route " + req.path.substr(0, 200));
   res.set_header("Cache-Control", "public, max-age=86400");
   // Sent from the loaded file itself, which lives as long as the service (an owner that owns nothing).
-  GatedServer::keep_until_sent(std::shared_ptr<const void>(std::shared_ptr<void>(), file));
+  scope.keep_until_sent(std::shared_ptr<const void>(std::shared_ptr<void>(), file));
   res.set_content_provider(file->size(), "text/javascript; charset=utf-8",
                            [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
                              sink.write(file->data() + offset, length);
@@ -801,14 +799,13 @@ void RockService::install(GatedServer& server) {
     return std::any_of(std::begin(kRoutes), std::end(kRoutes),
                        [&](const Route& r) { return r.inline_ok && path == r.path; });
   });
-  server.set_logger([this](const httplib::Request& q, const httplib::Response& r) {
-    const double seconds = t_routed ? seconds_since(t_request_start) : 0.0;
-    if (t_routed) --active_;
-    t_routed = false;
-    if (GatedServer::deferred()) return;  // the worker that serves it records it
+  server.set_access_logger([this](const httplib::Request& q, const httplib::Response& r, RequestScope& scope) {
+    const double seconds = scope.routed_at ? seconds_since(*scope.routed_at) : 0.0;
+    if (scope.routed_at) --active_;
+    if (scope.deferred()) return;  // the worker that serves it records it
     record(q, r, seconds);
     // The access line waits for the answer to leave, so that it records the bytes really sent.
-    if (config_.access_log) GatedServer::when_sent(access_line(q, r, seconds));
+    if (config_.access_log) scope.when_sent(access_line(q, r, seconds));
   });
 
   // three.js for the gallery's 3D view, from the npm package (no CDN: the gallery works offline):
@@ -843,15 +840,13 @@ void RockService::install(GatedServer& server) {
     r.set_header("Access-Control-Max-Age", "86400");
   });
 
-  server.set_pre_routing_handler([this](const httplib::Request& q, httplib::Response& r) {
-    t_request_start = Clock::now();
-    t_routed = true;
+  server.set_router([this](const httplib::Request& q, httplib::Response& r, RequestScope& scope) {
     ++active_;
     if (draining_) {
       r.set_header("Connection", "close");
       r.set_header("Retry-After", "1");
       send_problem(r, 503, "rockd is shutting down");
-      return httplib::Server::HandlerResponse::Handled;
+      return true;
     }
     r.set_header("Access-Control-Allow-Origin", "*");
     r.set_header("Access-Control-Expose-Headers", "ETag, X-Cache, X-Rock-Key, Content-Disposition");
@@ -860,20 +855,20 @@ void RockService::install(GatedServer& server) {
                           (q.has_header("Content-Length") && q.get_header_value("Content-Length") != "0");
     if ((q.method == "GET" || q.method == "HEAD") && has_body) {
       send_problem(r, 400, q.method + " takes no request body");
-      return httplib::Server::HandlerResponse::Handled;
+      return true;
     }
     if (q.method == "GET" || q.method == "HEAD") {
       for (const Route& route : kRoutes)
         if (q.path == route.path) {
-          (this->*route.handler)(q, r);
-          return httplib::Server::HandlerResponse::Handled;
+          (this->*route.handler)(q, r, scope);
+          return true;
         }
       if (q.path.starts_with(kVendorPrefix)) {
-        handle_vendor(q, r);
-        return httplib::Server::HandlerResponse::Handled;
+        handle_vendor(q, r, scope);
+        return true;
       }
     }
-    return httplib::Server::HandlerResponse::Unhandled;
+    return false;
   });
   server.set_error_handler([](const httplib::Request& q, httplib::Response& r) {
     if (!r.body.empty() || r.status == 304) return;

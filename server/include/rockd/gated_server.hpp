@@ -29,7 +29,7 @@
 // Requests that are cheap to answer need no worker at all. For a GET or HEAD without a body whose
 // path the inline filter accepts, the gate runs httplib's request processing itself, on its own
 // thread, with a stream that never waits. A handler that finds it would have to wait (generate a
-// rock, render) calls defer_to_worker() and returns; the gate then drops whatever that attempt
+// rock, render) calls its RequestScope's defer_to_worker() and returns; the gate then drops whatever that attempt
 // produced and hands the request to a worker, as for every other request. A cached hit so costs
 // no thread hand-off, no epoll re-registration and no copy.
 #pragma once
@@ -41,6 +41,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string_view>
 
 namespace rockd {
@@ -77,6 +78,40 @@ struct GateStats {
   std::uint64_t deferred = 0;         // tried there, then handed to a worker
 };
 
+// One request as the gate runs it: where it runs, and what its handler asks of the gate. The
+// router and the access logger get it as an argument; httplib's own callbacks have a fixed
+// signature, so GatedServer carries it across them (the only place that knows how).
+class RequestScope {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit RequestScope(bool on_gate_thread = false) : on_gate_thread_(on_gate_thread) {}
+
+  // Whether it runs on the gate's thread, where nothing may wait.
+  bool on_gate_thread() const { return on_gate_thread_; }
+  // On the gate's thread: give this request to a worker instead (the handler returns; its answer
+  // and its call of the logger are discarded). On a worker it does nothing.
+  void defer_to_worker() {
+    if (on_gate_thread_) deferred_ = true;
+  }
+  bool deferred() const { return deferred_; }
+  // The owner of the body the answer is sent from, kept alive (instead of the body copied) while
+  // the gate writes what the socket did not take at once.
+  void keep_until_sent(std::shared_ptr<const void> owner) { owner_ = std::move(owner); }
+  const std::shared_ptr<const void>& owner() const { return owner_; }
+  // What to do once the answer has left, or the client stopped taking it; it gets the number of
+  // the answer's bytes that were never sent (0 when all were).
+  void when_sent(std::function<void(std::uint64_t unsent)> done) { when_sent_ = std::move(done); }
+  std::function<void(std::uint64_t)> take_when_sent() { return std::move(when_sent_); }
+  // When the router took the request; unset for requests it never saw (httplib's own 400s).
+  std::optional<Clock::time_point> routed_at;
+
+ private:
+  bool on_gate_thread_;
+  bool deferred_ = false;
+  std::shared_ptr<const void> owner_;
+  std::function<void(std::uint64_t)> when_sent_;
+};
+
 class GatedServer : public httplib::Server {
  public:
   explicit GatedServer(GateConfig config = {});
@@ -97,19 +132,14 @@ class GatedServer : public httplib::Server {
   // Which requests the gate may try on its own thread (method "GET" or "HEAD", the path without
   // its query); none until this is set. Set before listening.
   void set_inline_filter(std::function<bool(std::string_view method, std::string_view path)> filter);
-  // In a handler: whether this request runs on the gate's thread, where nothing may wait.
-  static bool serving_inline();
-  // In a handler running inline: give this request to a worker instead (the handler returns; its
-  // answer and its call of the logger are discarded).
-  static void defer_to_worker();
-  // In the logger: whether the request was deferred (a worker will serve and log it).
-  static bool deferred();
-  // In a handler: the owner of the body it answers with, kept alive (instead of the body copied)
-  // while the gate writes what the socket did not take at once.
-  static void keep_until_sent(std::shared_ptr<const void> owner);
-  // In the logger: what to do once the answer has left, or the client stopped taking it; it gets
-  // the number of the answer's bytes that were never sent (0 when all were).
-  static void when_sent(std::function<void(std::uint64_t unsent)> done);
+  // Runs first for every request that passed the gate; true when it answered, else httplib's
+  // own routing (Post, Options, …) takes it. Set before listening.
+  using Router = std::function<bool(const httplib::Request&, httplib::Response&, RequestScope&)>;
+  void set_router(Router router);
+  // Runs after every request httplib processed, a deferred attempt included (scope.deferred():
+  // its answer was dropped, and the worker that serves it runs the logger again).
+  using AccessLogger = std::function<void(const httplib::Request&, const httplib::Response&, RequestScope&)>;
+  void set_access_logger(AccessLogger logger);
 
  private:
   // Called by httplib's accept loop (through an inline task queue) for each accepted socket:
@@ -120,6 +150,8 @@ class GatedServer : public httplib::Server {
   friend class Gate;
   GateConfig config_;
   std::function<bool(std::string_view, std::string_view)> inline_filter_;
+  Router router_;
+  AccessLogger logger_;
   std::unique_ptr<Gate> gate_;
 };
 

@@ -75,17 +75,17 @@ class RockService {
   // The server's gate figures appear in /metrics and /healthz.
   void install(GatedServer& server);
 
-  void handle_rock(const httplib::Request& req, httplib::Response& res);
-  void handle_rock_json(const httplib::Request& req, httplib::Response& res);
-  void handle_healthz(const httplib::Request& req, httplib::Response& res);
-  void handle_metrics(const httplib::Request& req, httplib::Response& res);
-  void handle_openapi(const httplib::Request& req, httplib::Response& res);
-  void handle_params(const httplib::Request& req, httplib::Response& res);
-  void handle_preview(const httplib::Request& req, httplib::Response& res);
-  void handle_collider(const httplib::Request& req, httplib::Response& res);
-  void handle_gallery(const httplib::Request& req, httplib::Response& res);
+  void handle_rock(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
+  void handle_rock_json(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
+  void handle_healthz(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
+  void handle_metrics(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
+  void handle_openapi(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
+  void handle_params(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
+  void handle_preview(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
+  void handle_collider(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
+  void handle_gallery(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
   // GET /vendor/three/<path>: one of the three.js modules the gallery's 3D view loads, or 404.
-  void handle_vendor(const httplib::Request& req, httplib::Response& res);
+  void handle_vendor(const httplib::Request& req, httplib::Response& res, RequestScope& scope);
 
   // Counted by the access logger once the response is on its way.
   void record(const httplib::Request& req, const httplib::Response& res, double seconds);
@@ -147,17 +147,17 @@ class RockService {
   Outcome overloaded();
   // The body under `cache_key`: from the cache, from a flight already running, or made now by
   // `produce` (which must not throw on bad input: that is checked before).
-  Outcome obtain(LruCache<Body>& cache, const std::string& cache_key, const std::function<Outcome()>& produce);
+  Outcome obtain(RequestScope& scope, LruCache<Body>& cache, const std::string& cache_key, const std::function<Outcome()>& produce);
   // The one path of the rock routes: obtain(), where making means a slot for `work` bytes, the
   // rock's mesh, then `make` over it.
   using MeshPtr = std::shared_ptr<const rock::Mesh>;
-  Outcome serve_made(LruCache<Body>& cache, const std::string& cache_key, const RockRequest& rock, std::size_t work,
-                     const std::function<Outcome(const MeshPtr&)>& make);
+  Outcome serve_made(RequestScope& scope, LruCache<Body>& cache, const std::string& cache_key,
+                     const RockRequest& rock, std::size_t work, const std::function<Outcome(const MeshPtr&)>& make);
   // A render or bake that did not succeed, as an outcome (a failure is logged once, here).
   static Outcome render_trouble(rock::render::RenderOutcome outcome, const std::string& detail,
                                 const std::string& what);
   // Sends the body, or the problem the outcome is.
-  void answer(const httplib::Request& req, httplib::Response& res, const Outcome& outcome) const;
+  void answer(const httplib::Request& req, httplib::Response& res, RequestScope& scope, const Outcome& outcome) const;
   // The mesh of `params`: from the mesh cache, from a generation under way, or generated now
   // within the admission limits.
   Made<rock::Mesh> mesh_for(const rock::Params& params, const std::string& key);
@@ -193,9 +193,8 @@ class RockService {
   SingleFlight<Outcome> flights_;
   SingleFlight<Made<rock::Mesh>> mesh_flights_;
   std::shared_ptr<rock::render::RenderPool> renderer_;
-  std::optional<VendorFiles> vendor_;
-  std::string params_body_, params_etag_;  // GET /params.json, with this server's limits  // three.js for the gallery,
-                                           // when config_.three_dir has it
+  std::optional<VendorFiles> vendor_;  // three.js for the gallery, when config_.three_dir has it
+  std::string params_body_, params_etag_;  // GET /params.json, with this server's limits
   Metrics metrics_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::atomic<bool> draining_{false};
