@@ -23,6 +23,7 @@ add_library(rock_core STATIC
   src/export.cpp
   src/export_gltf.cpp
   src/export_obj.cpp
+  src/export_collider.cpp
   src/uv_atlas.cpp
 )
 add_library(rock::core ALIAS rock_core)

@@ -16,6 +16,7 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/material.hpp"
+#include "rock/physics_json.hpp"
 #include "rock/vertex_buffer.hpp"
 
 namespace rock {
@@ -319,16 +320,10 @@ json rock_node(const ExportInfo& info) {
       {"inertiaDiagonal", b.principal_moments},
       {"inertiaOrientation", b.orientation},
   };
-  json tensor = json::array();
-  for (const auto& row : b.inertia) tensor.push_back(row);
-  node["extras"]["rockd"]["physics"] = {
-      {"mass", b.mass},
-      {"center_of_mass", vec3(b.center_of_mass)},
-      {"inertia", tensor},
-      {"principal_moments", b.principal_moments},
-      {"principal_axes",
-       json::array({vec3(b.principal_axes[0]), vec3(b.principal_axes[1]), vec3(b.principal_axes[2])})},
-  };
+  // The whole body, but its orientation: OMI's inertiaOrientation above already says it.
+  json physics = b;
+  physics.erase("orientation");
+  node["extras"]["rockd"]["physics"] = std::move(physics);
   return node;
 }
 

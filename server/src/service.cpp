@@ -11,7 +11,7 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/occlusion.hpp"
-#include "rock/physics.hpp"
+#include "rock/physics_json.hpp"
 #include "rock/render/preview_params.hpp"
 #include "rock/shape.hpp"
 #include "rock/uv_atlas.hpp"
@@ -446,18 +446,6 @@ nlohmann::json shape_json(const rock::ShapeStats& s) {
           {"sphericity", s.sphericity}};
 }
 
-// The rock as a rigid body at the request's density: what a server-side physics engine needs.
-nlohmann::json physics_json(const rock::RigidBody& b) {
-  auto vec = [](rock::Vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); };
-  nlohmann::json tensor = nlohmann::json::array();
-  for (const auto& row : b.inertia) tensor.push_back(row);
-  return {{"mass", b.mass},
-          {"center_of_mass", vec(b.center_of_mass)},
-          {"inertia", tensor},
-          {"principal_moments", b.principal_moments},
-          {"principal_axes", {vec(b.principal_axes[0]), vec(b.principal_axes[1]), vec(b.principal_axes[2])}},
-          {"orientation", b.orientation}};
-}
 }  // namespace
 
 nlohmann::json RockService::lods_json(const rock::Params& params, const std::string& host) {
@@ -537,7 +525,7 @@ RockService::Outcome RockService::rock_metadata(const RockRequest& rock, const r
       {"area", s.area},
       {"volume", s.volume},
       {"shape", shape_json(rock::shape_stats(mesh))},
-      {"physics", physics_json(rock::rigid_body(mesh, params.density))},
+      {"physics", rock::rigid_body(mesh, params.density)},  // rock/physics_json.hpp
       {"lods", lods_json(params, host)},
       {"links",
        {{"glb", base + "/rock?" + q + "&format=glb"},
@@ -586,29 +574,8 @@ RockService::Outcome RockService::collider_file(const RockRequest& rock, const r
                                                 rock::ColliderKind kind, bool obj, const std::string& name) {
   const rock::Collider c = rock::make_collider(mesh, kind, rock.params.hull_vertices);
   auto body = std::make_shared<Body>();
-  if (obj) {
-    std::string text = "# rockd " + std::string(rock::kRockdVersion) +
-                       " collider=" + std::string(rock::to_string(kind)) + "\n# key: " + rock.key.hex() +
-                       "\n# volume: " + rock::format_number(c.volume) + " m3\n";
-    for (const rock::Vec3& v : c.mesh.positions)
-      text += "v " + rock::format_number(v.x) + " " + rock::format_number(v.y) + " " + rock::format_number(v.z) + "\n";
-    for (const rock::Triangle& t : c.mesh.triangles)
-      text += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
-    body->bytes = std::move(text);
-    body->content_type = "model/obj";
-  } else {
-    nlohmann::json vertices = nlohmann::json::array(), triangles = nlohmann::json::array();
-    for (const rock::Vec3& v : c.mesh.positions) vertices.push_back({v.x, v.y, v.z});
-    for (const rock::Triangle& t : c.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
-    body->bytes = nlohmann::json{{"key", rock.key.hex()},
-                                 {"type", rock::to_string(kind)},
-                                 {"vertices", vertices},
-                                 {"triangles", triangles},
-                                 {"volume", c.volume}}
-                      .dump() +
-                  "\n";
-    body->content_type = "application/json";
-  }
+  body->bytes = obj ? rock::encode_collider_obj(c, kind, rock.key) : rock::encode_collider_json(c, kind, rock.key);
+  body->content_type = obj ? "model/obj" : "application/json";
   body->etag = "\"" + rock.key.hex() + name + "\"";
   body->key = rock.key.hex();
   return {Outcome::Kind::made, std::move(body)};

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "rock/canonical_key.hpp"
+#include "rock/collider.hpp"
 #include "rock/params.hpp"
 #include "rock/physics.hpp"
 #include "rock/vertex_buffer.hpp"
@@ -86,5 +87,12 @@ std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info);
 std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info);
 std::string encode_obj(const VertexBuffer& vb, const ExportInfo& info);
+
+// The collider alone, for a physics engine on the server side (rockd's /rock/collider.json and
+// .obj): JSON {"key", "type", "vertices", "triangles", "volume"} on one line, or OBJ with a
+// header comment, `v` and `f` lines. Both write each number as its shortest round trip, so the
+// two files carry the same points.
+std::string encode_collider_json(const Collider& collider, ColliderKind kind, const CanonicalKey& key);
+std::string encode_collider_obj(const Collider& collider, ColliderKind kind, const CanonicalKey& key);
 
 }  // namespace rock
