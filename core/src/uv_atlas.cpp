@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "rock/normals.hpp"
 #include "rock/random.hpp"
@@ -140,613 +141,673 @@ std::vector<P2> convex_hull(const std::vector<P2>& p) {
   return h;
 }
 
-class AtlasBuilder {
- public:
-  AtlasBuilder(const Mesh& mesh) : mesh_(mesh), F_(mesh.triangles.size()) {
-    normal_.resize(F_);
-    for (std::size_t f = 0; f < F_; ++f) {
-      const Triangle& t = mesh.triangles[f];
-      normal_[f] =
-          normalize(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
-    }
-    next_ = edge_neighbours(mesh);
-    chart_.assign(F_, kNone);
-  }
+constexpr std::uint32_t kNone = UINT32_MAX, kRegrow = UINT32_MAX - 1;
+constexpr std::uint8_t kNoLabel = 255;
+const Vec3 kDirections[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
-  // First the six cube directions: each triangle to the one nearest its normal (cos ≥ 1/√3), the
-  // odd triangle whose neighbours mostly chose another direction over to theirs (within
-  // kMergeCos), and each connected piece of one direction a chart. On a rounded rock these are six
-  // pillow-shaped charts that fill their rectangles well. What fails the fold-over check, and
-  // what is left of the pieces, is grown from seeds as the header says.
-  void grow_all() {
-    const Vec3 directions[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    std::vector<std::uint8_t> label(F_);
-    for (std::size_t f = 0; f < F_; ++f) {
-      const Vec3 n = normal_[f];
-      const double c[6] = {n.x, -n.x, n.y, -n.y, n.z, -n.z};
-      // A triangle without area has no direction: it becomes a chart of its own below.
-      label[f] = dot(n, n) > 0 ? static_cast<std::uint8_t>(std::max_element(c, c + 6) - c) : kNoLabel;
-    }
-    // Within 60° (stretch ≤ 2, as for small pieces below): the ragged cube-edge borders of a
-    // lumpy or low-poly rock straighten, and a straighter chart fills more of its rectangle.
-    // Three passes: a triangle that went over can tip its neighbour in the next.
-    for (int pass = 0; pass < 3; ++pass)
-      for (std::size_t f = 0; f < F_; ++f) {
-        std::uint8_t l[3];
-        for (int e = 0; e < 3; ++e) l[e] = next_[3 * f + e] == kNone ? label[f] : label[next_[3 * f + e] / 3];
-        const std::uint8_t other = l[0] == l[1] || l[0] == l[2] ? l[0] : l[1] == l[2] ? l[1] : label[f];
-        if (other != label[f] && other != kNoLabel && label[f] != kNoLabel &&
-            dot(normal_[f], directions[other]) >= kMergeCos)
-          label[f] = other;
-      }
-    merge_small_pieces(label, directions);
-    for (std::uint32_t seed = 0; seed < F_; ++seed) {
-      if (chart_[seed] != kNone || label[seed] == kNoLabel) continue;
-      const auto id = static_cast<std::uint32_t>(members_.size());
-      std::vector<std::uint32_t> tris;
-      flood(seed, label, chart_, id, tris);
-      if (unfolded(tris, id, directions[label[seed]])) {
-        members_.push_back(std::move(tris));
-        axis_.push_back(directions[label[seed]]);
-      } else {
-        for (std::uint32_t t : tris) chart_[t] = kRegrow;
-      }
-    }
-    for (std::uint32_t& c : chart_)
-      if (c == kRegrow) c = kNone;
-    for (std::uint32_t seed = 0; seed < F_; ++seed) {
-      if (chart_[seed] != kNone) continue;
-      std::size_t limit = F_;
-      for (;;) {
-        const auto id = static_cast<std::uint32_t>(members_.size());
-        std::vector<std::uint32_t> tris = grow(seed, id, limit);
-        if (tris.size() == 1 || unfolded(tris, id, normal_[seed])) {
-          members_.push_back(std::move(tris));
-          axis_.push_back(normal_[seed]);
-          break;
-        }
-        for (std::uint32_t t : tris) chart_[t] = kNone;
-        limit = tris.size() / 2;
-      }
+// The mesh as every stage reads it: each triangle's unit normal and the corner across each edge.
+struct Surface {
+  explicit Surface(const Mesh& m) : mesh(m), F(m.triangles.size()), normal(F), next(edge_neighbours(m)) {
+    for (std::size_t f = 0; f < F; ++f) {
+      const Triangle& t = m.triangles[f];
+      normal[f] = normalize(cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
     }
   }
-
-  // The connected piece of `seed`'s direction label: the triangles reached from it across edges,
-  // through triangles of the same label not yet marked, each marked `id` (`tris`, breadth-first).
-  void flood(std::uint32_t seed, const std::vector<std::uint8_t>& label, std::vector<std::uint32_t>& mark,
-             std::uint32_t id, std::vector<std::uint32_t>& tris) const {
-    tris.assign(1, seed);
-    mark[seed] = id;
-    for (std::size_t head = 0; head < tris.size(); ++head)
-      for (int e = 0; e < 3; ++e) {
-        const std::uint32_t k = next_[3 * tris[head] + e];
-        if (k == kNone || mark[k / 3] != kNone || label[k / 3] != label[seed]) continue;
-        mark[k / 3] = id;
-        tris.push_back(k / 3);
-      }
-  }
-
-  // A piece of one direction smaller than kSmallPiece of the triangles goes over, whole, to the
-  // direction most of its border neighbours have, if every one of its triangles is within 60° of
-  // it (cos ≥ 0.5: stretch ≤ 2, density ≥ half the flat value). Speckle along the cube edges of a
-  // rough rock would otherwise become dozens of tiny charts, each a rectangle of its own.
-  void merge_small_pieces(std::vector<std::uint8_t>& label, const Vec3 (&directions)[6]) const {
-    const std::size_t small = std::max<std::size_t>(8, F_ / kSmallPiece);
-    std::vector<std::uint32_t> piece(F_, kNone), tris;
-    for (std::uint32_t seed = 0; seed < F_; ++seed) {
-      if (piece[seed] != kNone || label[seed] == kNoLabel) continue;
-      flood(seed, label, piece, seed, tris);
-      if (tris.size() >= small) continue;
-      std::size_t votes[6] = {0, 0, 0, 0, 0, 0};
-      for (std::uint32_t t : tris)
-        for (int e = 0; e < 3; ++e) {
-          const std::uint32_t k = next_[3 * t + e];
-          if (k != kNone && label[k / 3] != label[seed] && label[k / 3] != kNoLabel) ++votes[label[k / 3]];
-        }
-      const auto best = static_cast<std::uint8_t>(std::max_element(votes, votes + 6) - votes);
-      if (votes[best] == 0) continue;
-      bool within = true;
-      for (std::uint32_t t : tris) within = within && dot(normal_[t], directions[best]) >= kMergeCos;
-      if (!within) continue;
-      for (std::uint32_t t : tris) label[t] = best;
-    }
-  }
-
-  // Charts of fewer than kTinyChart triangles (what is left between caps on a very rough rock)
-  // join the neighbouring chart they share most edges with, if all their triangles lie within
-  // 60° of its direction and the union still passes the fold-over check. Each tiny chart would
-  // otherwise cost a padded rectangle of its own.
-  void merge_tiny_charts() {
-    for (std::uint32_t c = 0; c < members_.size(); ++c) {
-      if (members_[c].empty() || members_[c].size() >= kTinyChart) continue;
-      std::vector<std::pair<std::uint32_t, std::uint32_t>> shared;  // (chart, edges)
-      for (std::uint32_t t : members_[c])
-        for (int e = 0; e < 3; ++e) {
-          const std::uint32_t k = next_[3 * t + e];
-          if (k == kNone || chart_[k / 3] == c) continue;
-          const std::uint32_t d = chart_[k / 3];
-          auto it = std::find_if(shared.begin(), shared.end(), [&](const auto& x) { return x.first == d; });
-          if (it == shared.end())
-            shared.push_back({d, 1});
-          else
-            ++it->second;
-        }
-      std::stable_sort(shared.begin(), shared.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-      if (shared.size() > 2) shared.resize(2);  // the two it borders most: each try checks a whole chart
-      for (const auto& [d, edges] : shared) {
-        bool within = true;
-        for (std::uint32_t t : members_[c]) within = within && dot(normal_[t], axis_[d]) >= kMergeCos;
-        if (!within) continue;
-        std::vector<std::uint32_t> joined = members_[d];
-        joined.insert(joined.end(), members_[c].begin(), members_[c].end());
-        for (std::uint32_t t : members_[c]) chart_[t] = d;
-        if (unfolded(joined, d, axis_[d], members_[d].size())) {
-          members_[d] = std::move(joined);
-          members_[c].clear();
-          break;
-        }
-        for (std::uint32_t t : members_[c]) chart_[t] = c;
-      }
-    }
-    // Renumber without the emptied charts.
-    std::vector<std::uint32_t> id(members_.size(), kNone);
-    std::size_t kept = 0;
-    for (std::size_t c = 0; c < members_.size(); ++c) {
-      if (members_[c].empty()) continue;
-      id[c] = static_cast<std::uint32_t>(kept);
-      if (kept != c) {  // moving a vector onto itself would empty it
-        members_[kept] = std::move(members_[c]);
-        axis_[kept] = axis_[c];
-      }
-      ++kept;
-    }
-    members_.resize(kept);
-    axis_.resize(kept);
-    for (std::uint32_t& c : chart_) c = id[c];
-  }
-
-  // Charts are laid out at one common density, the largest at which the skyline packs them all.
-  // Six pillow-shaped charts of similar size (a rounded rock) leave a third of any square empty,
-  // however they are ordered: so charts are cut in two, one cut at a time (kCuts), up to
-  // kMaxSplits times, and the densest state seen is kept where it gains at least kSplitGain. A
-  // part of a chart that does not fold over does not either, and keeps its direction, stretch
-  // and density; it only costs a seam along the cut.
-  UvAtlas pack(int size) {
-    rims_.assign(members_.size(), {});
-    std::vector<Frame> frames(members_.size());
-    for (std::size_t c = 0; c < frames.size(); ++c) frames[c] = frame_of(c);
-    Layout best = densest_layout(frames, size, 0);
-    // Greedy, with look-ahead: each step makes the cut that packs densest, even when that
-    // is no denser yet (two cuts of six squares can gain where one cannot); the densest
-    // state seen is kept.
-    auto kept_members = members_;
-    auto kept_axes = axis_;
-    auto kept_frames = frames;
-    for (int split = 0; split < kMaxSplits && best.pad == kPad; ++split) {
-      // The largest rectangles are the candidates: cutting a small one frees little.
-      std::vector<std::uint32_t> by_area(frames.size());
-      std::iota(by_area.begin(), by_area.end(), 0u);
-      std::stable_sort(by_area.begin(), by_area.end(),
-                       [&](std::uint32_t a, std::uint32_t b) { return frames[a].area() > frames[b].area(); });
-      std::uint32_t chosen = kNone;
-      Cut chosen_cut{};
-      double densest = 0;
-      for (std::size_t i = 0; i < by_area.size() && i < kSplitCandidates; ++i) {
-        const std::uint32_t c = by_area[i];
-        if (members_[c].size() < 2 * kTinyChart) continue;
-        const std::vector<std::uint32_t>& rim = rim_of(c);
-        for (const Cut cut : kCuts) {
-          std::vector<Frame> trial = frames;
-          trial.emplace_back();
-          if (!cut_frames(c, frames[c], cut, rim, trial[c], trial.back())) continue;
-          const double density =
-              densest_layout(trial, size, 0, std::max(densest, kTrialFloor * best.density), 8).density;
-          if (density > densest) {
-            densest = density;
-            chosen = c;
-            chosen_cut = cut;
-          }
-        }
-      }
-      if (chosen == kNone || !cut_chart(chosen, frames[chosen], chosen_cut)) break;
-      frames[chosen] = frame_of(chosen);
-      frames.push_back(frame_of(members_.size() - 1));
-      // The trial packed estimated frames; the chart's own may pack a little differently.
-      const double density = densest_layout(frames, size, 0).density;
-      if (density > best.density * (1 + kSplitGain)) {
-        best.density = density;
-        kept_members = members_;
-        kept_axes = axis_;
-        kept_frames = frames;
-      }
-    }
-    members_ = std::move(kept_members);
-    axis_ = std::move(kept_axes);
-    rims_.assign(members_.size(), {});
-    frames = std::move(kept_frames);
-    for (std::uint32_t c = 0; c < members_.size(); ++c)
-      for (std::uint32_t t : members_[c]) chart_[t] = c;
-    best = densest_layout(frames, size, kShuffles);
-    return place(frames, best, size);
-  }
-
- private:
-  static constexpr std::uint32_t kNone = UINT32_MAX, kRegrow = UINT32_MAX - 1;
-  static constexpr std::uint8_t kNoLabel = 255;
-
-  struct Cut {
-    bool along_v;
-    double fraction;
-  };
-  // Across the length or the width, at the middle, a third or a quarter.
-  static constexpr Cut kCuts[] = {{false, 0.5}, {true, 0.5}, {false, 1.0 / 3}, {true, 1.0 / 3}, {false, 0.25}};
-
-  // A chart's frame: the projection direction's plane turned to the chart's smallest bounding
-  // rectangle, the longer side along u, and the chart's extent in it.
-  struct Frame {
-    Vec3 u_axis, up_axis;
-    double min_u, max_u, min_v, max_v;
-    double side_u() const { return max_u - min_u; }
-    double side_v() const { return max_v - min_v; }
-    double area() const { return side_u() * side_v(); }
-  };
-
-  // The chart's boundary vertices. Its extreme points in its plane are among them: an interior
-  // vertex is surrounded by its triangles, which do not fold over.
-  //
-  // Sorted by their place in the plane of basis(axis) (x, then y, without repeats), so that the
-  // points of any subset, in order, are ready for convex_hull.
-  const std::vector<std::uint32_t>& rim_of(std::size_t c) {
-    std::vector<std::uint32_t>& rim = rims_[c];
-    if (!rim.empty()) return rim;
-    Vec3 u, v;
-    basis(axis_[c], u, v);
-    std::vector<std::pair<P2, std::uint32_t>> at;
-    for (std::uint32_t t : members_[c])
-      for (int e = 0; e < 3; ++e) {
-        const std::uint32_t k = next_[3 * t + e];
-        if (k != kNone && chart_[k / 3] == c) continue;
-        const std::uint32_t i = mesh_.triangles[t][e];
-        at.push_back({{dot(mesh_.positions[i], u), dot(mesh_.positions[i], v)}, i});
-      }
-    std::sort(at.begin(), at.end(), [](const auto& a, const auto& b) {
-      return a.first.x != b.first.x ? a.first.x < b.first.x : a.first.y < b.first.y;
-    });
-    at.erase(std::unique(at.begin(), at.end(),
-                         [](const auto& a, const auto& b) { return a.first.x == b.first.x && a.first.y == b.first.y; }),
-             at.end());
-    rim.resize(at.size());
-    for (std::size_t i = 0; i < at.size(); ++i) rim[i] = at[i].second;
-    return rim;
-  }
-
-  Frame frame_of(std::size_t c) { return frame_of(axis_[c], rim_of(c)); }
-
-  // The frame of a chart projected along `axis` whose boundary vertices are `rim` (in rim_of's
-  // order, or a subset of it): their convex hull's edges hold the direction of the smallest
-  // bounding rectangle (rotating calipers).
-  Frame frame_of(Vec3 axis, const std::vector<std::uint32_t>& rim) const {
-    Vec3 u, v;
-    basis(axis, u, v);
-    std::vector<P2> points(rim.size());
-    for (std::size_t i = 0; i < rim.size(); ++i) {
-      const Vec3 q = mesh_.positions[rim[i]];
-      points[i] = {dot(q, u), dot(q, v)};
-    }
-    const std::vector<P2> hull = convex_hull(points);
-    // For each hull edge, the farthest points along it, against it and across it: three calipers
-    // that only ever move forward around the counter-clockwise hull (its edge's own corners lie
-    // lowest across it).
-    const std::size_t n = hull.size();
-    double ex = 1, ey = 0, best = INFINITY;
-    std::size_t ahead = 1, across = 1, behind = 1;  // counters, taken modulo n
-    for (std::size_t h = 0; h < n; ++h) {
-      const P2 a = hull[h], b = hull[(h + 1) % n];
-      const double dx = b.x - a.x, dy = b.y - a.y, l = std::sqrt(dx * dx + dy * dy);
-      if (!(l > 0)) continue;
-      const double cx = dx / l, cy = dy / l;
-      auto along = [&](std::size_t k) { return hull[k % n].x * cx + hull[k % n].y * cy; };
-      auto up = [&](std::size_t k) { return hull[k % n].y * cx - hull[k % n].x * cy; };
-      ahead = std::max(ahead, h + 1);
-      while (ahead < h + n && along(ahead + 1) >= along(ahead)) ++ahead;
-      across = std::max(across, ahead);
-      while (across < h + n && up(across + 1) >= up(across)) ++across;
-      behind = std::max(behind, across);
-      while (behind < h + n && along(behind + 1) <= along(behind)) ++behind;
-      const double area = (along(ahead) - along(behind)) * (up(across) - up(h));
-      if (area < best) {
-        best = area;
-        ex = cx;
-        ey = cy;
-      }
-    }
-    Frame f;
-    f.u_axis = normalize(u * ex + v * ey);
-    f.up_axis = cross(axis, f.u_axis);
-    f.min_u = f.min_v = INFINITY;
-    f.max_u = f.max_v = -INFINITY;
-    for (std::uint32_t i : rim) {
-      const double x = dot(mesh_.positions[i], f.u_axis), y = dot(mesh_.positions[i], f.up_axis);
-      f.min_u = std::min(f.min_u, x);
-      f.max_u = std::max(f.max_u, x);
-      f.min_v = std::min(f.min_v, y);
-      f.max_v = std::max(f.max_v, y);
-    }
-    if (f.side_v() > f.side_u()) quarter_turn(f);  // lying down: the longer side along u
-    return f;
-  }
-
-  // A quarter turn of a chart about its normal: its u and v extents trade places (exactly: the
-  // new v is the old u negated, and a negated dot product is the dot product of a negated axis).
-  static void quarter_turn(Frame& f) {
-    const Vec3 turned = f.up_axis;
-    f.up_axis = f.u_axis * -1.0;
-    f.u_axis = turned;
-    const double min_u = f.min_u, max_u = f.max_u;
-    f.min_u = f.min_v;
-    f.max_u = f.max_v;
-    f.min_v = -max_u;
-    f.max_v = -min_u;
-  }
-
-  // Where a cut of a chart with frame f falls along `axis`, times three: a triangle's side is
-  // that of the sum of its corners (three times its centre).
-  static double cut_position(const Frame& f, Cut cut, Vec3& axis) {
-    axis = cut.along_v ? f.up_axis : f.u_axis;
-    const double lo = cut.along_v ? f.min_v : f.min_u, hi = cut.along_v ? f.max_v : f.max_u;
-    return 3 * (lo + cut.fraction * (hi - lo));
-  }
-
-  // The frames of the two sides of a cut, estimated from the chart's boundary vertices on each
-  // side (the cut's own ends are within an edge of them): what a trial packs, at a cost of the
-  // boundary rather than the chart. False when a side has none.
-  bool cut_frames(std::uint32_t c, const Frame& f, Cut cut, const std::vector<std::uint32_t>& rim, Frame& after,
-                  Frame& before) const {
-    Vec3 axis;
-    const double at = cut_position(f, cut, axis) / 3;  // a vertex against the cut itself
-    std::vector<std::uint32_t> sides[2];
-    for (std::uint32_t i : rim) sides[dot(mesh_.positions[i], axis) < at].push_back(i);
-    if (sides[0].empty() || sides[1].empty()) return false;
-    after = frame_of(axis_[c], sides[0]);
-    before = frame_of(axis_[c], sides[1]);
-    return true;
-  }
-
-  // Cuts chart c in two: the triangles whose centre lies before the cut become a new chart, the
-  // last one. False, and nothing changed, when a side would be empty.
-  bool cut_chart(std::uint32_t c, const Frame& f, Cut cut) {
-    Vec3 axis;
-    const double at = cut_position(f, cut, axis);
-    std::vector<std::uint32_t> before, after;
-    for (std::uint32_t t : members_[c]) {
-      const Triangle& tri = mesh_.triangles[t];
-      const Vec3 p[3] = {mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]};
-      (dot(p[0] + p[1] + p[2], axis) < at ? before : after).push_back(t);
-    }
-    if (before.empty() || after.empty()) return false;
-    const auto id = static_cast<std::uint32_t>(members_.size());
-    for (std::uint32_t t : before) chart_[t] = id;
-    members_[c] = std::move(after);
-    members_.push_back(std::move(before));
-    axis_.push_back(axis_[c]);
-    rims_[c].clear();
-    rims_.emplace_back();
-    return true;
-  }
-
-  // The densest layout found: its texels per metre, the padding per side and the order the
-  // skyline placed the charts in.
-  struct Layout {
-    double density = 0;
-    int pad = kPad;
-    std::vector<std::uint32_t> order;
-  };
-
-  // Three sorted orders (longer side, shorter side, area: each first), then `shuffles` random
-  // neighbour swaps of the best so far (a fixed stream: the same rock packs the same way
-  // everywhere); for each the largest density that packs, by bisection.
-  //
-  // A trial passes the density to beat as `floor` and fewer bisection `steps`: it only ranks
-  // cuts, and an order that does not pack at the floor is dropped after one try. Its result
-  // is density 0 when nothing beats the floor.
-  Layout densest_layout(const std::vector<Frame>& frames, int size, int shuffles, double floor = 0,
-                        int steps = 14) const {
-    const std::size_t C = frames.size();
-    // At most the density where the bare rectangles would fill the square.
-    double area = 0;
-    for (const Frame& f : frames) area += f.area();
-    std::vector<std::uint32_t> order(C);
-    Layout best;
-    best.density = floor;
-    Rng shuffle(0x7061636bull /* "pack" */);
-    auto sort_by = [&](int rule) {
-      if (rule >= 3) {
-        order = best.order;
-        for (int swaps = 0; swaps < 2 && C > 1; ++swaps) {
-          const std::uint32_t i = shuffle.below(static_cast<std::uint32_t>(C - 1));
-          std::swap(order[i], order[i + 1]);
-        }
-        return;
-      }
-      std::iota(order.begin(), order.end(), 0u);
-      std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        if (rule == 0) return frames[a].side_u() > frames[b].side_u();
-        if (rule == 1) return frames[a].side_v() > frames[b].side_v();
-        return frames[a].area() > frames[b].area();
-      });
-    };
-    // The padding is kPad texels on each side of every chart; only when so many charts do not fit
-    // even at a vanishing density (thousands of them on a very rough rock at 256²) does it shrink,
-    // to what fits, and stats.padding_texels says so.
-    for (int pad = kPad;; --pad) {
-      for (int rule = 0; rule < 3 + shuffles; ++rule) {
-        sort_by(rule);
-        double a = best.density, b = area > 0 ? size / std::sqrt(area) : 1;
-        if (a == 0) a = b * 1e-6;  // the least density tried: below it every chart is a point
-        if (!skyline_at(frames, order, a, pad, size, nullptr)) continue;
-        for (int i = 0; i < steps; ++i) {  // 14: to 1/16384 of the bound, a fraction of a texel
-          const double mid = 0.5 * (a + b);
-          (skyline_at(frames, order, mid, pad, size, nullptr) ? a : b) = mid;
-        }
-        if (a > best.density || best.order.empty()) best = {a, pad, order};
-      }
-      if (!best.order.empty() || pad == 0 || floor > 0) break;
-    }
-    if (floor > 0 && best.order.empty()) return {};
-    if (best.order.empty()) best = {0, 0, order};  // nothing fits even unpadded: all UVs collapse
-    return best;
-  }
-
-  // Each chart's padded rectangle at density k, in `order`, skyline-packed into the square less
-  // its border (which keeps pad beside each chart's own).
-  static bool skyline_at(const std::vector<Frame>& frames, const std::vector<std::uint32_t>& order, double k, int pad,
-                         int size, std::vector<Placement>* placed) {
-    std::vector<std::array<int, 2>> rects(order.size());
-    for (std::size_t r = 0; r < order.size(); ++r)
-      rects[r] = {static_cast<int>(std::ceil(frames[order[r]].side_u() * k)) + 2 * pad,
-                  static_cast<int>(std::ceil(frames[order[r]].side_v() * k)) + 2 * pad};
-    return skyline_pack(rects, size - 2 * pad, size - 2 * pad, placed);
-  }
-
-  UvAtlas place(std::vector<Frame>& frames, const Layout& layout, int size) const {
-    UvAtlas atlas;
-    atlas.texture_size = size;
-    atlas.chart = chart_;
-    atlas.corner_uv.resize(3 * F_);
-    const std::size_t C = members_.size();
-    atlas.charts.resize(C);
-    const int pad = layout.pad;
-    const double k = layout.density;
-    std::vector<Placement> placed;
-    skyline_at(frames, layout.order, k, pad, size, &placed);
-    for (std::size_t r = 0; r < C; ++r) {
-      const std::uint32_t c = layout.order[r];
-      Frame& f = frames[c];
-      const int w = static_cast<int>(std::ceil(f.side_u() * k)) + 2 * pad,
-                h = static_cast<int>(std::ceil(f.side_v() * k)) + 2 * pad;
-      if (placed[r].turned) quarter_turn(f);
-      UvChart& chart = atlas.charts[c];
-      chart.normal = axis_[c];
-      chart.triangles = static_cast<std::uint32_t>(members_[c].size());
-      chart.u_axis = f.u_axis;
-      chart.up_axis = f.up_axis;
-      chart.texels = {pad + placed[r].x, pad + placed[r].y, placed[r].turned ? h : w, placed[r].turned ? w : h};
-    }
-    const double inv = 1.0 / size;
-    for (std::size_t c = 0; c < C; ++c) {
-      const UvChart& chart = atlas.charts[c];
-      const Frame& f = frames[c];
-      for (std::uint32_t t : members_[c])
-        for (int i = 0; i < 3; ++i) {
-          const Vec3 p = mesh_.positions[mesh_.triangles[t][i]];
-          const double u = chart.texels[0] + pad + (dot(p, f.u_axis) - f.min_u) * k;
-          const double v = chart.texels[1] + pad + (f.max_v - dot(p, f.up_axis)) * k;
-          atlas.corner_uv[3 * t + i] = {static_cast<float>(u * inv), static_cast<float>(v * inv)};
-        }
-    }
-    atlas.texels_per_metre = k;
-    atlas.padding_texels = 2 * pad;
-    return atlas;
-  }
-
-  // Breadth first from the seed over edges, up to `limit` triangles.
-  std::vector<std::uint32_t> grow(std::uint32_t seed, std::uint32_t id, std::size_t limit) {
-    std::vector<std::uint32_t> tris{seed};
-    chart_[seed] = id;
-    const Vec3 axis = normal_[seed];
-    for (std::size_t head = 0; head < tris.size() && tris.size() < limit; ++head) {
-      const std::uint32_t t = tris[head];
-      for (int e = 0; e < 3 && tris.size() < limit; ++e) {
-        const std::uint32_t k = next_[3 * t + e];
-        if (k == kNone) continue;
-        const std::uint32_t n = k / 3;
-        if (chart_[n] != kNone || dot(normal_[n], axis) < kMinCos) continue;
-        chart_[n] = id;
-        tris.push_back(n);
-      }
-    }
-    return tris;
-  }
-
-  // Whether the chart's projection along `axis` covers no point twice (see the header).
-  // The first `checked` triangles are known to be positively oriented in this projection.
-  bool unfolded(const std::vector<std::uint32_t>& tris, std::uint32_t id, Vec3 axis, std::size_t checked = 0) const {
-    Vec3 u, v;
-    basis(axis, u, v);
-    auto at = [&](std::uint32_t i) { return P2{dot(mesh_.positions[i], u), dot(mesh_.positions[i], v)}; };
-    std::vector<Segment> boundary;
-    for (std::size_t i = 0; i < tris.size(); ++i) {
-      const std::uint32_t t = tris[i];
-      const Triangle& tri = mesh_.triangles[t];
-      if (i >= checked && !(orient(at(tri[0]), at(tri[1]), at(tri[2])) > 0)) return false;
-      for (int e = 0; e < 3; ++e) {
-        const std::uint32_t k = next_[3 * t + e];
-        if (k != kNone && chart_[k / 3] == id) continue;
-        const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
-        boundary.push_back({at(a), at(b), a, b, 3 * t + static_cast<std::uint32_t>(e)});
-      }
-    }
-    // No two boundary segments meet except at a shared vertex: a sweep along x.
-    std::vector<std::uint32_t> by_x(boundary.size());
-    std::iota(by_x.begin(), by_x.end(), 0u);
-    auto lo = [&](std::uint32_t s) { return std::min(boundary[s].a.x, boundary[s].b.x); };
-    auto hi = [&](std::uint32_t s) { return std::max(boundary[s].a.x, boundary[s].b.x); };
-    std::sort(by_x.begin(), by_x.end(), [&](std::uint32_t a, std::uint32_t b) { return lo(a) < lo(b); });
-    for (std::size_t i = 0; i < by_x.size(); ++i) {
-      const Segment& s = boundary[by_x[i]];
-      for (std::size_t j = i + 1; j < by_x.size() && lo(by_x[j]) <= hi(by_x[i]); ++j) {
-        const Segment& t = boundary[by_x[j]];
-        if (s.va == t.va || s.va == t.vb || s.vb == t.va || s.vb == t.vb) continue;
-        if (segments_meet(s, t)) return false;
-      }
-    }
-    // Exactly one counter-clockwise loop. A boundary edge a → b continues with the boundary edge
-    // that leaves b next around b inside the chart (turning across the chart's own edges), so a
-    // vertex where the boundary touches itself splits the loops as the surface does.
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> by_corner(boundary.size());
-    for (std::uint32_t i = 0; i < boundary.size(); ++i) by_corner[i] = {boundary[i].corner, i};
-    std::sort(by_corner.begin(), by_corner.end());
-    auto successor = [&](std::uint32_t s) {
-      std::uint32_t t = boundary[s].corner / 3, e = (boundary[s].corner % 3 + 1) % 3;
-      for (std::size_t guard = 0; guard <= tris.size(); ++guard) {
-        const std::uint32_t k = 3 * t + e, across = next_[k];
-        if (across == kNone || chart_[across / 3] != id)
-          return std::lower_bound(by_corner.begin(), by_corner.end(), std::make_pair(k, 0u))->second;
-        t = across / 3;
-        e = across % 3;
-      }
-      return kNone;
-    };
-    std::vector<bool> used(boundary.size(), false);
-    int outer = 0;
-    for (std::uint32_t first = 0; first < boundary.size(); ++first) {
-      if (used[first]) continue;
-      double twice_area = 0;
-      for (std::uint32_t s = first; s != kNone && !used[s]; s = successor(s)) {
-        used[s] = true;
-        twice_area += boundary[s].a.x * boundary[s].b.y - boundary[s].b.x * boundary[s].a.y;
-      }
-      if (twice_area > 0) ++outer;
-    }
-    return outer == 1;
-  }
-
-  const Mesh& mesh_;
-  const std::size_t F_;
-  std::vector<Vec3> normal_;
-  std::vector<std::uint32_t> next_, chart_;
-  std::vector<std::vector<std::uint32_t>> members_;
-  std::vector<std::vector<std::uint32_t>> rims_;  // each chart's boundary vertices, once asked for
-  std::vector<Vec3> axis_;
+  const Mesh& mesh;
+  const std::size_t F;
+  std::vector<Vec3> normal;
+  std::vector<std::uint32_t> next;
 };
+
+// ---- Stage 1, segment: the surface in charts, each projected along one axis without folding.
+
+struct Charts {
+  std::vector<std::uint32_t> of;                    // per triangle: its chart
+  std::vector<std::vector<std::uint32_t>> members;  // per chart: its triangles
+  std::vector<Vec3> axis;                           // per chart: the projection direction
+};
+
+// The connected piece of `seed`'s direction label: the triangles reached from it across edges,
+// through triangles of the same label not yet marked, each marked `id` (`tris`, breadth-first).
+void flood(const Surface& s, std::uint32_t seed, const std::vector<std::uint8_t>& label,
+           std::vector<std::uint32_t>& mark, std::uint32_t id, std::vector<std::uint32_t>& tris) {
+  tris.assign(1, seed);
+  mark[seed] = id;
+  for (std::size_t head = 0; head < tris.size(); ++head)
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t k = s.next[3 * tris[head] + e];
+      if (k == kNone || mark[k / 3] != kNone || label[k / 3] != label[seed]) continue;
+      mark[k / 3] = id;
+      tris.push_back(k / 3);
+    }
+}
+
+// A piece of one direction smaller than kSmallPiece of the triangles goes over, whole, to the
+// direction most of its border neighbours have, if every one of its triangles is within 60° of
+// it (cos ≥ 0.5: stretch ≤ 2, density ≥ half the flat value). Speckle along the cube edges of a
+// rough rock would otherwise become dozens of tiny charts, each a rectangle of its own.
+void merge_small_pieces(const Surface& s, std::vector<std::uint8_t>& label) {
+  const std::size_t small = std::max<std::size_t>(8, s.F / kSmallPiece);
+  std::vector<std::uint32_t> piece(s.F, kNone), tris;
+  for (std::uint32_t seed = 0; seed < s.F; ++seed) {
+    if (piece[seed] != kNone || label[seed] == kNoLabel) continue;
+    flood(s, seed, label, piece, seed, tris);
+    if (tris.size() >= small) continue;
+    std::size_t votes[6] = {0, 0, 0, 0, 0, 0};
+    for (std::uint32_t t : tris)
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t k = s.next[3 * t + e];
+        if (k != kNone && label[k / 3] != label[seed] && label[k / 3] != kNoLabel) ++votes[label[k / 3]];
+      }
+    const auto best = static_cast<std::uint8_t>(std::max_element(votes, votes + 6) - votes);
+    if (votes[best] == 0) continue;
+    bool within = true;
+    for (std::uint32_t t : tris) within = within && dot(s.normal[t], kDirections[best]) >= kMergeCos;
+    if (!within) continue;
+    for (std::uint32_t t : tris) label[t] = best;
+  }
+}
+
+// Each triangle's cube direction: the one nearest its normal (cos ≥ 1/√3), then the odd triangle
+// two of whose neighbours chose another direction within 60° over to theirs (stretch ≤ 2, as for
+// small pieces): the ragged cube-edge borders of a lumpy or low-poly rock straighten, and a
+// straighter chart fills more of its rectangle. Three passes: a triangle that went over can tip
+// its neighbour in the next. Then the small pieces merge.
+std::vector<std::uint8_t> direction_labels(const Surface& s) {
+  std::vector<std::uint8_t> label(s.F);
+  for (std::size_t f = 0; f < s.F; ++f) {
+    const Vec3 n = s.normal[f];
+    const double c[6] = {n.x, -n.x, n.y, -n.y, n.z, -n.z};
+    // A triangle without area has no direction: it becomes a chart of its own.
+    label[f] = dot(n, n) > 0 ? static_cast<std::uint8_t>(std::max_element(c, c + 6) - c) : kNoLabel;
+  }
+  for (int pass = 0; pass < 3; ++pass)
+    for (std::size_t f = 0; f < s.F; ++f) {
+      std::uint8_t l[3];
+      for (int e = 0; e < 3; ++e) l[e] = s.next[3 * f + e] == kNone ? label[f] : label[s.next[3 * f + e] / 3];
+      const std::uint8_t other = l[0] == l[1] || l[0] == l[2] ? l[0] : l[1] == l[2] ? l[1] : label[f];
+      if (other != label[f] && other != kNoLabel && label[f] != kNoLabel &&
+          dot(s.normal[f], kDirections[other]) >= kMergeCos)
+        label[f] = other;
+    }
+  merge_small_pieces(s, label);
+  return label;
+}
+
+// Whether two boundary segments meet anywhere but at a vertex they share: a sweep along x.
+bool boundary_crosses(const std::vector<Segment>& boundary) {
+  std::vector<std::uint32_t> by_x(boundary.size());
+  std::iota(by_x.begin(), by_x.end(), 0u);
+  auto lo = [&](std::uint32_t s) { return std::min(boundary[s].a.x, boundary[s].b.x); };
+  auto hi = [&](std::uint32_t s) { return std::max(boundary[s].a.x, boundary[s].b.x); };
+  std::sort(by_x.begin(), by_x.end(), [&](std::uint32_t a, std::uint32_t b) { return lo(a) < lo(b); });
+  for (std::size_t i = 0; i < by_x.size(); ++i) {
+    const Segment& s = boundary[by_x[i]];
+    for (std::size_t j = i + 1; j < by_x.size() && lo(by_x[j]) <= hi(by_x[i]); ++j) {
+      const Segment& t = boundary[by_x[j]];
+      if (s.va == t.va || s.va == t.vb || s.vb == t.va || s.vb == t.vb) continue;
+      if (segments_meet(s, t)) return true;
+    }
+  }
+  return false;
+}
+
+// The counter-clockwise loops of chart `id`'s boundary (of `chart_size` triangles). A boundary
+// edge a → b continues with the boundary edge that leaves b next around b inside the chart
+// (turning across the chart's own edges), so a vertex where the boundary touches itself splits
+// the loops as the surface does.
+int outer_loops(const Surface& s, const std::vector<std::uint32_t>& chart_of, const std::vector<Segment>& boundary,
+                std::uint32_t id, std::size_t chart_size) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_corner(boundary.size());
+  for (std::uint32_t i = 0; i < boundary.size(); ++i) by_corner[i] = {boundary[i].corner, i};
+  std::sort(by_corner.begin(), by_corner.end());
+  auto successor = [&](std::uint32_t b) {
+    std::uint32_t t = boundary[b].corner / 3, e = (boundary[b].corner % 3 + 1) % 3;
+    for (std::size_t guard = 0; guard <= chart_size; ++guard) {
+      const std::uint32_t k = 3 * t + e, across = s.next[k];
+      if (across == kNone || chart_of[across / 3] != id)
+        return std::lower_bound(by_corner.begin(), by_corner.end(), std::make_pair(k, 0u))->second;
+      t = across / 3;
+      e = across % 3;
+    }
+    return kNone;
+  };
+  std::vector<bool> used(boundary.size(), false);
+  int outer = 0;
+  for (std::uint32_t first = 0; first < boundary.size(); ++first) {
+    if (used[first]) continue;
+    double twice_area = 0;
+    for (std::uint32_t b = first; b != kNone && !used[b]; b = successor(b)) {
+      used[b] = true;
+      twice_area += boundary[b].a.x * boundary[b].b.y - boundary[b].b.x * boundary[b].a.y;
+    }
+    if (twice_area > 0) ++outer;
+  }
+  return outer;
+}
+
+// Whether the chart `id` (the triangles `tris`, marked in chart_of) projected along `axis`
+// covers no point twice (see the header). The first `checked` triangles are known to be
+// positively oriented in this projection.
+bool unfolded(const Surface& s, const std::vector<std::uint32_t>& chart_of, const std::vector<std::uint32_t>& tris,
+              std::uint32_t id, Vec3 axis, std::size_t checked = 0) {
+  Vec3 u, v;
+  basis(axis, u, v);
+  auto at = [&](std::uint32_t i) { return P2{dot(s.mesh.positions[i], u), dot(s.mesh.positions[i], v)}; };
+  std::vector<Segment> boundary;
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    const std::uint32_t t = tris[i];
+    const Triangle& tri = s.mesh.triangles[t];
+    if (i >= checked && !(orient(at(tri[0]), at(tri[1]), at(tri[2])) > 0)) return false;
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t k = s.next[3 * t + e];
+      if (k != kNone && chart_of[k / 3] == id) continue;
+      const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
+      boundary.push_back({at(a), at(b), a, b, 3 * t + static_cast<std::uint32_t>(e)});
+    }
+  }
+  return !boundary_crosses(boundary) && outer_loops(s, chart_of, boundary, id, tris.size()) == 1;
+}
+
+// Breadth first from the seed over edges to neighbours within kMinCos of its normal, up to
+// `limit` triangles, each marked `id` in chart_of.
+std::vector<std::uint32_t> grow(const Surface& s, std::vector<std::uint32_t>& chart_of, std::uint32_t seed,
+                                std::uint32_t id, std::size_t limit) {
+  std::vector<std::uint32_t> tris{seed};
+  chart_of[seed] = id;
+  const Vec3 axis = s.normal[seed];
+  for (std::size_t head = 0; head < tris.size() && tris.size() < limit; ++head) {
+    const std::uint32_t t = tris[head];
+    for (int e = 0; e < 3 && tris.size() < limit; ++e) {
+      const std::uint32_t k = s.next[3 * t + e];
+      if (k == kNone) continue;
+      const std::uint32_t n = k / 3;
+      if (chart_of[n] != kNone || dot(s.normal[n], axis) < kMinCos) continue;
+      chart_of[n] = id;
+      tris.push_back(n);
+    }
+  }
+  return tris;
+}
+
+// Each connected piece of one direction a chart, where it does not fold over (on a rounded rock
+// six pillow-shaped charts that fill their rectangles well). The triangles of the pieces that
+// fold are grown again from seeds, at half the size until they pass; one triangle always does.
+Charts grow_charts(const Surface& s) {
+  const std::vector<std::uint8_t> label = direction_labels(s);
+  Charts charts;
+  charts.of.assign(s.F, kNone);
+  for (std::uint32_t seed = 0; seed < s.F; ++seed) {
+    if (charts.of[seed] != kNone || label[seed] == kNoLabel) continue;
+    const auto id = static_cast<std::uint32_t>(charts.members.size());
+    std::vector<std::uint32_t> tris;
+    flood(s, seed, label, charts.of, id, tris);
+    if (unfolded(s, charts.of, tris, id, kDirections[label[seed]])) {
+      charts.members.push_back(std::move(tris));
+      charts.axis.push_back(kDirections[label[seed]]);
+    } else {
+      for (std::uint32_t t : tris) charts.of[t] = kRegrow;
+    }
+  }
+  for (std::uint32_t& c : charts.of)
+    if (c == kRegrow) c = kNone;
+  for (std::uint32_t seed = 0; seed < s.F; ++seed) {
+    if (charts.of[seed] != kNone) continue;
+    std::size_t limit = s.F;
+    for (;;) {
+      const auto id = static_cast<std::uint32_t>(charts.members.size());
+      std::vector<std::uint32_t> tris = grow(s, charts.of, seed, id, limit);
+      if (tris.size() == 1 || unfolded(s, charts.of, tris, id, s.normal[seed])) {
+        charts.members.push_back(std::move(tris));
+        charts.axis.push_back(s.normal[seed]);
+        break;
+      }
+      for (std::uint32_t t : tris) charts.of[t] = kNone;
+      limit = tris.size() / 2;
+    }
+  }
+  return charts;
+}
+
+// The charts that chart c shares edges with, most shared first, at most two (each try of a merge
+// checks a whole chart).
+std::vector<std::uint32_t> chief_neighbours(const Surface& s, const Charts& charts, std::uint32_t c) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> shared;  // (chart, edges)
+  for (std::uint32_t t : charts.members[c])
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t k = s.next[3 * t + e];
+      if (k == kNone || charts.of[k / 3] == c) continue;
+      const std::uint32_t d = charts.of[k / 3];
+      auto it = std::find_if(shared.begin(), shared.end(), [&](const auto& x) { return x.first == d; });
+      if (it == shared.end())
+        shared.push_back({d, 1});
+      else
+        ++it->second;
+    }
+  std::stable_sort(shared.begin(), shared.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < shared.size() && i < 2; ++i) out.push_back(shared[i].first);
+  return out;
+}
+
+// The charts without the emptied ones, renumbered in order.
+Charts without_empty(Charts charts) {
+  std::vector<std::uint32_t> id(charts.members.size(), kNone);
+  std::size_t kept = 0;
+  for (std::size_t c = 0; c < charts.members.size(); ++c) {
+    if (charts.members[c].empty()) continue;
+    id[c] = static_cast<std::uint32_t>(kept);
+    if (kept != c) {  // moving a vector onto itself would empty it
+      charts.members[kept] = std::move(charts.members[c]);
+      charts.axis[kept] = charts.axis[c];
+    }
+    ++kept;
+  }
+  charts.members.resize(kept);
+  charts.axis.resize(kept);
+  for (std::uint32_t& c : charts.of) c = id[c];
+  return charts;
+}
+
+// Charts of fewer than kTinyChart triangles (what is left between caps on a very rough rock)
+// join the neighbouring chart they share most edges with, if all their triangles lie within
+// 60° of its direction and the union still passes the fold-over check. Each tiny chart would
+// otherwise cost a padded rectangle of its own.
+Charts merge_tiny_charts(const Surface& s, Charts charts) {
+  for (std::uint32_t c = 0; c < charts.members.size(); ++c) {
+    std::vector<std::uint32_t>& tiny = charts.members[c];
+    if (tiny.empty() || tiny.size() >= kTinyChart) continue;
+    for (const std::uint32_t d : chief_neighbours(s, charts, c)) {
+      bool within = true;
+      for (std::uint32_t t : tiny) within = within && dot(s.normal[t], charts.axis[d]) >= kMergeCos;
+      if (!within) continue;
+      std::vector<std::uint32_t> joined = charts.members[d];
+      joined.insert(joined.end(), tiny.begin(), tiny.end());
+      for (std::uint32_t t : tiny) charts.of[t] = d;
+      if (unfolded(s, charts.of, joined, d, charts.axis[d], charts.members[d].size())) {
+        charts.members[d] = std::move(joined);
+        tiny.clear();
+        break;
+      }
+      for (std::uint32_t t : tiny) charts.of[t] = c;
+    }
+  }
+  return without_empty(std::move(charts));
+}
+
+Charts segment(const Surface& s) { return merge_tiny_charts(s, grow_charts(s)); }
+
+// ---- Stage 2, frame: each chart turned to its smallest bounding rectangle.
+
+// A chart's frame: the projection direction's plane turned to the chart's smallest bounding
+// rectangle, the longer side along u, and the chart's extent in it.
+struct Frame {
+  Vec3 u_axis, up_axis;
+  double min_u, max_u, min_v, max_v;
+  double side_u() const { return max_u - min_u; }
+  double side_v() const { return max_v - min_v; }
+  double area() const { return side_u() * side_v(); }
+};
+
+// A quarter turn of a chart about its normal: its u and v extents trade places (exactly: the
+// new v is the old u negated, and a negated dot product is the dot product of a negated axis).
+void quarter_turn(Frame& f) {
+  const Vec3 turned = f.up_axis;
+  f.up_axis = f.u_axis * -1.0;
+  f.u_axis = turned;
+  const double min_u = f.min_u, max_u = f.max_u;
+  f.min_u = f.min_v;
+  f.max_u = f.max_v;
+  f.min_v = -max_u;
+  f.max_v = -min_u;
+}
+
+// The chart's boundary vertices. Its extreme points in its plane are among them: an interior
+// vertex is surrounded by its triangles, which do not fold over.
+//
+// Sorted by their place in the plane of basis(axis) (x, then y, without repeats), so that the
+// points of any subset, in order, are ready for convex_hull.
+std::vector<std::uint32_t> rim_of(const Surface& s, const Charts& charts, std::size_t c) {
+  Vec3 u, v;
+  basis(charts.axis[c], u, v);
+  std::vector<std::pair<P2, std::uint32_t>> at;
+  for (std::uint32_t t : charts.members[c])
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t k = s.next[3 * t + e];
+      if (k != kNone && charts.of[k / 3] == c) continue;
+      const std::uint32_t i = s.mesh.triangles[t][e];
+      at.push_back({{dot(s.mesh.positions[i], u), dot(s.mesh.positions[i], v)}, i});
+    }
+  std::sort(at.begin(), at.end(), [](const auto& a, const auto& b) {
+    return a.first.x != b.first.x ? a.first.x < b.first.x : a.first.y < b.first.y;
+  });
+  at.erase(std::unique(at.begin(), at.end(),
+                       [](const auto& a, const auto& b) { return a.first.x == b.first.x && a.first.y == b.first.y; }),
+           at.end());
+  std::vector<std::uint32_t> rim(at.size());
+  for (std::size_t i = 0; i < at.size(); ++i) rim[i] = at[i].second;
+  return rim;
+}
+
+// The direction of the smallest rectangle around a convex polygon (counter-clockwise): for each
+// hull edge, the farthest points along it, against it and across it, by three calipers that only
+// ever move forward around the hull (its edge's own corners lie lowest across it).
+std::array<double, 2> smallest_rectangle_direction(const std::vector<P2>& hull) {
+  const std::size_t n = hull.size();
+  double ex = 1, ey = 0, best = INFINITY;
+  std::size_t ahead = 1, across = 1, behind = 1;  // counters, taken modulo n
+  for (std::size_t h = 0; h < n; ++h) {
+    const P2 a = hull[h], b = hull[(h + 1) % n];
+    const double dx = b.x - a.x, dy = b.y - a.y, l = std::sqrt(dx * dx + dy * dy);
+    if (!(l > 0)) continue;
+    const double cx = dx / l, cy = dy / l;
+    auto along = [&](std::size_t k) { return hull[k % n].x * cx + hull[k % n].y * cy; };
+    auto up = [&](std::size_t k) { return hull[k % n].y * cx - hull[k % n].x * cy; };
+    ahead = std::max(ahead, h + 1);
+    while (ahead < h + n && along(ahead + 1) >= along(ahead)) ++ahead;
+    across = std::max(across, ahead);
+    while (across < h + n && up(across + 1) >= up(across)) ++across;
+    behind = std::max(behind, across);
+    while (behind < h + n && along(behind + 1) <= along(behind)) ++behind;
+    const double area = (along(ahead) - along(behind)) * (up(across) - up(h));
+    if (area < best) {
+      best = area;
+      ex = cx;
+      ey = cy;
+    }
+  }
+  return {ex, ey};
+}
+
+// The frame of a chart projected along `axis` whose boundary vertices are `rim` (in rim_of's
+// order, or a subset of it): their convex hull's edges hold the direction of the smallest
+// bounding rectangle (rotating calipers).
+Frame frame_of(const Surface& s, Vec3 axis, const std::vector<std::uint32_t>& rim) {
+  Vec3 u, v;
+  basis(axis, u, v);
+  std::vector<P2> points(rim.size());
+  for (std::size_t i = 0; i < rim.size(); ++i) {
+    const Vec3 q = s.mesh.positions[rim[i]];
+    points[i] = {dot(q, u), dot(q, v)};
+  }
+  const auto [ex, ey] = smallest_rectangle_direction(convex_hull(points));
+  Frame f;
+  f.u_axis = normalize(u * ex + v * ey);
+  f.up_axis = cross(axis, f.u_axis);
+  f.min_u = f.min_v = INFINITY;
+  f.max_u = f.max_v = -INFINITY;
+  for (std::uint32_t i : rim) {
+    const double x = dot(s.mesh.positions[i], f.u_axis), y = dot(s.mesh.positions[i], f.up_axis);
+    f.min_u = std::min(f.min_u, x);
+    f.max_u = std::max(f.max_u, x);
+    f.min_v = std::min(f.min_v, y);
+    f.max_v = std::max(f.max_v, y);
+  }
+  if (f.side_v() > f.side_u()) quarter_turn(f);  // lying down: the longer side along u
+  return f;
+}
+
+// Charts with each one's boundary vertices and frame.
+struct FramedCharts {
+  Charts charts;
+  std::vector<std::vector<std::uint32_t>> rims;
+  std::vector<Frame> frames;
+  void frame(const Surface& s, std::size_t c) {
+    rims[c] = rim_of(s, charts, c);
+    frames[c] = frame_of(s, charts.axis[c], rims[c]);
+  }
+};
+
+FramedCharts frame_charts(const Surface& s, Charts charts) {
+  FramedCharts out{std::move(charts), {}, {}};
+  out.rims.resize(out.charts.members.size());
+  out.frames.resize(out.charts.members.size());
+  for (std::size_t c = 0; c < out.frames.size(); ++c) out.frame(s, c);
+  return out;
+}
+
+// ---- Cuts: a chart in two, across its length or width. A part of a chart that does not fold
+// over does not either, and keeps its direction, stretch and density; it only costs a seam.
+
+struct Cut {
+  bool along_v;
+  double fraction;
+};
+// Across the length or the width, at the middle, a third or a quarter.
+constexpr Cut kCuts[] = {{false, 0.5}, {true, 0.5}, {false, 1.0 / 3}, {true, 1.0 / 3}, {false, 0.25}};
+
+// Where a cut of a chart with frame f falls along `axis`, times three: a triangle's side is
+// that of the sum of its corners (three times its centre).
+double cut_position(const Frame& f, Cut cut, Vec3& axis) {
+  axis = cut.along_v ? f.up_axis : f.u_axis;
+  const double lo = cut.along_v ? f.min_v : f.min_u, hi = cut.along_v ? f.max_v : f.max_u;
+  return 3 * (lo + cut.fraction * (hi - lo));
+}
+
+// The frames of the two sides of a cut of chart c, estimated from its boundary vertices on each
+// side (the cut's own ends are within an edge of them): what a trial packs, at a cost of the
+// boundary rather than the chart. False when a side has none.
+bool cut_frames(const Surface& s, const FramedCharts& framed, std::uint32_t c, Cut cut, Frame& after, Frame& before) {
+  Vec3 axis;
+  const double at = cut_position(framed.frames[c], cut, axis) / 3;  // a vertex against the cut itself
+  std::vector<std::uint32_t> sides[2];
+  for (std::uint32_t i : framed.rims[c]) sides[dot(s.mesh.positions[i], axis) < at].push_back(i);
+  if (sides[0].empty() || sides[1].empty()) return false;
+  after = frame_of(s, framed.charts.axis[c], sides[0]);
+  before = frame_of(s, framed.charts.axis[c], sides[1]);
+  return true;
+}
+
+// Chart c cut in two: the triangles whose centre lies before the cut become a new chart, the
+// last one, and both sides are framed again. Nullopt when a side would be empty.
+std::optional<FramedCharts> cut_chart(const Surface& s, const FramedCharts& framed, std::uint32_t c, Cut cut) {
+  Vec3 axis;
+  const double at = cut_position(framed.frames[c], cut, axis);
+  std::vector<std::uint32_t> before, after;
+  for (std::uint32_t t : framed.charts.members[c]) {
+    const Triangle& tri = s.mesh.triangles[t];
+    const Vec3 p[3] = {s.mesh.positions[tri[0]], s.mesh.positions[tri[1]], s.mesh.positions[tri[2]]};
+    (dot(p[0] + p[1] + p[2], axis) < at ? before : after).push_back(t);
+  }
+  if (before.empty() || after.empty()) return std::nullopt;
+  FramedCharts out = framed;
+  Charts& charts = out.charts;
+  const auto id = static_cast<std::uint32_t>(charts.members.size());
+  for (std::uint32_t t : before) charts.of[t] = id;
+  charts.members[c] = std::move(after);
+  charts.members.push_back(std::move(before));
+  charts.axis.push_back(charts.axis[c]);
+  out.rims.emplace_back();
+  out.frames.emplace_back();
+  out.frame(s, c);
+  out.frame(s, id);
+  return out;
+}
+
+// ---- Stage 3, pack: one common density, the largest at which the skyline packs every chart.
+
+// The densest layout found: its texels per metre, the padding per side and the order the
+// skyline placed the charts in.
+struct Layout {
+  double density = 0;
+  int pad = kPad;
+  std::vector<std::uint32_t> order;
+};
+
+// Each chart's padded rectangle at density k, in `order`, skyline-packed into the square less
+// its border (which keeps pad beside each chart's own).
+bool skyline_at(const std::vector<Frame>& frames, const std::vector<std::uint32_t>& order, double k, int pad, int size,
+                std::vector<Placement>* placed) {
+  std::vector<std::array<int, 2>> rects(order.size());
+  for (std::size_t r = 0; r < order.size(); ++r)
+    rects[r] = {static_cast<int>(std::ceil(frames[order[r]].side_u() * k)) + 2 * pad,
+                static_cast<int>(std::ceil(frames[order[r]].side_v() * k)) + 2 * pad};
+  return skyline_pack(rects, size - 2 * pad, size - 2 * pad, placed);
+}
+
+// The packing order of try `rule`: three sorted orders (longer side, shorter side, area: each
+// first), then random neighbour swaps of the best so far (from `shuffle`, a fixed stream).
+void packing_order(const std::vector<Frame>& frames, int rule, const Layout& best, Rng& shuffle,
+                   std::vector<std::uint32_t>& order) {
+  const std::size_t C = frames.size();
+  if (rule >= 3) {
+    order = best.order;
+    for (int swaps = 0; swaps < 2 && C > 1; ++swaps) {
+      const std::uint32_t i = shuffle.below(static_cast<std::uint32_t>(C - 1));
+      std::swap(order[i], order[i + 1]);
+    }
+    return;
+  }
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    if (rule == 0) return frames[a].side_u() > frames[b].side_u();
+    if (rule == 1) return frames[a].side_v() > frames[b].side_v();
+    return frames[a].area() > frames[b].area();
+  });
+}
+
+// The three sorted orders, then `shuffles` swaps of the best so far (the same rock packs the same
+// way everywhere); for each the largest density that packs, by bisection.
+//
+// A trial passes the density to beat as `floor` and fewer bisection `steps`: it only ranks
+// cuts, and an order that does not pack at the floor is dropped after one try. Its result
+// is density 0 when nothing beats the floor.
+Layout densest_layout(const std::vector<Frame>& frames, int size, int shuffles, double floor = 0, int steps = 14) {
+  // At most the density where the bare rectangles would fill the square.
+  double area = 0;
+  for (const Frame& f : frames) area += f.area();
+  std::vector<std::uint32_t> order(frames.size());
+  Layout best;
+  best.density = floor;
+  Rng shuffle(0x7061636bull /* "pack" */);
+  // The padding is kPad texels on each side of every chart; only when so many charts do not fit
+  // even at a vanishing density (thousands of them on a very rough rock at 256²) does it shrink,
+  // to what fits, and stats.padding_texels says so.
+  for (int pad = kPad;; --pad) {
+    for (int rule = 0; rule < 3 + shuffles; ++rule) {
+      packing_order(frames, rule, best, shuffle, order);
+      double a = best.density, b = area > 0 ? size / std::sqrt(area) : 1;
+      if (a == 0) a = b * 1e-6;  // the least density tried: below it every chart is a point
+      if (!skyline_at(frames, order, a, pad, size, nullptr)) continue;
+      for (int i = 0; i < steps; ++i) {  // 14: to 1/16384 of the bound, a fraction of a texel
+        const double mid = 0.5 * (a + b);
+        (skyline_at(frames, order, mid, pad, size, nullptr) ? a : b) = mid;
+      }
+      if (a > best.density || best.order.empty()) best = {a, pad, order};
+    }
+    if (!best.order.empty() || pad == 0 || floor > 0) break;
+  }
+  if (floor > 0 && best.order.empty()) return {};
+  if (best.order.empty()) best = {0, 0, order};  // nothing fits even unpadded: all UVs collapse
+  return best;
+}
+
+// The cut of one of the kSplitCandidates largest charts that packs densest in a trial (over
+// estimated frames), or nullopt when none can be cut.
+std::optional<std::pair<std::uint32_t, Cut>> densest_cut(const Surface& s, const FramedCharts& framed, int size,
+                                                         double best_density) {
+  const std::vector<Frame>& frames = framed.frames;
+  // The largest rectangles are the candidates: cutting a small one frees little.
+  std::vector<std::uint32_t> by_area(frames.size());
+  std::iota(by_area.begin(), by_area.end(), 0u);
+  std::stable_sort(by_area.begin(), by_area.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return frames[a].area() > frames[b].area(); });
+  std::optional<std::pair<std::uint32_t, Cut>> chosen;
+  double densest = 0;
+  for (std::size_t i = 0; i < by_area.size() && i < kSplitCandidates; ++i) {
+    const std::uint32_t c = by_area[i];
+    if (framed.charts.members[c].size() < 2 * kTinyChart) continue;
+    for (const Cut cut : kCuts) {
+      std::vector<Frame> trial = frames;
+      trial.emplace_back();
+      if (!cut_frames(s, framed, c, cut, trial[c], trial.back())) continue;
+      const double density = densest_layout(trial, size, 0, std::max(densest, kTrialFloor * best_density), 8).density;
+      if (density > densest) {
+        densest = density;
+        chosen = {c, cut};
+      }
+    }
+  }
+  return chosen;
+}
+
+// Six pillow-shaped charts of similar size (a rounded rock) leave a third of any square empty,
+// however they are ordered: so charts are cut in two, one cut at a time, up to kMaxSplits
+// times. Greedy, with look-ahead: each step makes the cut that packs densest, even when that is
+// no denser yet (two cuts of six squares can gain where one cannot); the densest state seen is
+// kept where it gains at least kSplitGain.
+FramedCharts cut_for_density(const Surface& s, FramedCharts framed, int size) {
+  const Layout first = densest_layout(framed.frames, size, 0);
+  double best = first.density;
+  const bool padded = first.pad == kPad;
+  FramedCharts kept = framed;
+  for (int split = 0; split < kMaxSplits && padded; ++split) {
+    const auto chosen = densest_cut(s, framed, size, best);
+    if (!chosen) break;
+    auto cut = cut_chart(s, framed, chosen->first, chosen->second);
+    if (!cut) break;
+    framed = std::move(*cut);
+    // The trial packed estimated frames; the chart's own may pack a little differently.
+    const double density = densest_layout(framed.frames, size, 0).density;
+    if (density > best * (1 + kSplitGain)) {
+      best = density;
+      kept = framed;
+    }
+  }
+  return kept;
+}
+
+// The atlas: each chart's rectangle where the layout put it, and every corner's UV in it.
+UvAtlas place(const Surface& s, const FramedCharts& framed, const Layout& layout, int size) {
+  const Charts& charts = framed.charts;
+  std::vector<Frame> frames = framed.frames;
+  UvAtlas atlas;
+  atlas.texture_size = size;
+  atlas.chart = charts.of;
+  atlas.corner_uv.resize(3 * s.F);
+  const std::size_t C = charts.members.size();
+  atlas.charts.resize(C);
+  const int pad = layout.pad;
+  const double k = layout.density;
+  std::vector<Placement> placed;
+  skyline_at(frames, layout.order, k, pad, size, &placed);
+  for (std::size_t r = 0; r < C; ++r) {
+    const std::uint32_t c = layout.order[r];
+    Frame& f = frames[c];
+    const int w = static_cast<int>(std::ceil(f.side_u() * k)) + 2 * pad,
+              h = static_cast<int>(std::ceil(f.side_v() * k)) + 2 * pad;
+    if (placed[r].turned) quarter_turn(f);
+    UvChart& chart = atlas.charts[c];
+    chart.normal = charts.axis[c];
+    chart.triangles = static_cast<std::uint32_t>(charts.members[c].size());
+    chart.u_axis = f.u_axis;
+    chart.up_axis = f.up_axis;
+    chart.texels = {pad + placed[r].x, pad + placed[r].y, placed[r].turned ? h : w, placed[r].turned ? w : h};
+  }
+  const double inv = 1.0 / size;
+  for (std::size_t c = 0; c < C; ++c) {
+    const UvChart& chart = atlas.charts[c];
+    const Frame& f = frames[c];
+    for (std::uint32_t t : charts.members[c])
+      for (int i = 0; i < 3; ++i) {
+        const Vec3 p = s.mesh.positions[s.mesh.triangles[t][i]];
+        const double u = chart.texels[0] + pad + (dot(p, f.u_axis) - f.min_u) * k;
+        const double v = chart.texels[1] + pad + (f.max_v - dot(p, f.up_axis)) * k;
+        atlas.corner_uv[3 * t + i] = {static_cast<float>(u * inv), static_cast<float>(v * inv)};
+      }
+  }
+  atlas.texels_per_metre = k;
+  atlas.padding_texels = 2 * pad;
+  return atlas;
+}
 
 }  // namespace
 
+// segment → frame → (cut) → pack.
 UvAtlas make_uv_atlas(const Mesh& mesh, int texture_size) {
-  AtlasBuilder builder(mesh);
-  builder.grow_all();
-  builder.merge_tiny_charts();
-  return builder.pack(texture_size);
+  const Surface surface(mesh);
+  const FramedCharts framed = cut_for_density(surface, frame_charts(surface, segment(surface)), texture_size);
+  return place(surface, framed, densest_layout(framed.frames, texture_size, kShuffles), texture_size);
 }
 
 AtlasStats atlas_stats(const Mesh& mesh, const UvAtlas& atlas) {

@@ -941,9 +941,7 @@ void GatedServer::set_router(Router router) {
 
 void GatedServer::set_access_logger(AccessLogger logger) {
   logger_ = std::move(logger);
-  set_logger([this](const httplib::Request& req, const httplib::Response& res) {
-    logger_(req, res, *t_scope);
-  });
+  set_logger([this](const httplib::Request& req, const httplib::Response& res) { logger_(req, res, *t_scope); });
 }
 
 bool GatedServer::process_and_close_socket(socket_t sock) {

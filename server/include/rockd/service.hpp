@@ -147,12 +147,13 @@ class RockService {
   Outcome overloaded();
   // The body under `cache_key`: from the cache, from a flight already running, or made now by
   // `produce` (which must not throw on bad input: that is checked before).
-  Outcome obtain(RequestScope& scope, LruCache<Body>& cache, const std::string& cache_key, const std::function<Outcome()>& produce);
+  Outcome obtain(RequestScope& scope, LruCache<Body>& cache, const std::string& cache_key,
+                 const std::function<Outcome()>& produce);
   // The one path of the rock routes: obtain(), where making means a slot for `work` bytes, the
   // rock's mesh, then `make` over it.
   using MeshPtr = std::shared_ptr<const rock::Mesh>;
-  Outcome serve_made(RequestScope& scope, LruCache<Body>& cache, const std::string& cache_key,
-                     const RockRequest& rock, std::size_t work, const std::function<Outcome(const MeshPtr&)>& make);
+  Outcome serve_made(RequestScope& scope, LruCache<Body>& cache, const std::string& cache_key, const RockRequest& rock,
+                     std::size_t work, const std::function<Outcome(const MeshPtr&)>& make);
   // A render or bake that did not succeed, as an outcome (a failure is logged once, here).
   static Outcome render_trouble(rock::render::RenderOutcome outcome, const std::string& detail,
                                 const std::string& what);
@@ -193,7 +194,7 @@ class RockService {
   SingleFlight<Outcome> flights_;
   SingleFlight<Made<rock::Mesh>> mesh_flights_;
   std::shared_ptr<rock::render::RenderPool> renderer_;
-  std::optional<VendorFiles> vendor_;  // three.js for the gallery, when config_.three_dir has it
+  std::optional<VendorFiles> vendor_;      // three.js for the gallery, when config_.three_dir has it
   std::string params_body_, params_etag_;  // GET /params.json, with this server's limits
   Metrics metrics_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
