@@ -842,7 +842,7 @@ components:
         default_text: {type: string}
         bound: {type: string, description: The parameter that is this one's upper limit and default.}
         methods: {type: array, items: {type: string, enum: [inflate, chip]}}
-        only_when: {type: object, properties: {param: {type: string}, value: {type: string}}}
+        only_when: {type: object, properties: {param: {type: string}, value: {type: string}, not: {type: boolean, description: 'true: only when param is not value'}}}
         in_key: {type: boolean}
     RockInfo:
       type: object

@@ -16,9 +16,12 @@ add_library(rock_core STATIC
   src/occlusion.cpp
   src/physics.cpp
   src/lod.cpp
+  src/hierarchy_lod.cpp
   src/collider.cpp
   src/chip.cpp
   src/polygon_mesh.cpp
+  src/detail.cpp
+  src/relief.cpp
   src/generate.cpp
   src/export.cpp
   src/export_gltf.cpp

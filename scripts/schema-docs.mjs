@@ -29,7 +29,7 @@ function values(p) {
 }
 function meaning(p) {
   let s = p.help.replaceAll('|', '\\|');
-  if (p.only_when) s += ` (only with ${code(p.only_when.param + '=' + p.only_when.value)})`;
+  if (p.only_when) s += ` (only with ${code(p.only_when.param + (p.only_when.not ? '≠' : '=') + p.only_when.value)})`;
   if (!p.in_key && p.name !== 'preset') s += '; not part of the key';
   return s;
 }
@@ -76,7 +76,7 @@ function openapiParameter(p) {
   if (p.type === 'pair' || p.type === 'triple') d = `${values(p).replaceAll('`', '"')}: ${d}`;
   if (p.bound) d += `; at most ${p.bound}, and ${p.bound} when absent`;
   if (p.methods.length === 1) d = `method=${p.methods[0]}: ${d}`;
-  if (p.only_when) d += ` (only with ${p.only_when.param}=${p.only_when.value})`;
+  if (p.only_when) d += ` (only with ${p.only_when.param}${p.only_when.not ? '≠' : '='}${p.only_when.value})`;
   if (!p.in_key && p.name !== 'preset') d += '; not part of the key';
   return [`    ${p.name}:`, `      name: ${p.name}`, '      in: query', `      description: ${yamlString(d)}`,
           `      schema: ${openapiSchema(p)}`, `      x-rock-methods: [${p.methods.join(', ')}]`,

@@ -401,9 +401,17 @@ double corner_face_agreement(const Mesh& mesh, const VertexBuffer& vb) {
 
 // A chipped rock is sharp along its feature edges and smooth within each (planar) face: every
 // corner's normal is its face's normal, so three.js shades a block as a block, not a pillow.
+// (Without the detail stage, which makes the faces rough: rock/detail.hpp.)
 TEST(Creases, ChippedRocksSplitSmoothNormalsAlongFeatureEdges) {
   for (const char* preset : {"block", "slab", "shard", "eroded"}) {
-    const Params p = params({{"preset", preset}, {"roughness", "0"}, {"seed", "4"}});
+    const Params p = params({{"preset", preset},
+                             {"roughness", "0"},
+                             {"relief", "0"},
+                             {"facets", "0"},
+                             {"cracks", "0"},
+                             {"bedding", "0"},
+                             {"weathering", "0"},
+                             {"seed", "4"}});
     const Mesh mesh = generate(p);
     EXPECT_FALSE(mesh.creases.empty());
     const VertexBuffer vb = make_vertex_buffer(mesh, Normals::smooth, 0);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <set>
 
+#include "rock/detail.hpp"
 #include "rock/generate.hpp"
 #include "rock/params.hpp"
 #include "rock/vertex_buffer.hpp"
@@ -43,16 +44,18 @@ std::vector<std::vector<RawParam>> cases() {
   return out;
 }
 
-// The issue's target is 60 %. Over the 29 ordinary rocks above the atlas reaches 60.7 … 87.4 %
-// (mean 73.4 %), and the edges of the parameter space too, but for two: a rock squashed to a
-// disc is two round charts, cut into ten (56.7 %; two discs side by side fill at most 39 % of a
-// square), and roughness 0.25 at iterations 6 breaks the surface into hundreds of small charts
-// (40 %). These floors are what the atlas holds (the note on the textures issue has a wider
-// sample).
+// The issue's target is 60 %, which smooth rocks reach (60.7 … 87.4 % over the ordinary rocks
+// above when they were all smooth), and the edges of the parameter space too, but for two: a
+// rock squashed to a disc is two round charts, cut into ten (56.7 %; two discs side by side fill
+// at most 39 % of a square), and roughness 0.25 at iterations 6 breaks the surface into hundreds
+// of small charts (40 %). The detail stage's relief does the same on purpose (rock/detail.hpp):
+// cube-direction charts of a rough rock fold over, and the regrown ones are small (hundreds of
+// charts; 42 … 56 % on the rough presets). These floors are what the atlas holds.
 double utilisation_floor(const std::vector<RawParam>& raw) {
   for (const auto& [name, value] : raw)
     if (name == "squash_y" || (name == "roughness" && value == "0.25")) return 0.3;
-  return 0.6;
+  const auto p = parse_params(raw);
+  return p && has_detail(p.value()) ? 0.4 : 0.6;
 }
 
 // How many triangles cover each texel centre (a texel whose centre is on an edge counts for the

@@ -20,7 +20,7 @@ bool affects_bytes(const ParamField<Params>& f, const Params& p) {
   if (f.applies == Applies::chip && p.method != Method::chip) return false;
   if (f.only_when.param.empty()) return true;
   const ParamField<Params>* c = find_field(param_fields(), f.only_when.param);
-  return c && format_value(*c, c->get(p)) == f.only_when.value;
+  return c && f.only_when.met_by(format_value(*c, c->get(p)));
 }
 
 std::vector<std::pair<std::string, std::string>> canonical_fields(const Params& p) {

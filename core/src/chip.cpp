@@ -13,6 +13,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <unordered_map>
 
 #include "rock/generate.hpp"
 #include "rock/polygon_mesh.hpp"
@@ -398,12 +399,55 @@ ChipRock assemble(SegmentedEdges&& edges, const FaceMeshes& faces) {
 
 }  // namespace
 
+namespace {
+
+// Each triangle into four at its edges' midpoints, `times` times. Every child lies in its
+// parent's plane, so the surface is the same one, closed and outward; a feature edge becomes its
+// two halves.
+void subdivide_in_place(ChipRock& rock, int times) {
+  Mesh& mesh = rock.mesh;
+  for (int s = 0; s < times; ++s) {
+    std::unordered_map<std::uint64_t, std::uint32_t> mid;
+    mid.reserve(mesh.triangles.size() * 3 / 2);
+    auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
+      const auto [it, made] = mid.try_emplace(edge_id(a, b), static_cast<std::uint32_t>(mesh.positions.size()));
+      if (made) mesh.positions.push_back((mesh.positions[a] + mesh.positions[b]) * 0.5);
+      return it->second;
+    };
+    std::vector<Triangle> finer;
+    finer.reserve(4 * mesh.triangles.size());
+    for (const Triangle& t : mesh.triangles) {
+      const std::uint32_t ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+      finer.push_back({t[0], ab, ca});
+      finer.push_back({ab, t[1], bc});
+      finer.push_back({ca, bc, t[2]});
+      finer.push_back({ab, bc, ca});
+    }
+    mesh.triangles = std::move(finer);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> halves;
+    halves.reserve(2 * rock.feature_edges.size());
+    for (const auto& [a, b] : rock.feature_edges) {
+      const std::uint32_t m = mid.at(edge_id(a, b));
+      halves.emplace_back(a, m);
+      halves.emplace_back(m, b);
+    }
+    rock.feature_edges = std::move(halves);
+  }
+}
+
+}  // namespace
+
 ChipRock chip_rock(const Params& params) {
   const double min_edge = 0.6 * params.unit;  // no feature edge shorter: faces stay meshable
   const Polyhedron poly = chip_rounds(params, min_edge);
   SegmentedEdges edges = segment_edges(poly, params);
   const FaceMeshes faces = tessellate_faces(poly, edges, params);
   ChipRock out = assemble(std::move(edges), faces);
+  for (const auto& f : poly.faces) {
+    const Vec3 n = newell_normal(poly, f);
+    out.planes.push_back({n, dot(n, poly.vertices[f[0]])});
+  }
+  subdivide_in_place(out, params.subdivisions);
   roughen(out.mesh, params.roughness, params.seed);
   return out;
 }

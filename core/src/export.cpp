@@ -3,13 +3,75 @@
 // (export_gltf.cpp, export_obj.cpp); for textured rocks, with a baker's maps.
 #include "rock/export.hpp"
 
+#include <unordered_map>
+
 #include "rock/collider.hpp"
 #include "rock/generate.hpp"
+#include "rock/inflate.hpp"
 #include "rock/lod.hpp"
 #include "rock/physics.hpp"
 #include "rock/vertex_buffer.hpp"
 
 namespace rock {
+namespace {
+
+// A textured inflated rock's atlas is made on the rock this many steps coarser and refined.
+constexpr int kAtlasSteps = 2;
+
+// Whether `mesh` is the whole inflated rock of `params` (not one of its levels), so that its own
+// hierarchy can carry its atlas and its levels.
+bool whole_inflated(const Mesh& mesh, const Params& p) {
+  return p.method == Method::inflate && p.iterations >= kAtlasSteps && mesh.triangles.size() == triangle_count(p);
+}
+
+// The atlas of the whole inflated rock: charts of its smooth coarse level, refined to every
+// triangle (rock/uv_atlas.hpp: refine_atlas); any other mesh's own.
+UvAtlas atlas_for(const Mesh& mesh, const Params& p) {
+  const int size = texture_pixels(p.textures);
+  if (!whole_inflated(mesh, p)) return make_uv_atlas(mesh, size);
+  Mesh coarse;
+  coarse.positions = mesh.positions;  // the coarse level's vertices come first
+  coarse.triangles = inflation_triangles(p.base, p.iterations - kAtlasSteps);
+  return refine_atlas(make_uv_atlas(coarse, size), kAtlasSteps);
+}
+
+// The levels of a textured whole inflated rock from its hierarchy, over level 0's textured
+// vertices: each level triangle takes, at each corner, level 0's vertex of that mesh vertex in
+// the chart of the triangle's coarse ancestor (every level refines the atlas's coarse level, so
+// no triangle spans two charts). Empty when some corner has none (never expected).
+std::vector<BufferLod> hierarchy_buffer_lods(const VertexBuffer& vb, const UvAtlas& atlas, const Mesh& mesh,
+                                             const Params& p, int levels) {
+  const int size = atlas.texture_size;
+  std::unordered_map<std::uint64_t, std::uint32_t> vertex_in_chart;
+  for (std::uint32_t v = 0; v < vb.vertex_count(); ++v) {
+    const double u = vb.uvs[2 * v] * size, w = vb.uvs[2 * v + 1] * size;
+    for (std::uint32_t c = 0; c < atlas.charts.size(); ++c) {
+      const auto& r = atlas.charts[c].texels;
+      if (u >= r[0] && u <= r[0] + r[2] && w >= r[1] && w <= r[1] + r[3]) {
+        vertex_in_chart.try_emplace((std::uint64_t{vb.source[v]} << 32) | c, v);
+        break;
+      }
+    }
+  }
+  const std::size_t per = std::size_t{1} << (2 * kAtlasSteps);
+  std::vector<BufferLod> out;
+  for (const HierarchyLevel& level : hierarchy_levels(mesh, p.base, p.iterations, levels)) {
+    BufferLod lod{{}, level.error};
+    lod.indices.reserve(3 * level.triangles.size());
+    for (std::size_t t = 0; t < level.triangles.size(); ++t) {
+      const std::uint32_t chart = atlas.chart[level.origin[t] * per];
+      for (std::uint32_t corner : level.triangles[t]) {
+        const auto it = vertex_in_chart.find((std::uint64_t{corner} << 32) | chart);
+        if (it == vertex_in_chart.end()) return {};
+        lod.indices.push_back(it->second);
+      }
+    }
+    out.push_back(std::move(lod));
+  }
+  return out;
+}
+
+}  // namespace
 
 ExportInfo export_info(const Params& params) {
   ExportInfo info;
@@ -36,14 +98,20 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
   PreparedRock out;
   out.info = export_info(params);
   const bool gltf = params.format != Format::obj;  // OBJ carries neither physics, levels nor colliders
-  if (gltf && texture_pixels(params.textures) > 0) out.atlas = make_uv_atlas(mesh, texture_pixels(params.textures));
+  if (gltf && texture_pixels(params.textures) > 0) out.atlas = atlas_for(mesh, params);
   out.vb = make_vertex_buffer(mesh, params.normals, params.mix, out.atlas ? &*out.atlas : nullptr);
   if (!gltf) return out;
   out.info.body = rigid_body(mesh, params.density);
   if (params.lods && out.atlas) {
-    // Level 0 is `mesh` itself; the coarser levels are simplified over its textured buffer, so
-    // they keep its UVs and share its maps.
-    const std::vector<BufferLod> chain = seam_preserving_lods(out.vb, mesh, kMaxLod - params.lod);
+    // Level 0 is `mesh` itself; the coarser levels are over its textured buffer, so they keep
+    // its UVs and share its maps: from the hierarchy where there is one, else simplified.
+    const int levels = kMaxLod - params.lod;
+    std::vector<BufferLod> chain;
+    if (whole_inflated(mesh, params) && 2 * params.iterations >= levels + 1) {
+      chain = hierarchy_buffer_lods(out.vb, *out.atlas, mesh, params, levels);
+      if (!chain.empty()) chain.insert(chain.begin(), BufferLod{out.vb.indices, 0});
+    }
+    if (chain.empty()) chain = seam_preserving_lods(out.vb, mesh, levels);
     for (std::size_t i = 1; i < chain.size(); ++i) {
       out.info.lods.push_back(sub_buffer(out.vb, chain[i].indices));
       out.lod_errors.push_back(chain[i].error);

@@ -4,6 +4,7 @@
 #include <cassert>
 
 #include "rock/chip.hpp"
+#include "rock/detail.hpp"
 #include "rock/inflate.hpp"
 #include "rock/lod.hpp"
 #include "rock/noise.hpp"
@@ -32,19 +33,36 @@ void scale_to_size(Mesh& mesh, double size) {
   for (Vec3& p : mesh.positions) p = p * s;
 }
 
+void stand_up(Mesh& mesh) {
+  // (x, y, z) → (z, x, y): a rotation (a cyclic permutation), exact, that puts x, where the
+  // longest axis lies, up.
+  for (Vec3& p : mesh.positions) p = {p.z, p.x, p.y};
+}
+
 namespace {
+constexpr double kWeatheredCrease = 45;  // degrees
+
 Mesh full_rock(const Params& params) {
   if (params.method == Method::chip) {
     ChipRock rock = chip_rock(params);  // roughened inside: it knows its corners
     Mesh mesh = std::move(rock.mesh);
-    for (const auto& [a, b] : rock.feature_edges) mesh.creases.push_back({std::min(a, b), std::max(a, b)});
-    std::sort(mesh.creases.begin(), mesh.creases.end());
+    add_detail(mesh, params, rock.planes);
+    if (params.pose == Pose::standing) stand_up(mesh);
+    // Weathering rounds the feature edges away: then the creases are where faces still meet at an angle.
+    if (params.weathering > 0) {
+      mesh.creases = crease_edges(mesh, kWeatheredCrease);
+    } else {
+      for (const auto& [a, b] : rock.feature_edges) mesh.creases.push_back({std::min(a, b), std::max(a, b)});
+      std::sort(mesh.creases.begin(), mesh.creases.end());
+    }
     scale_to_size(mesh, params.size);
     return mesh;
   }
   Mesh mesh = inflate(params);
   roughen(mesh, params.roughness, params.seed);
   if (params.shape != Shape::any) fit_proportions(mesh, draw_proportions(params.shape, params.seed));
+  add_detail(mesh, params, {});
+  if (params.pose == Pose::standing) stand_up(mesh);
   scale_to_size(mesh, params.size);
   if (params.normals == Normals::smooth) mesh.creases = crease_edges(mesh, params.crease);
   return mesh;
@@ -54,6 +72,10 @@ Mesh full_rock(const Params& params) {
 std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int levels) {
   // A chipped rock's feature edges do not survive collapses; its simplified faces meet at 30° or more.
   const double crease = params.normals != Normals::smooth ? 180 : params.method == Method::chip ? 30 : params.crease;
+  // An inflated rock is its own hierarchy (rock/lod.hpp); the simplifier takes the rest.
+  if (params.method == Method::inflate && 2 * params.iterations >= levels + 1 &&
+      full.triangles.size() == triangle_count(params))  // the whole rock, not one of its levels
+    return hierarchy_chain(full, params.base, params.iterations, levels, crease);
   return lod_chain(full, levels, crease);
 }
 

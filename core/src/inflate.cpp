@@ -161,7 +161,29 @@ const Subdivision* shared_subdivision(Base base, int iterations) {
   return slot.value.get();
 }
 
+// The subdivision of `base` by `steps`: shared, or made here into `own`.
+const Subdivision& subdivision_of(Base base, int steps, Subdivision& own) {
+  if (const Subdivision* shared = shared_subdivision(base, steps)) return *shared;
+  own = subdivide(base_solid(base), steps);
+  return own;
+}
+
 }  // namespace
+
+std::vector<Triangle> inflation_triangles(Base base, int steps) {
+  Subdivision own;
+  return subdivision_of(base, steps, own).triangles;
+}
+
+std::vector<std::array<std::uint32_t, 3>> inflation_midpoints(Base base, int step) {
+  Subdivision own;
+  const Subdivision& sub = subdivision_of(base, step, own);
+  const auto base_vertices = static_cast<std::uint32_t>(base_solid(base).positions.size());
+  std::vector<std::array<std::uint32_t, 3>> out;
+  for (std::size_t i = sub.made_by[step - 1]; i < sub.made_by[step]; ++i)
+    out.push_back({sub.ends[i][0], sub.ends[i][1], base_vertices + static_cast<std::uint32_t>(i)});
+  return out;
+}
 
 Mesh inflate(const Params& p) {
   Mesh mesh = base_solid(p.base);

@@ -25,43 +25,51 @@ constexpr std::string_view kColliders[] = {"none", "hull", "box"};
 constexpr std::string_view kCompress[] = {"none", "quantize", "meshopt"};
 constexpr std::string_view kTextureSizes[] = {"0", "256", "512", "1024", "2048"};
 constexpr std::string_view kTessellations[] = {"delaunay", "subdivide", "earclip", "sharpest"};
+constexpr std::string_view kPoses[] = {"lying", "standing"};
 
 constexpr std::array kPresets = {
-    Preset{"boulder", "base=icosa movement=edge iterations=3 material=granite",
-           "a rounded granite boulder: icosahedron, local movement, 3 steps (4.4.1)"},
+    Preset{"boulder", "base=icosa movement=edge iterations=5 relief=0.02 weathering=0.2 material=granite",
+           "a weathered granite boulder: icosahedron, local movement (4.4.1), self-affine relief"},
     Preset{"pebble",
            "base=icosa movement=edge iterations=2 k=0.25 growth=0.6,0.9 squash_y=0.45,0.6 squash_z=0.6,0.8 "
            "shape=disc normals=smooth material=basalt",
            "a smooth flat basalt pebble, 2 steps (fig. 15)"},
-    Preset{"chunky", "base=icosa movement=edge iterations=3 phase1=2 k=0.3 growth=0.2,1.6 crease=45 material=granite",
-           "two full and one half step with wide growth (fig. 31)"},
+    Preset{"chunky",
+           "base=icosa movement=edge iterations=5 phase1=2 k=0.3 growth=0.2,1.6 facets=0.5 cracks=0.6 relief=0.015 "
+           "weathering=0.1 crease=45 material=granite",
+           "two full and three half steps with wide growth (fig. 31), broken into fracture facets and crevices"},
     Preset{"lumpy",
-           "base=icosa movement=edge iterations=4 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02 crease=45 "
-           "material=sandstone",
-           "two full and two half steps, strong features, sandstone (fig. 32)"},
+           "base=icosa movement=edge iterations=5 phase1=2 k=0.3 growth=0.3,1.5 roughness=0.02 relief=0.02 "
+           "cracks=0.3 crease=45 material=sandstone",
+           "two full and three half steps, strong features, sandstone (fig. 32)"},
     Preset{"menhir",
-           "base=icosa movement=edge iterations=4 phase1=3 k=0.25 growth=0.4,1.2 shape=rod roughness=0.01 "
-           "material=granite",
-           "a long standing stone, rod-shaped"},
+           "base=icosa movement=edge iterations=5 phase1=3 k=0.25 growth=0.4,1.2 shape=rod pose=standing "
+           "roughness=0.01 relief=0.015 hurst=0.7 facets=0.3 weathering=0.3 material=granite",
+           "a long standing stone: rod-shaped, upright"},
     Preset{"gem",
-           "base=icosa movement=edge iterations=2 growth=0.8,1 squash_y=0.5,0.7 squash_z=0.7,1 shape=equant "
-           "normals=flat material=gem",
-           "a smooth faceted gemstone with a glossy material (5.1.2)"},
+           "base=icosa movement=edge iterations=4 growth=0.8,1 squash_y=0.5,0.7 squash_z=0.7,1 shape=equant "
+           "facets=1 normals=flat material=gem",
+           "a faceted gemstone: planar facets meeting in sharp edges, a glossy material (5.1.2)"},
     Preset{"block",
            "method=chip box=1,0.65,0.8 box_variation=0.4 chips=8 rounds=1 chip_depth=0.25 chip_variation=0.8 "
-           "material=limestone",
-           "an angular limestone block chipped at a few corners, crisp faces"},
+           "subdivisions=2 relief=0.015 hurst=0.6 material=limestone",
+           "an angular limestone block chipped at a few corners: crisp edges, rough fracture faces"},
     Preset{"slab",
            "method=chip box=1,0.22,0.8 box_variation=0.25 chips=4 rounds=1 chip_depth=0.3 chip_variation=0.5 "
-           "material=sandstone",
-           "a flat sandstone slab with broken-off corners"},
+           "subdivisions=2 bedding=1 relief=0.01 hurst=0.7 material=sandstone",
+           "a flat sandstone slab with broken-off corners and its bedding in the geometry"},
     Preset{"shard",
-           "method=chip shape=blade chips=8 rounds=1 chip_depth=0.4 chip_variation=0.5 roughness=0.01 material=basalt",
-           "a long, flat basalt shard, blade-shaped"},
+           "method=chip shape=blade chips=8 rounds=1 chip_depth=0.4 chip_variation=0.5 subdivisions=2 facets=0.4 "
+           "relief=0.012 hurst=0.6 roughness=0.01 material=basalt",
+           "a long, flat basalt shard, blade-shaped, with fracture faces"},
     Preset{"eroded",
            "method=chip box=1,0.7,0.8 box_variation=0.4 chips=8 rounds=3 chip_depth=0.32 chip_variation=0.8 "
-           "unit=0.06 roughness=0.01 material=limestone",
-           "a rounder limestone stone from several rounds of chipping"},
+           "unit=0.06 subdivisions=2 weathering=0.8 relief=0.02 hurst=0.55 roughness=0.01 material=limestone",
+           "a limestone stone from several rounds of chipping, worn round"},
+    Preset{"talus",
+           "base=icosa movement=edge iterations=5 phase1=2 k=0.25 growth=0.5,1.3 facets=0.85 cracks=0.4 "
+           "relief=0.012 hurst=0.75 crease=40 material=basalt",
+           "angular broken rock of scree slopes: fracture facets with sharp edges, the most common rock in games"},
 };
 constexpr auto kPresetNames = [] {
   std::array<std::string_view, kPresets.size()> names{};
@@ -117,11 +125,28 @@ constexpr std::array kFields = {
     number<&P::chip_variation>("chip_variation", 0, 0.9,
                                "random relative variation of chip_depth per rock, and again per edge")
         .only_for(kChip),
+    integer<&P::subdivisions>("subdivisions", 0, 4,
+                              "each triangle of the tessellated polytope split into four this many times (the "
+                              "surface unchanged), so the detail stage has a resolution to work at")
+        .only_for(kChip),
     enumeration<&P::tessellation>(
         "tessellation", kTessellations,
         "face tessellation: refined Delaunay, recursive subdivision (3.3.4), ear clipping (3.3.2), sharpest (3.3.3)")
         .only_for(kChip),
     number<&P::roughness>("roughness", 0, 0.25, "final fractal-noise displacement as a fraction of the size (5.1.2)"),
+    number<&P::relief>("relief", 0, 0.1,
+                       "self-affine relief: about the RMS of a fractal displacement, a fraction of the size; "
+                       "band-limited to two edge lengths (finer detail is the normal map's)"),
+    number<&P::hurst>("hurst", 0.5, 1,
+                      "roughness exponent of relief: each halving of scale keeps 2^-hurst of the amplitude "
+                      "(fractured granite, basalt, sandstone: about 0.8)")
+        .unless("relief", "0"),
+    number<&P::facets>("facets", 0, 1, "fracture facets: planar faces cut into the surface, as a share of the deepest"),
+    number<&P::cracks>("cracks", 0, 1, "crevices between the fracture cells, as a share of the deepest"),
+    number<&P::bedding>("bedding", 0, 1, "sedimentary bedding: ledges and grooves along a seeded bedding plane"),
+    number<&P::weathering>("weathering", 0, 1,
+                           "rounding of edges and corners (facets, chips) and wear of the finest relief"),
+    enumeration<&P::pose>("pose", kPoses, "lying: the longest axis horizontal; standing: vertical (a menhir)"),
     number<&P::size>("size", 0.01, 1000, "longest extent of the rock, in metres"),
     enumeration<&P::format>("format", kFormats, "body format; over HTTP the Accept header decides when it is absent")
         .not_in_key(),
@@ -291,7 +316,7 @@ std::uint64_t triangle_count(const Params& p) {
     const double m = std::max({box.x, box.y, box.z});
     const double x = box.x / m, y = box.y / m, z = box.z / m;
     const double area = 2 * (x * y + y * z + z * x);
-    return static_cast<std::uint64_t>(area / (0.1 * p.unit * p.unit)) + 256;
+    return (static_cast<std::uint64_t>(area / (0.1 * p.unit * p.unit)) + 256) << (2 * p.subdivisions);
   }
   std::uint64_t base = 0;
   switch (p.base) {
@@ -317,6 +342,7 @@ std::string_view to_string(Movement m) { return name_of(kMovements, m); }
 std::string_view to_string(Format f) { return name_of(kFormats, f); }
 std::string_view to_string(Normals n) { return name_of(kNormals, n); }
 std::string_view to_string(Tessellation t) { return name_of(kTessellations, t); }
+std::string_view to_string(Pose p) { return name_of(kPoses, p); }
 std::string_view to_string(Material m) { return name_of(kMaterials, m); }
 std::string_view to_string(Shape s) { return name_of(kShapes, s); }
 std::string_view to_string(ColliderKind c) { return name_of(kColliders, c); }

@@ -24,6 +24,8 @@ constexpr int kMaxSplits = 6;                // cuts of charts for a denser pack
 constexpr std::size_t kSplitCandidates = 3;  // the largest rectangles tried for each cut
 constexpr double kSplitGain = 0.01;          // the least density gain that keeps the cuts
 constexpr double kTrialFloor = 0.9;          // a trial looks for densities above this share of the best
+constexpr int kBroadRounds = 4;              // neighbourhood rounds of the broad normal that labels triangles
+constexpr double kBroadCos = 0.55;           // a triangle takes its broad direction within 57° (stretch < 2)
 
 struct P2 {
   double x, y;
@@ -145,17 +147,36 @@ constexpr std::uint32_t kNone = UINT32_MAX, kRegrow = UINT32_MAX - 1;
 constexpr std::uint8_t kNoLabel = 255;
 const Vec3 kDirections[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
-// The mesh as every stage reads it: each triangle's unit normal and the corner across each edge.
+// The mesh as every stage reads it: each triangle's unit normal, the same averaged over its
+// neighbourhood (the direction of the surface around it, without the relief's small-scale
+// tilt), and the corner across each edge.
 struct Surface {
-  explicit Surface(const Mesh& m) : mesh(m), F(m.triangles.size()), normal(F), next(edge_neighbours(m)) {
+  explicit Surface(const Mesh& m) : mesh(m), F(m.triangles.size()), normal(F), broad(F), next(edge_neighbours(m)) {
+    std::vector<Vec3> at_vertex(m.positions.size()), mean(m.positions.size());
     for (std::size_t f = 0; f < F; ++f) {
       const Triangle& t = m.triangles[f];
-      normal[f] = normalize(cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+      const Vec3 n = cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+      normal[f] = normalize(n);
+      for (std::uint32_t v : t) at_vertex[v] = at_vertex[v] + n;  // area-weighted
+    }
+    // Each round a vertex's sum gathers its triangles' corners: about an edge further each time.
+    for (int round = 0; round < kBroadRounds; ++round) {
+      std::fill(mean.begin(), mean.end(), Vec3{});
+      for (const Triangle& t : m.triangles) {
+        const Vec3 sum = at_vertex[t[0]] + at_vertex[t[1]] + at_vertex[t[2]];
+        for (std::uint32_t v : t) mean[v] = mean[v] + sum;
+      }
+      for (Vec3& n : mean) n = normalize(n);
+      at_vertex.swap(mean);
+    }
+    for (std::size_t f = 0; f < F; ++f) {
+      const Triangle& t = m.triangles[f];
+      broad[f] = normalize(at_vertex[t[0]] + at_vertex[t[1]] + at_vertex[t[2]]);
     }
   }
   const Mesh& mesh;
   const std::size_t F;
-  std::vector<Vec3> normal;
+  std::vector<Vec3> normal, broad;
   std::vector<std::uint32_t> next;
 };
 
@@ -208,18 +229,29 @@ void merge_small_pieces(const Surface& s, std::vector<std::uint8_t>& label) {
   }
 }
 
-// Each triangle's cube direction: the one nearest its normal (cos ≥ 1/√3), then the odd triangle
+// Each triangle's cube direction: the one nearest its broad normal where that is within 60° of
+// its own (else the one nearest its own, cos ≥ 1/√3), then the odd triangle
 // two of whose neighbours chose another direction within 60° over to theirs (stretch ≤ 2, as for
 // small pieces): the ragged cube-edge borders of a lumpy or low-poly rock straighten, and a
 // straighter chart fills more of its rectangle. Three passes: a triangle that went over can tip
 // its neighbour in the next. Then the small pieces merge.
 std::vector<std::uint8_t> direction_labels(const Surface& s) {
+  const auto nearest = [](Vec3 n) {
+    const double c[6] = {n.x, -n.x, n.y, -n.y, n.z, -n.z};
+    return static_cast<std::uint8_t>(std::max_element(c, c + 6) - c);
+  };
   std::vector<std::uint8_t> label(s.F);
   for (std::size_t f = 0; f < s.F; ++f) {
     const Vec3 n = s.normal[f];
-    const double c[6] = {n.x, -n.x, n.y, -n.y, n.z, -n.z};
     // A triangle without area has no direction: it becomes a chart of its own.
-    label[f] = dot(n, n) > 0 ? static_cast<std::uint8_t>(std::max_element(c, c + 6) - c) : kNoLabel;
+    if (!(dot(n, n) > 0)) {
+      label[f] = kNoLabel;
+      continue;
+    }
+    // The broad normal's direction where the triangle itself is within 57° of it (stretch < 2),
+    // so that relief does not speckle the directions; else its own nearest.
+    const std::uint8_t broad = nearest(s.broad[f]);
+    label[f] = dot(n, kDirections[broad]) >= kBroadCos ? broad : nearest(n);
   }
   for (int pass = 0; pass < 3; ++pass)
     for (std::size_t f = 0; f < s.F; ++f) {
@@ -235,6 +267,7 @@ std::vector<std::uint8_t> direction_labels(const Surface& s) {
 }
 
 // Whether two boundary segments meet anywhere but at a vertex they share: a sweep along x.
+// (Where they share one, pinched_folds() looks.)
 bool boundary_crosses(const std::vector<Segment>& boundary) {
   std::vector<std::uint32_t> by_x(boundary.size());
   std::iota(by_x.begin(), by_x.end(), 0u);
@@ -252,38 +285,78 @@ bool boundary_crosses(const std::vector<Segment>& boundary) {
   return false;
 }
 
-// The counter-clockwise loops of chart `id`'s boundary (of `chart_size` triangles). A boundary
-// edge a → b continues with the boundary edge that leaves b next around b inside the chart
-// (turning across the chart's own edges), so a vertex where the boundary touches itself splits
-// the loops as the surface does.
-int outer_loops(const Surface& s, const std::vector<std::uint32_t>& chart_of, const std::vector<Segment>& boundary,
-                std::uint32_t id, std::size_t chart_size) {
+// Each boundary segment's successor: a boundary edge a → b continues with the boundary edge that
+// leaves b next around b inside the chart (turning across the chart's own edges), so a vertex
+// where the boundary touches itself splits the loops as the surface does. kNone where the walk
+// around b does not end (a chart of `chart_size` triangles).
+std::vector<std::uint32_t> successors(const Surface& s, const std::vector<std::uint32_t>& chart_of,
+                                      const std::vector<Segment>& boundary, std::uint32_t id, std::size_t chart_size) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> by_corner(boundary.size());
   for (std::uint32_t i = 0; i < boundary.size(); ++i) by_corner[i] = {boundary[i].corner, i};
   std::sort(by_corner.begin(), by_corner.end());
-  auto successor = [&](std::uint32_t b) {
+  std::vector<std::uint32_t> out(boundary.size(), kNone);
+  for (std::uint32_t b = 0; b < boundary.size(); ++b) {
     std::uint32_t t = boundary[b].corner / 3, e = (boundary[b].corner % 3 + 1) % 3;
     for (std::size_t guard = 0; guard <= chart_size; ++guard) {
       const std::uint32_t k = 3 * t + e, across = s.next[k];
-      if (across == kNone || chart_of[across / 3] != id)
-        return std::lower_bound(by_corner.begin(), by_corner.end(), std::make_pair(k, 0u))->second;
+      if (across == kNone || chart_of[across / 3] != id) {
+        out[b] = std::lower_bound(by_corner.begin(), by_corner.end(), std::make_pair(k, 0u))->second;
+        break;
+      }
       t = across / 3;
       e = across % 3;
     }
-    return kNone;
-  };
+  }
+  return out;
+}
+
+// The number of counter-clockwise loops of the boundary (holes run clockwise).
+int outer_loops(const std::vector<Segment>& boundary, const std::vector<std::uint32_t>& next) {
   std::vector<bool> used(boundary.size(), false);
   int outer = 0;
   for (std::uint32_t first = 0; first < boundary.size(); ++first) {
     if (used[first]) continue;
     double twice_area = 0;
-    for (std::uint32_t b = first; b != kNone && !used[b]; b = successor(b)) {
+    for (std::uint32_t b = first; b != kNone && !used[b]; b = next[b]) {
       used[b] = true;
       twice_area += boundary[b].a.x * boundary[b].b.y - boundary[b].b.x * boundary[b].a.y;
     }
     if (twice_area > 0) ++outer;
   }
   return outer;
+}
+
+// Whether direction p lies strictly inside the counter-clockwise sector from a to b.
+bool in_sector(P2 a, P2 b, P2 p) {
+  const auto cross2 = [](P2 u, P2 v) { return u.x * v.y - u.y * v.x; };
+  if (cross2(a, b) >= 0) return cross2(a, p) > 0 && cross2(p, b) > 0;
+  return !(cross2(b, p) >= 0 && cross2(p, a) >= 0);  // a reflex sector: not in the closed b → a
+}
+
+// Whether the chart covers some point next to a pinch (a vertex its boundary passes twice) twice:
+// there, each pass of the boundary bounds a wedge of the chart, from the edge leaving to the edge
+// arriving, and the wedges must be disjoint. The sweep cannot see this, since the segments share
+// the vertex.
+bool pinched_folds(const std::vector<Segment>& boundary, const std::vector<std::uint32_t>& next) {
+  struct Wedge {
+    std::uint32_t vertex;
+    P2 from, to;  // directions out of the vertex
+  };
+  std::vector<Wedge> wedges;
+  for (std::uint32_t b = 0; b < boundary.size(); ++b) {
+    if (next[b] == kNone) continue;
+    const Segment &in = boundary[b], &out = boundary[next[b]];
+    wedges.push_back({in.vb, {out.b.x - out.a.x, out.b.y - out.a.y}, {in.a.x - in.b.x, in.a.y - in.b.y}});
+  }
+  std::sort(wedges.begin(), wedges.end(), [](const Wedge& x, const Wedge& y) { return x.vertex < y.vertex; });
+  for (std::size_t i = 0; i < wedges.size(); ++i)
+    for (std::size_t j = i + 1; j < wedges.size() && wedges[j].vertex == wedges[i].vertex; ++j) {
+      const Wedge &u = wedges[i], &w = wedges[j];
+      if (in_sector(u.from, u.to, w.from) || in_sector(w.from, w.to, u.from) ||
+          (u.from.x * w.from.y == u.from.y * w.from.x && u.from.x * w.from.x + u.from.y * w.from.y > 0))
+        return true;
+    }
+  return false;
 }
 
 // Whether the chart `id` (the triangles `tris`, marked in chart_of) projected along `axis`
@@ -306,7 +379,9 @@ bool unfolded(const Surface& s, const std::vector<std::uint32_t>& chart_of, cons
       boundary.push_back({at(a), at(b), a, b, 3 * t + static_cast<std::uint32_t>(e)});
     }
   }
-  return !boundary_crosses(boundary) && outer_loops(s, chart_of, boundary, id, tris.size()) == 1;
+  if (boundary_crosses(boundary)) return false;
+  const std::vector<std::uint32_t> next = successors(s, chart_of, boundary, id, tris.size());
+  return outer_loops(boundary, next) == 1 && !pinched_folds(boundary, next);
 }
 
 // Breadth first from the seed over edges to neighbours within kMinCos of its normal, up to
@@ -808,6 +883,43 @@ UvAtlas make_uv_atlas(const Mesh& mesh, int texture_size) {
   const Surface surface(mesh);
   const FramedCharts framed = cut_for_density(surface, frame_charts(surface, segment(surface)), texture_size);
   return place(surface, framed, densest_layout(framed.frames, texture_size, kShuffles), texture_size);
+}
+
+UvAtlas refine_atlas(const UvAtlas& coarse, int steps) {
+  UvAtlas out = coarse;
+  const std::size_t per = std::size_t{1} << (2 * steps);
+  const std::size_t F = coarse.chart.size() * per;
+  out.chart.resize(F);
+  out.corner_uv.resize(3 * F);
+  for (UvChart& c : out.charts) c.triangles *= static_cast<std::uint32_t>(per);
+  using Weights = std::array<double, 3>;  // barycentric, over the ancestor's corners
+  const auto half = [](const Weights& a, const Weights& b) {
+    return Weights{0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
+  };
+  for (std::size_t f = 0; f < F; ++f) {
+    const std::size_t ancestor = f / per;
+    std::array<Weights, 3> w = {Weights{1, 0, 0}, Weights{0, 1, 0}, Weights{0, 0, 1}};
+    for (int level = steps - 1; level >= 0; --level) {  // the child digits, the first split first
+      const std::size_t child = (f >> (2 * level)) & 3;
+      const Weights m0 = half(w[0], w[1]), m1 = half(w[1], w[2]), m2 = half(w[2], w[0]);
+      if (child == 0) w = {w[0], m0, m2};
+      else if (child == 1) w = {m0, w[1], m1};
+      else if (child == 2) w = {m2, m1, w[2]};
+      else w = {m0, m1, m2};
+    }
+    out.chart[f] = coarse.chart[ancestor];
+    for (int i = 0; i < 3; ++i) {
+      // Dyadic weights are exact, and a vertex on a coarse edge has the same two products in
+      // either of its coarse triangles: the same UV wherever it is shared within a chart.
+      double u = 0, v = 0;
+      for (int k = 0; k < 3; ++k) {
+        u += w[i][k] * coarse.corner_uv[3 * ancestor + k][0];
+        v += w[i][k] * coarse.corner_uv[3 * ancestor + k][1];
+      }
+      out.corner_uv[3 * f + i] = {static_cast<float>(u), static_cast<float>(v)};
+    }
+  }
+  return out;
 }
 
 AtlasStats atlas_stats(const Mesh& mesh, const UvAtlas& atlas) {

@@ -35,7 +35,10 @@ nlohmann::json field_json(const rock::ParamField<S>& f) {
   j["default_text"] = rock::default_text(f);
   j["methods"] =
       f.applies == rock::Applies::all ? nlohmann::json{"inflate", "chip"} : nlohmann::json{rock::to_string(f.applies)};
-  if (!f.only_when.param.empty()) j["only_when"] = {{"param", f.only_when.param}, {"value", f.only_when.value}};
+  if (!f.only_when.param.empty()) {
+    j["only_when"] = {{"param", f.only_when.param}, {"value", f.only_when.value}};
+    if (f.only_when.negated) j["only_when"]["not"] = true;
+  }
   j["in_key"] = f.in_key;
   return j;
 }

@@ -22,8 +22,9 @@ namespace rock {
 // 3: shape, chip boxes by seed, creases, materials, physics, GPU order; 4: textures; 5: the FIFO
 // vertex cache order, hulls of more than 1,024 points from support points; 6: atlas charts cut
 // where that packs denser and label votes within 60°, rigid-body sums in two lanes without a
-// division per triangle
-inline constexpr int kGeneratorVersion = 6;
+// division per triangle; 7: the detail stage (relief, facets, cracks, bedding, weathering), pose,
+// presets re-tuned with it
+inline constexpr int kGeneratorVersion = 7;
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "rock/detail.hpp"
 #include "rock/mesh.hpp"
 #include "rock/params.hpp"
 
@@ -52,10 +53,11 @@ struct ChipRock {
   Mesh mesh;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> feature_edges;  // mesh edges on feature edges
   std::vector<std::uint32_t> corners;                                  // mesh vertices that are corners
+  std::vector<Plane> planes;  // the polytope's face planes, which weathering rounds (rock/detail.hpp)
 };
 
-// The whole method for method=chip: box, rounds of chips, segmentation, tessellation, jitter and
-// roughness, in unit space (longest box side 1) before scaling to `size`.
+// The whole method for method=chip: box, rounds of chips, segmentation, tessellation, jitter,
+// `subdivisions` (each triangle into four in its own plane) and roughness, in unit space (longest box side 1) before scaling to `size`.
 ChipRock chip_rock(const Params& params);
 
 }  // namespace rock

@@ -1,7 +1,8 @@
 // rock/generate.hpp — parameters in, finished mesh out: the one entry point of generation.
 //
-// generate() runs the method (sphere inflation or corner chipping), the roughness pass and scales
-// the rock so that its longest extent is `size` metres. Pure and reentrant: any number of threads
+// generate() runs the method (sphere inflation or corner chipping), the roughness pass, the detail
+// stage (rock/detail.hpp) and the pose, and scales the rock so that its longest extent is `size`
+// metres. Pure and reentrant: any number of threads
 // may call it at once, and the same Params give the same mesh, bit for bit, everywhere.
 #pragma once
 
@@ -26,6 +27,10 @@ std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int leve
 // than along the vertex normal so that the star-shape argument of rock/inflate.hpp still holds;
 // on a rock that is nearly convex the two directions differ little.
 void roughen(Mesh& mesh, double roughness, std::uint64_t seed);
+
+// pose=standing: the rock turned so that its longest axis (x, where both methods lay it) is
+// vertical (y).
+void stand_up(Mesh& mesh);
 
 // Scales the mesh about the origin so its longest bounding-box extent is `size`.
 void scale_to_size(Mesh& mesh, double size);

@@ -29,4 +29,12 @@ Mesh base_solid(Base base);
 // Sphere inflation in unit space (radius about 1), before roughness and scaling to `size`.
 Mesh inflate(const Params& params);
 
+// The hierarchy inflation builds, whatever the seed: vertex v of the rock at s steps is vertex v
+// of the rock at more steps (never moved once placed), and its triangles are the parents of
+// theirs. The triangles after `steps` steps of `base`:
+std::vector<Triangle> inflation_triangles(Base base, int steps);
+// The vertices step `step` (1 …) makes, each as {a, b, m}: m halves the edge a–b of the rock at
+// step − 1.
+std::vector<std::array<std::uint32_t, 3>> inflation_midpoints(Base base, int step);
+
 }  // namespace rock

@@ -31,13 +31,9 @@ enum class Material { granite, basalt, sandstone, limestone, gem };
 enum class Shape { any, equant, disc, rod, blade };  // Zingg's classes (rock/shape.hpp); any: unsteered
 enum class ColliderKind { none, hull, box };         // rock/collider.hpp
 enum class Compress { none, quantize, meshopt };
-enum class TextureSize {
-  none,
-  s256,
-  s512,
-  s1024,
-  s2048
-};  // baked maps (rock/uv_atlas.hpp); names "0" "256" …                     // glTF vertex data (rock/export.hpp)
+// Baked maps (rock/uv_atlas.hpp); names "0" "256" …
+enum class TextureSize { none, s256, s512, s1024, s2048 };
+enum class Pose { lying, standing };  // the longest axis horizontal (x) or vertical (y)
 enum class Tessellation { delaunay, subdivide, earclip, sharpest };  // method=chip face tessellation
 
 // Every parameter of a rock after the preset and the defaults are applied. The initialisers
@@ -56,6 +52,14 @@ struct Params {
   Interval squash_y{0.333, 0.667};
   Interval squash_z{0.5, 1.0};
   double roughness = 0;
+  // The detail stage (rock/detail.hpp), after either method.
+  double relief = 0;  // about the RMS of the self-affine field, a fraction of the size
+  double hurst = 0.8;
+  double facets = 0;
+  double cracks = 0;
+  double bedding = 0;
+  double weathering = 0;
+  Pose pose = Pose::lying;
   double size = 1;
   Format format = Format::glb;
   Normals normals = Normals::smooth;
@@ -80,6 +84,7 @@ struct Params {
   double chip_depth = 0.25;
   double chip_variation = 0.3;
   Tessellation tessellation = Tessellation::delaunay;
+  int subdivisions = 0;  // each triangle into four, this many times, before the detail stage
 
   bool operator==(const Params&) const = default;
 };
@@ -147,6 +152,7 @@ std::string_view to_string(Compress);
 std::string_view to_string(TextureSize);
 int texture_pixels(TextureSize);  // 0, 256 … 2048
 std::string_view to_string(Tessellation);
+std::string_view to_string(Pose);
 
 // File extension and MIME type of a body format.
 std::string_view file_extension(Format);

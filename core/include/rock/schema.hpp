@@ -54,11 +54,14 @@ struct ParamValue {
   int index = 0;              // enumeration: index into values; boolean: 0 or 1
 };
 
-// "Only when `param` is `value`" (k only under movement=edge): otherwise the parameter has no
-// effect and stays out of the key.
+// "Only when `param` is `value`" (k only under movement=edge), or with `negated` "only when it is
+// not" (hurst unless relief=0): otherwise the parameter has no effect and stays out of the key.
 struct Condition {
   std::string_view param;
   std::string_view value;
+  bool negated = false;
+  // Whether a parameter whose value prints as `text` meets the condition.
+  constexpr bool met_by(std::string_view text) const { return (text == value) != negated; }
 };
 
 // What a row says about its parameter, independent of where the value is stored.
@@ -92,6 +95,11 @@ struct ParamField : ParamInfo {
   constexpr ParamField when(std::string_view param, std::string_view value) const {
     auto f = *this;
     f.only_when = {param, value};
+    return f;
+  }
+  constexpr ParamField unless(std::string_view param, std::string_view value) const {
+    auto f = *this;
+    f.only_when = {param, value, true};
     return f;
   }
   constexpr ParamField not_in_key() const {

@@ -1,6 +1,8 @@
 // rock/uv_atlas.hpp — texture coordinates for a closed mesh: charts, flattened and packed.
 //
-// Each triangle goes to the one of the six cube directions nearest its normal, and each
+// Each triangle goes to the one of the six cube directions nearest its broad normal (its normal
+// averaged over a few rings of neighbours, so that relief does not speckle the directions) where
+// its own normal is within 57° of that direction, else to the one nearest its own normal; each
 // connected piece of one direction is a chart, flattened by orthographic projection along it.
 // Projection keeps every triangle's shape up to its tilt θ: the map's singular values are 1 and
 // cos θ, so in its nearest direction (cos θ ≥ 1/√3) a triangle's stretch (their ratio) is at most
@@ -17,7 +19,9 @@
 // A projected chart can still fold over itself (a spiral of front-facing triangles). Summed over
 // positively oriented triangles, the number of triangles over a point is the winding number of the
 // chart's boundary around it, so a chart whose boundary segments do not cross and form exactly one
-// counter-clockwise loop (holes run clockwise) covers every point at most once. A piece that fails
+// counter-clockwise loop (holes run clockwise) covers every point at most once. Where the boundary
+// passes one vertex twice (a pinch) its loops may cross at that vertex unseen by a test of the
+// segments, so there the wedges of the chart the passes bound must also be disjoint. A piece that fails
 // is grown again from seed triangles, over neighbours within 53° of the seed's normal (stretch ≤
 // 1/0.6), at half its size until it passes; one triangle always does. Charts left with fewer than
 // 16 triangles then join the neighbour they border most where the union stays within 60° and
@@ -75,6 +79,14 @@ struct AtlasStats {
 };
 
 UvAtlas make_uv_atlas(const Mesh& mesh, int texture_size);
+
+// The atlas of the mesh made from `coarse`'s by `steps` rounds of sphere inflation's four-way
+// split (rock/inflate.hpp: the children of triangle t are 4t … 4t + 3, the three corner children,
+// then the centre): every triangle keeps its ancestor's chart, and every corner's UV is its
+// ancestor's UVs at the corner's barycentric place: the same point of the subdivision domain.
+// So a rough rock gets the few charts of its smooth coarse level, its triangles' UVs never fold
+// (each is a piece of its ancestor's), and every level between the two shares the charts.
+UvAtlas refine_atlas(const UvAtlas& coarse, int steps);
 
 // The figures of AtlasStats computed from the UVs themselves.
 AtlasStats atlas_stats(const Mesh& mesh, const UvAtlas& atlas);
