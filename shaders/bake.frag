@@ -21,7 +21,7 @@ void main() {
   vec3 coord = v_model_position * grain;
   Surface s = surface_at(coord);
   vec3 n = normalize(v_normal);
-  vec3 g = bump_gradient(coord, s);
+  vec3 g = bump_gradient(coord, v_model_position, s);
   vec3 bumped_normal = normalize(n - (g - dot(g, n) * n));
   mat3 tbn = mat3(normalize(v_tangent), normalize(v_bitangent), n);
   vec3 t = normalize(inverse(tbn) * bumped_normal);

@@ -14,32 +14,32 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 6;
+constexpr int kGoldenGeneratorVersion = 7;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0xa2ffb094758fa641ull},
+    {{{"seed", "42"}}, 0x99aa283ed01e3a65ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0xd5d1c6078c42fecdull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x89bfedf960a561ceull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0xcbfbfd3a374e01b2ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x66451bc1a0ce32d7ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x18a1562f1dbd5061ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x31b77df267c1ed49ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x1d9b2d6fa3413301ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xfb13dda02beaa832ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x1a3162ab4ac23e7bull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xcb713bb62477423cull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x4ce15d9c343743ecull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xefaa145d8e7090cdull},
+     0x13dc19ce4cc49a8full},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xaba011a3d7dec86full},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x35a3f18d52d6a90aull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x925cf34ebf6556f1ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xc9f9edf5d74cd038ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x11b2980c33fe037eull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x1a959b650e7044a4ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xf4eee0540d0e4d9aull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xbe3761d41e55a81ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x5b92962c54c7a9daull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x32b10207ebec43e5ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa543474d31a818ccull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xd933e59e5b1e208bull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xf115818791899899ull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xfe899c57862395d4ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x29d1f820947122e9ull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0x51729657bea66a90ull},  // levels sharing one atlas
+     0x3b9a23ccab60e5ffull},  // levels sharing one atlas
 };
 
 std::string hex(std::uint64_t h) {

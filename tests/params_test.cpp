@@ -119,7 +119,8 @@ TEST(Params, ErrorsStateTheAllowedRange) {
 TEST(Params, PresetsFillDefaultsAndExplicitValuesWin) {
   const auto boulder = parse({{"preset", "boulder"}});
   ASSERT_TRUE(boulder);
-  EXPECT_EQ(boulder.value().iterations, 3);
+  EXPECT_EQ(boulder.value().iterations, 5);
+  EXPECT_EQ(boulder.value().relief, 0.02);
   EXPECT_EQ(boulder.value().base, Base::icosa);
   EXPECT_EQ(boulder.value().movement, Movement::edge);
   const auto chunky = parse({{"iterations", "5"}, {"preset", "chunky"}});
@@ -163,7 +164,13 @@ TEST(CanonicalKey, EqualMeaningGivesAnEqualKey) {
   EXPECT_EQ(key_of({{"movement", "half"}, {"k", "0.9"}}), key_of({{"movement", "half"}}));  // k is unused
   EXPECT_EQ(key_of({{"normals", "flat"}, {"mix", "0.1"}}), key_of({{"normals", "flat"}}));  // so is mix
   EXPECT_EQ(key_of({{"format", "obj"}}), key_of({{"format", "glb"}}));  // the format is not the rock
-  EXPECT_EQ(key_of({{"preset", "boulder"}}), key_of({{"base", "icosa"}, {"movement", "edge"}, {"iterations", "3"}}));
+  EXPECT_EQ(key_of({{"preset", "boulder"}}), key_of({{"base", "icosa"},
+                                                     {"movement", "edge"},
+                                                     {"iterations", "5"},
+                                                     {"relief", "0.02"},
+                                                     {"weathering", "0.2"}}));
+  EXPECT_EQ(key_of({{"hurst", "0.6"}}), key_of({}));  // no relief, no exponent
+
 }
 
 TEST(CanonicalKey, DifferentMeaningGivesADifferentKey) {
@@ -171,15 +178,17 @@ TEST(CanonicalKey, DifferentMeaningGivesADifferentKey) {
   EXPECT_NE(key_of({{"k", "0.2"}}), key_of({{"k", "0.21"}}));
   EXPECT_NE(key_of({{"normals", "mix"}, {"mix", "0.1"}}), key_of({{"normals", "mix"}}));
   EXPECT_NE(key_of({{"size", "2"}}), key_of({}));
+  EXPECT_NE(key_of({{"relief", "0.01"}, {"hurst", "0.6"}}), key_of({{"relief", "0.01"}}));
 }
 
 TEST(CanonicalKey, TextIsVersionedFixedOrderShortestNumbers) {
   const auto key = canonical_key(parse({{"seed", "42"}, {"k", "0.1"}}).value());
   EXPECT_EQ(
       key.text,
-      "rock/6?method=inflate&shape=any&base=icosa&iterations=4&phase1=4&movement=edge&k=0.1&smoothing=true&growth=0.5,1"
-      "&squash_y=0.333,0.667&squash_z=0.5,1&roughness=0&size=1&normals=smooth&crease=180&material=granite&lod=0"
-      "&lods=false&collider=none&compress=none&textures=0&density=2700&seed=42");
+      "rock/7?method=inflate&shape=any&base=icosa&iterations=4&phase1=4&movement=edge&k=0.1&smoothing=true&growth=0.5,1"
+      "&squash_y=0.333,0.667&squash_z=0.5,1&roughness=0&relief=0&facets=0&cracks=0&bedding=0&weathering=0&pose=lying"
+      "&size=1&normals=smooth&crease=180&material=granite&lod=0&lods=false&collider=none&compress=none&textures=0"
+      "&density=2700&seed=42");
   EXPECT_EQ(key.hex().size(), 16u);
   EXPECT_EQ(key.hex().find_first_not_of("0123456789abcdef"), std::string::npos);
 }

@@ -378,12 +378,13 @@ TEST_F(Render, BakeCoversEveryTexelOfEveryTriangleAndDilationFillsTheRest) {
       EXPECT_NEAR(mean[c], golden[m][c], 1.5) << "map " << m << " channel " << c;
     }
   }
-  // And the bump detail in the normal map: its mean tilt, |x| + |y| in levels.
+  // And the bump detail in the normal map: its mean tilt, |x| + |y| in levels (3.69 while the
+  // grain's bump was a quarter as high, too little to see).
   double tilt = 0;
   for (std::size_t i = 0; i < maps.covered.size(); ++i)
     if (maps.covered[i])
       tilt += std::abs(maps.normal.rgba[4 * i] - 127.5) + std::abs(maps.normal.rgba[4 * i + 1] - 127.5);
-  EXPECT_NEAR(tilt / static_cast<double>(covered), 3.69, 0.5);
+  EXPECT_NEAR(tilt / static_cast<double>(covered), 15.44, 0.5);
   const TextureMaps files = encode_maps(maps, &timing);
   EXPECT_EQ(files.size, n);
   for (const std::string* f : {&files.base_color, &files.normal, &files.orm}) EXPECT_EQ(f->substr(1, 3), "PNG");
@@ -396,7 +397,7 @@ namespace rock::render {
 namespace {
 
 // The generator version the texture hashes below were recorded with (as in golden_test.cpp).
-constexpr int kGoldenTextureVersion = 6;
+constexpr int kGoldenTextureVersion = 7;
 
 // A textured GLB made as rockgen and rockd make it: the one textured pipeline, with this renderer.
 std::string textured_glb(const std::vector<RawParam>& raw, MeshRenderer& renderer) {
@@ -422,9 +423,9 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
     std::uint64_t hash;
   };
   const Case cases[] = {
-      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x660967f7960e878ull},
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x4c5e43fd057fa2b0ull},
-      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x5a305337204e740dull},
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xbf184ba5b12f1344ull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xa2066ab41ee66865ull},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x982dd8206d77ba80ull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

@@ -68,11 +68,27 @@ Vec3 random_direction(Rng& rng) {
   }
 }
 
-double mean_edge(const Mesh& mesh) {
-  double sum = 0;
-  for (const Triangle& t : mesh.triangles)
-    for (int e = 0; e < 3; ++e) sum += length(mesh.positions[t[(e + 1) % 3]] - mesh.positions[t[e]]);
-  return mesh.triangles.empty() ? 0 : sum / (3.0 * static_cast<double>(mesh.triangles.size()));
+// Relief octave o: its wavelength and amplitude over `extent`, worn by weathering.
+struct Octave {
+  double wavelength, amplitude;
+};
+Octave relief_octave(const Params& p, double extent, int o) {
+  const double gain = octave_gain(p.hurst);
+  // Normalised over every octave there could be, so relief means the same at any resolution.
+  double amplitude = p.relief * extent * std::sqrt(1 - gain * gain) / kNoiseRms, wavelength = kFirstWavelength * extent;
+  for (int i = 0; i < o; ++i) {
+    amplitude *= gain;
+    wavelength *= 0.5;
+  }
+  return {wavelength, amplitude * (1 - 0.5 * p.weathering * std::min(1.0, o / 5.0))};
+}
+
+// The first octave a mesh of mean edge `edge` cannot hold: no octave shorter than 1.5 mean edges
+// (three vertices a wavelength); what is finer is the normal map's.
+int first_fine_octave(const Params& p, double extent, double edge) {
+  int o = 0;
+  while (o < kMaxOctaves && relief_octave(p, extent, o).wavelength > 1.5 * edge) ++o;
+  return o;
 }
 
 // What every vertex's operations read: the rock's measures and the seeded features.
@@ -121,18 +137,8 @@ struct DetailPlan {
 
   void plan_relief() {
     if (!(p.relief > 0) || !(edge > 0)) return;
-    const double gain = octave_gain(p.hurst);
-    // Normalised over every octave there could be, so relief means the same at any resolution.
-    const double norm = kNoiseRms / std::sqrt(1 - gain * gain);
-    double amplitude = p.relief * extent / norm, wavelength = kFirstWavelength * extent;
-    // No octave shorter than 1.5 mean edges (three vertices a wavelength): what is finer than the
-    // mesh can hold is the normal map's.
-    for (int o = 0; o < kMaxOctaves && wavelength > 1.5 * edge; ++o) {
-      const double worn = 1 - 0.5 * p.weathering * std::min(1.0, o / 5.0);
-      octave_amplitude.push_back(amplitude * worn);
-      amplitude *= gain;
-      wavelength *= 0.5;
-    }
+    for (int o = 0, n = first_fine_octave(p, extent, edge); o < n; ++o)
+      octave_amplitude.push_back(relief_octave(p, extent, o).amplitude);
   }
 
   double rounding() const { return p.weathering * kRoundWidth * extent; }
@@ -220,6 +226,19 @@ struct DetailPlan {
 
 bool has_detail(const Params& p) {
   return p.relief > 0 || p.facets > 0 || p.cracks > 0 || p.bedding > 0 || (p.weathering > 0 && p.method == Method::chip);
+}
+
+double mean_edge(const Mesh& mesh) {
+  double sum = 0;
+  for (const Triangle& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) sum += length(mesh.positions[t[(e + 1) % 3]] - mesh.positions[t[e]]);
+  return mesh.triangles.empty() ? 0 : sum / (3.0 * static_cast<double>(mesh.triangles.size()));
+}
+
+FineRelief fine_relief(const Params& p, double edge) {
+  if (!(p.relief > 0) || !(edge > 0)) return {};
+  const Octave o = relief_octave(p, p.size, first_fine_octave(p, p.size, edge));
+  return {o.wavelength, o.amplitude, octave_gain(p.hurst)};
 }
 
 double octave_gain(double hurst) {

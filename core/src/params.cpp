@@ -48,10 +48,10 @@ constexpr std::array kPresets = {
            "a long standing stone: rod-shaped, upright"},
     Preset{"gem",
            "base=icosa movement=edge iterations=4 growth=0.8,1 squash_y=0.5,0.7 squash_z=0.7,1 shape=equant "
-           "facets=1 normals=flat material=gem",
+           "facets=0.4 normals=flat material=gem",
            "a faceted gemstone: planar facets meeting in sharp edges, a glossy material (5.1.2)"},
     Preset{"block",
-           "method=chip box=1,0.65,0.8 box_variation=0.4 chips=8 rounds=1 chip_depth=0.25 chip_variation=0.8 "
+           "method=chip box=1,0.65,0.8 box_variation=0.5 chips=8 rounds=1 chip_depth=0.25 chip_variation=0.8 "
            "subdivisions=2 relief=0.015 hurst=0.6 material=limestone",
            "an angular limestone block chipped at a few corners: crisp edges, rough fracture faces"},
     Preset{"slab",
@@ -63,8 +63,8 @@ constexpr std::array kPresets = {
            "relief=0.012 hurst=0.6 roughness=0.01 material=basalt",
            "a long, flat basalt shard, blade-shaped, with fracture faces"},
     Preset{"eroded",
-           "method=chip box=1,0.7,0.8 box_variation=0.4 chips=8 rounds=3 chip_depth=0.32 chip_variation=0.8 "
-           "unit=0.06 subdivisions=2 weathering=0.8 relief=0.02 hurst=0.55 roughness=0.01 material=limestone",
+           "method=chip box=1,0.6,0.75 box_variation=0.5 chips=8 rounds=3 chip_depth=0.32 chip_variation=0.8 "
+           "unit=0.06 subdivisions=2 weathering=0.7 relief=0.02 hurst=0.55 roughness=0.01 material=limestone",
            "a limestone stone from several rounds of chipping, worn round"},
     Preset{"talus",
            "base=icosa movement=edge iterations=5 phase1=2 k=0.25 growth=0.5,1.3 facets=0.85 cracks=0.4 "

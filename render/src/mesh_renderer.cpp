@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <numbers>
 
+#include "rock/detail.hpp"
 #include "rock/material.hpp"
 #include "rock/noise.hpp"
 #include "rock/occlusion.hpp"
@@ -104,7 +105,8 @@ struct Program {
   GLuint id = 0;
   GLint model_view_projection = -1, normal_to_view = -1, flat_to_phong = -1, grain = -1, wire = -1,
         light_direction = -1, up_direction = -1, noise_volume = -1, bump_volume = -1, material = -1, base_color = -1,
-        roughness = -1, bump = -1, bedding = -1, variant = -1, footprint_centre = -1, footprint_radii = -1;
+        roughness = -1, bump = -1, bedding = -1, variant = -1, footprint_centre = -1, footprint_radii = -1,
+        fine_wavelength = -1, fine_amplitude = -1, fine_gain = -1;
 
   explicit Program(GLuint program) : id(program) {
     auto at = [&](const char* name) { return glGetUniformLocation(id, name); };
@@ -125,6 +127,9 @@ struct Program {
     variant = at("variant");
     footprint_centre = at("footprint_centre");
     footprint_radii = at("footprint_radii");
+    fine_wavelength = at("fine_wavelength");
+    fine_amplitude = at("fine_amplitude");
+    fine_gain = at("fine_gain");
   }
   Program() = default;
 };
@@ -195,8 +200,21 @@ namespace {
 // seed decides. Bedding parallel to the rock's broad faces (a sedimentary stone splits along
 // it): the axis of least spread of the solid, tilted up to about 14° by the seed, which also
 // picks the variant. Only sandstone has beds, so only it pays for the moments.
+// The relief a mesh cannot hold at its own resolution (rock/detail.hpp), for the bump.
+FineRelief fine_relief_of(const Mesh& mesh, double relief, double hurst, double weathering, double size) {
+  Params rock;
+  rock.relief = relief;
+  rock.hurst = hurst;
+  rock.weathering = weathering;
+  rock.size = size;
+  return fine_relief(rock, mean_edge(mesh));
+}
+
 void set_material(GLuint noise_texture, GLuint bump_texture, const Program& program, const Mesh& mesh,
-                  Material material, std::uint64_t seed, double grain, double bump) {
+                  Material material, std::uint64_t seed, double grain, double bump, const FineRelief& fine) {
+  glUniform1f(program.fine_wavelength, static_cast<float>(fine.wavelength));
+  glUniform1f(program.fine_amplitude, static_cast<float>(fine.amplitude));
+  glUniform1f(program.fine_gain, static_cast<float>(fine.gain));
   const MaterialLook look = material_look(material);
   glUniform1i(program.material, static_cast<int>(material));
   glUniform3f(program.base_color, float(look.base_color[0]), float(look.base_color[1]), float(look.base_color[2]));
@@ -369,7 +387,9 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
     glUniform3f(pr.up_direction, world_up.x, world_up.y, world_up.z);
   };
   common(program);
-  if (material) set_material(g.noise_texture, g.bump_texture, program, mesh, *material, p.seed, p.grain, p.bump);
+  if (material)
+    set_material(g.noise_texture, g.bump_texture, program, mesh, *material, p.seed, p.grain, p.bump,
+                 fine_relief_of(mesh, p.relief, p.hurst, p.weathering, p.size));
   const auto rock_vertices = static_cast<GLsizei>(mesh.triangles.size() * 3);
   glDrawArrays(GL_TRIANGLES, 0, rock_vertices);
   if (p.ground) {  // blended over what is there, behind the rock: a shadow only
@@ -471,7 +491,8 @@ BakedMaps MeshRenderer::bake(const Mesh& mesh, const VertexBuffer& vb, const std
   glDisable(GL_BLEND);
   const Program& program = g.programs[kBakeProgram];
   glUseProgram(program.id);
-  set_material(g.noise_texture, g.bump_texture, program, mesh, p.material, p.seed, p.grain, p.bump);
+  set_material(g.noise_texture, g.bump_texture, program, mesh, p.material, p.seed, p.grain, p.bump,
+               fine_relief_of(mesh, p.relief, p.hurst, p.weathering, p.rock_size));
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(vb.indices.size()), GL_UNSIGNED_INT, nullptr);
   glFinish();
   const auto t2 = Clock::now();

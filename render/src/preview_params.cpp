@@ -42,6 +42,10 @@ Expected<PreviewParams> parse_preview_params(std::span<const RawParam> raw, cons
   p.mix = rock.mix;
   p.material = rock.material;
   p.seed = rock.seed;
+  p.relief = rock.relief;
+  p.hurst = rock.hurst;
+  p.weathering = rock.weathering;
+  p.size = rock.size;
   for (std::size_t i = 0; i < raw.size(); ++i) {
     const auto& [name, text] = raw[i];
     for (std::size_t j = 0; j < i; ++j)

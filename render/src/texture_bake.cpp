@@ -12,6 +12,10 @@ BakeParams bake_params(const Params& rock) {
   p.size = texture_pixels(rock.textures);
   p.material = rock.material;
   p.seed = rock.seed;
+  p.relief = rock.relief;
+  p.hurst = rock.hurst;
+  p.weathering = rock.weathering;
+  p.rock_size = rock.size;
   return p;
 }
 

@@ -53,4 +53,16 @@ void add_detail(Mesh& mesh, const Params& params, const std::vector<Plane>& plan
 // The relief octaves' amplitude ratio 2^−hurst, from + and × only (a series, not libm's pow).
 double octave_gain(double hurst);
 
+// The relief octaves finer than a mesh of mean edge `mean_edge` (metres, at the rock's size) can
+// hold: what the preview's bump mapping and the baked normal map draw, continuing the geometry's
+// series. The first such octave's wavelength and amplitude (metres) and the gain per octave; an
+// amplitude of 0 when there is no relief.
+struct FineRelief {
+  double wavelength = 0, amplitude = 0, gain = 0;
+};
+FineRelief fine_relief(const Params& params, double mean_edge);
+
+// The mean edge length of a mesh.
+double mean_edge(const Mesh& mesh);
+
 }  // namespace rock

@@ -35,6 +35,7 @@ struct PreviewParams {
   double mix = 0.5;
   Material material = Material::granite;
   std::uint64_t seed = 0;
+  double relief = 0, hurst = 0.8, weathering = 0, size = 1;  // the finest relief, for the bump
 
   // The material drawn: the rock's own, or the one `shader` names; nullopt for green/normals.
   std::optional<Material> drawn_material() const;

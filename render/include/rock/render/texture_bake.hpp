@@ -28,6 +28,7 @@ struct BakeParams {
   std::uint64_t seed = 0;                // a sandstone's bedding, the variant: as in the preview
   double grain = PreviewParams{}.grain;  // the preview's defaults, so the GLB looks like the preview
   double bump = PreviewParams{}.bump;
+  double relief = 0, hurst = 0.8, weathering = 0, rock_size = 1;  // the finest relief, for the normal map
 };
 
 // A textured rock's bake: its texture size, material and seed, the preview's grain and bump.
