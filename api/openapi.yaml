@@ -53,8 +53,16 @@ paths:
         - $ref: '#/components/parameters/rounds'
         - $ref: '#/components/parameters/chip_depth'
         - $ref: '#/components/parameters/chip_variation'
+        - $ref: '#/components/parameters/subdivisions'
         - $ref: '#/components/parameters/tessellation'
         - $ref: '#/components/parameters/roughness'
+        - $ref: '#/components/parameters/relief'
+        - $ref: '#/components/parameters/hurst'
+        - $ref: '#/components/parameters/facets'
+        - $ref: '#/components/parameters/cracks'
+        - $ref: '#/components/parameters/bedding'
+        - $ref: '#/components/parameters/weathering'
+        - $ref: '#/components/parameters/pose'
         - $ref: '#/components/parameters/size'
         - $ref: '#/components/parameters/format'
         - $ref: '#/components/parameters/normals'
@@ -132,8 +140,16 @@ paths:
         - $ref: '#/components/parameters/rounds'
         - $ref: '#/components/parameters/chip_depth'
         - $ref: '#/components/parameters/chip_variation'
+        - $ref: '#/components/parameters/subdivisions'
         - $ref: '#/components/parameters/tessellation'
         - $ref: '#/components/parameters/roughness'
+        - $ref: '#/components/parameters/relief'
+        - $ref: '#/components/parameters/hurst'
+        - $ref: '#/components/parameters/facets'
+        - $ref: '#/components/parameters/cracks'
+        - $ref: '#/components/parameters/bedding'
+        - $ref: '#/components/parameters/weathering'
+        - $ref: '#/components/parameters/pose'
         - $ref: '#/components/parameters/size'
         - $ref: '#/components/parameters/format'
         - $ref: '#/components/parameters/normals'
@@ -229,8 +245,16 @@ paths:
         - $ref: '#/components/parameters/rounds'
         - $ref: '#/components/parameters/chip_depth'
         - $ref: '#/components/parameters/chip_variation'
+        - $ref: '#/components/parameters/subdivisions'
         - $ref: '#/components/parameters/tessellation'
         - $ref: '#/components/parameters/roughness'
+        - $ref: '#/components/parameters/relief'
+        - $ref: '#/components/parameters/hurst'
+        - $ref: '#/components/parameters/facets'
+        - $ref: '#/components/parameters/cracks'
+        - $ref: '#/components/parameters/bedding'
+        - $ref: '#/components/parameters/weathering'
+        - $ref: '#/components/parameters/pose'
         - $ref: '#/components/parameters/size'
         - $ref: '#/components/parameters/normals'
         - $ref: '#/components/parameters/crease'
@@ -422,7 +446,7 @@ components:
       name: preset
       in: query
       description: 'named defaults; explicit parameters override them'
-      schema: {type: string, enum: [boulder, pebble, chunky, lumpy, menhir, gem, block, slab, shard, eroded]}
+      schema: {type: string, enum: [boulder, pebble, chunky, lumpy, menhir, gem, block, slab, shard, eroded, talus]}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: false
     method:
@@ -558,6 +582,13 @@ components:
       schema: {type: number, minimum: 0, maximum: 0.9, default: 0.3}
       x-rock-methods: [chip]
       x-rock-in-key: true
+    subdivisions:
+      name: subdivisions
+      in: query
+      description: 'method=chip: each triangle of the tessellated polytope split into four this many times (the surface unchanged), so the detail stage has a resolution to work at'
+      schema: {type: integer, minimum: 0, maximum: 4, default: 0}
+      x-rock-methods: [chip]
+      x-rock-in-key: true
     tessellation:
       name: tessellation
       in: query
@@ -570,6 +601,55 @@ components:
       in: query
       description: 'final fractal-noise displacement as a fraction of the size (5.1.2)'
       schema: {type: number, minimum: 0, maximum: 0.25, default: 0}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    relief:
+      name: relief
+      in: query
+      description: 'self-affine relief: about the RMS of a fractal displacement, a fraction of the size; band-limited to two edge lengths (finer detail is the normal map''s)'
+      schema: {type: number, minimum: 0, maximum: 0.1, default: 0}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    hurst:
+      name: hurst
+      in: query
+      description: 'roughness exponent of relief: each halving of scale keeps 2^-hurst of the amplitude (fractured granite, basalt, sandstone: about 0.8) (only with relief≠0)'
+      schema: {type: number, minimum: 0.5, maximum: 1, default: 0.8}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    facets:
+      name: facets
+      in: query
+      description: 'fracture facets: planar faces cut into the surface, as a share of the deepest'
+      schema: {type: number, minimum: 0, maximum: 1, default: 0}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    cracks:
+      name: cracks
+      in: query
+      description: 'crevices between the fracture cells, as a share of the deepest'
+      schema: {type: number, minimum: 0, maximum: 1, default: 0}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    bedding:
+      name: bedding
+      in: query
+      description: 'sedimentary bedding: ledges and grooves along a seeded bedding plane'
+      schema: {type: number, minimum: 0, maximum: 1, default: 0}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    weathering:
+      name: weathering
+      in: query
+      description: 'rounding of edges and corners (facets, chips) and wear of the finest relief'
+      schema: {type: number, minimum: 0, maximum: 1, default: 0}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    pose:
+      name: pose
+      in: query
+      description: 'lying: the longest axis horizontal; standing: vertical (a menhir)'
+      schema: {type: string, enum: [lying, standing], default: 'lying'}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true
     size:

@@ -1,7 +1,9 @@
 // rock_relief — relief at 1, 2, 4, 8 and 16 % of the rock's extent and the Hurst exponent
 // between them (rock/relief.hpp), for every preset at its finest common resolution
-// (iterations=7, or unit=0.02 subdivisions=2 for method=chip: about as many triangles), or for the rock the arguments name
-// (name=value …). A markdown table on stdout; bench/RESULTS.md records it.
+// (iterations=7, or unit=0.02 subdivisions=2 for method=chip: about as many triangles), or for the rock the arguments
+// name (name=value …). A markdown table on stdout; bench/RESULTS.md records it.
+#include "rock/relief.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -9,7 +11,6 @@
 
 #include "rock/generate.hpp"
 #include "rock/params.hpp"
-#include "rock/relief.hpp"
 
 namespace {
 

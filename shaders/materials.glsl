@@ -92,7 +92,7 @@ Surface surface_at(vec3 coord) {
 // The relief octaves the mesh cannot hold, continuing the geometry's series (rock/detail.hpp), as
 // the slope they add. bump_volume's height h = ½·n16 + ½·n32 (RMS about 0.16) has its gradient
 // in RGB per tile side; a tile spans 8 of an octave's wavelengths (16 noise cells, two a
-// wavelength, as the geometry's octaves). Octaves under about two pixels fade out, so a distant
+// wavelength, as the geometry's octaves). Octaves under about four pixels fade out, so a distant
 // rock is not pepper.
 vec3 fine_relief_gradient(vec3 position) {
   vec3 g = vec3(0.0);
@@ -100,7 +100,7 @@ vec3 fine_relief_gradient(vec3 position) {
   float footprint = max(length(fwidth(position)), 1e-6);
   for (int o = 0; o < 4; ++o) {
     float tile = 8.0 * wavelength;
-    float seen = clamp(wavelength / (4.0 * footprint) - 0.5, 0.0, 1.0);
+    float seen = clamp(wavelength / (8.0 * footprint) - 0.5, 0.0, 1.0);
     g += texture(bump_volume, position / tile + vec3(0.37 * float(o))).rgb * (seen * amplitude / (0.16 * tile));
     wavelength *= 0.5;
     amplitude *= fine_gain;
@@ -110,9 +110,10 @@ vec3 fine_relief_gradient(vec3 position) {
 
 // The material's own grain, about 10 mm of height per unit of noise at grain 1 (its gradient
 // per metre is the texture's per tile times grain), and the relief the mesh cannot hold, both
-// scaled by `bump` (0.5 by default: the finest relief at its own amplitude).
+// scaled by `bump` (0.5 by default: the finest relief at a quarter of its amplitude, as a mip-mapped
+// normal map shows it from a few metres).
 vec3 bump_gradient(vec3 coord, vec3 position, Surface s) {
   vec3 grain_slope = texture(bump_volume, coord).rgb * (grain * 0.01 * s.bump);
-  vec3 relief_slope = fine_amplitude > 0.0 ? 2.0 * fine_relief_gradient(position) : vec3(0.0);
+  vec3 relief_slope = fine_amplitude > 0.0 ? 0.5 * fine_relief_gradient(position) : vec3(0.0);
   return bump * (grain_slope + relief_slope);
 }

@@ -164,13 +164,11 @@ TEST(CanonicalKey, EqualMeaningGivesAnEqualKey) {
   EXPECT_EQ(key_of({{"movement", "half"}, {"k", "0.9"}}), key_of({{"movement", "half"}}));  // k is unused
   EXPECT_EQ(key_of({{"normals", "flat"}, {"mix", "0.1"}}), key_of({{"normals", "flat"}}));  // so is mix
   EXPECT_EQ(key_of({{"format", "obj"}}), key_of({{"format", "glb"}}));  // the format is not the rock
-  EXPECT_EQ(key_of({{"preset", "boulder"}}), key_of({{"base", "icosa"},
-                                                     {"movement", "edge"},
-                                                     {"iterations", "5"},
-                                                     {"relief", "0.02"},
-                                                     {"weathering", "0.2"}}));
+  EXPECT_EQ(
+      key_of({{"preset", "boulder"}}),
+      key_of(
+          {{"base", "icosa"}, {"movement", "edge"}, {"iterations", "5"}, {"relief", "0.02"}, {"weathering", "0.2"}}));
   EXPECT_EQ(key_of({{"hurst", "0.6"}}), key_of({}));  // no relief, no exponent
-
 }
 
 TEST(CanonicalKey, DifferentMeaningGivesADifferentKey) {

@@ -424,7 +424,7 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
   };
   const Case cases[] = {
       {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xbf184ba5b12f1344ull},
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xa2066ab41ee66865ull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x3ab63e1ce57c83c5ull},
       {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x982dd8206d77ba80ull},
   };
   for (const Case& c : cases) {

@@ -86,7 +86,7 @@ TEST(Server, EveryFormatIsTheCoresBytesWithTheContractsHeaders) {
 
 TEST(Server, ChippedRocksAreServedLikeInflatedOnes) {
   ServiceConfig config;
-  config.max_triangles = 30'000;
+  config.max_triangles = 150'000;  // the chipped presets' bounds at subdivisions=2: up to 112,208
   RunningServer s(config);
   auto c = s.client();
   for (const char* q :
@@ -103,7 +103,7 @@ TEST(Server, ChippedRocksAreServedLikeInflatedOnes) {
   EXPECT_FALSE(j["params"].contains("iterations"));
   EXPECT_GT(j["triangles"].get<int>(), 100);
   // The triangle budget names the parameter that sets the density of a chipped rock.
-  auto over = c.Get("/rock?method=chip&unit=0.02");
+  auto over = c.Get("/rock?method=chip&unit=0.02&subdivisions=1");
   EXPECT_EQ(over->status, 400);
   EXPECT_EQ(nlohmann::json::parse(over->body)["param"], "unit");
 }
@@ -420,7 +420,8 @@ TEST(Server, ParamsJsonPublishesEveryRow) {
   ASSERT_EQ(j["preview"].size(), rock::render::preview_fields().size());
   ASSERT_EQ(j["presets"].size(), rock::presets().size());
   EXPECT_EQ(j["presets"][0]["name"], "boulder");
-  EXPECT_EQ(j["presets"][0]["settings"]["iterations"], 3);
+  EXPECT_EQ(j["presets"][0]["settings"]["iterations"], 5);
+  EXPECT_EQ(row_named("hurst")["only_when"], nlohmann::json({{"param", "relief"}, {"value", "0"}, {"not", true}}));
   // Every preset's settings are rows of the mesh table.
   for (const auto& preset : j["presets"])
     for (const auto& [name, value] : preset["settings"].items())

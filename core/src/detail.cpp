@@ -15,11 +15,11 @@ namespace {
 enum Stream : std::uint64_t { kSites = 0x64657461, kCrackNoise, kBedding, kLayer, kRelief };
 
 constexpr int kFacetPlanes = 24;
-constexpr double kMaxCut = 0.15;         // the deepest facet cut, a fraction of the extent
-constexpr double kCrackDepth = 0.035;    // the deepest crevice, a fraction of the extent
-constexpr double kCrackWidth = 0.06;     // of Worley's F2 − F1 on the sphere of directions
-constexpr double kBeddingDepth = 0.03;   // the deepest ledge, a fraction of the extent
-constexpr double kRoundWidth = 0.25;     // weathering 1 rounds over this share of the extent
+constexpr double kMaxCut = 0.15;        // the deepest facet cut, a fraction of the extent
+constexpr double kCrackDepth = 0.035;   // the deepest crevice, a fraction of the extent
+constexpr double kCrackWidth = 0.06;    // of Worley's F2 − F1 on the sphere of directions
+constexpr double kBeddingDepth = 0.03;  // the deepest ledge, a fraction of the extent
+constexpr double kRoundWidth = 0.25;    // weathering 1 rounds over this share of the extent
 // The relief's first octave: a wavelength (two lattice cells of the noise) of half the extent.
 constexpr double kFirstWavelength = 0.5;
 constexpr int kMaxOctaves = 12;
@@ -29,9 +29,8 @@ constexpr double kNoiseRms = 0.227;
 
 // A fixed rotation (the quaternion (1, 2, 3, 4)/√30, exact in rationals) between octaves, so
 // that their lattices do not line up.
-constexpr double kTurn[3][3] = {{-20 / 30.0, 4 / 30.0, 22 / 30.0},
-                                {20 / 30.0, -10 / 30.0, 20 / 30.0},
-                                {10 / 30.0, 28 / 30.0, 4 / 30.0}};
+constexpr double kTurn[3][3] = {
+    {-20 / 30.0, 4 / 30.0, 22 / 30.0}, {20 / 30.0, -10 / 30.0, 20 / 30.0}, {10 / 30.0, 28 / 30.0, 4 / 30.0}};
 Vec3 turn(Vec3 p) {
   return {kTurn[0][0] * p.x + kTurn[0][1] * p.y + kTurn[0][2] * p.z,
           kTurn[1][0] * p.x + kTurn[1][1] * p.y + kTurn[1][2] * p.z,
@@ -225,7 +224,8 @@ struct DetailPlan {
 }  // namespace
 
 bool has_detail(const Params& p) {
-  return p.relief > 0 || p.facets > 0 || p.cracks > 0 || p.bedding > 0 || (p.weathering > 0 && p.method == Method::chip);
+  return p.relief > 0 || p.facets > 0 || p.cracks > 0 || p.bedding > 0 ||
+         (p.weathering > 0 && p.method == Method::chip);
 }
 
 double mean_edge(const Mesh& mesh) {

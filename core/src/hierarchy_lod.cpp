@@ -144,8 +144,7 @@ std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, Base base, int it
   return out;
 }
 
-std::vector<LodLevel> hierarchy_chain(const Mesh& full, Base base, int iterations, int levels,
-                                      double crease_degrees) {
+std::vector<LodLevel> hierarchy_chain(const Mesh& full, Base base, int iterations, int levels, double crease_degrees) {
   std::vector<LodLevel> chain{{full, 0}};
   for (const HierarchyLevel& level : hierarchy_levels(full, base, iterations, levels))
     chain.push_back({level_of(full, level.triangles, crease_degrees), level.error});

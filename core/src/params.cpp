@@ -136,7 +136,7 @@ constexpr std::array kFields = {
     number<&P::roughness>("roughness", 0, 0.25, "final fractal-noise displacement as a fraction of the size (5.1.2)"),
     number<&P::relief>("relief", 0, 0.1,
                        "self-affine relief: about the RMS of a fractal displacement, a fraction of the size; "
-                       "band-limited to two edge lengths (finer detail is the normal map's)"),
+                       "no octave under 1.5 edge lengths (the finer ones are the bump's and the normal map's)"),
     number<&P::hurst>("hurst", 0.5, 1,
                       "roughness exponent of relief: each halving of scale keeps 2^-hurst of the amplitude "
                       "(fractured granite, basalt, sandstone: about 0.8)")

@@ -902,10 +902,14 @@ UvAtlas refine_atlas(const UvAtlas& coarse, int steps) {
     for (int level = steps - 1; level >= 0; --level) {  // the child digits, the first split first
       const std::size_t child = (f >> (2 * level)) & 3;
       const Weights m0 = half(w[0], w[1]), m1 = half(w[1], w[2]), m2 = half(w[2], w[0]);
-      if (child == 0) w = {w[0], m0, m2};
-      else if (child == 1) w = {m0, w[1], m1};
-      else if (child == 2) w = {m2, m1, w[2]};
-      else w = {m0, m1, m2};
+      if (child == 0)
+        w = {w[0], m0, m2};
+      else if (child == 1)
+        w = {m0, w[1], m1};
+      else if (child == 2)
+        w = {m2, m1, w[2]};
+      else
+        w = {m0, m1, m2};
     }
     out.chart[f] = coarse.chart[ancestor];
     for (int i = 0; i < 3; ++i) {

@@ -57,7 +57,8 @@ struct ChipRock {
 };
 
 // The whole method for method=chip: box, rounds of chips, segmentation, tessellation, jitter,
-// `subdivisions` (each triangle into four in its own plane) and roughness, in unit space (longest box side 1) before scaling to `size`.
+// `subdivisions` (each triangle into four in its own plane) and roughness, in unit space (longest box side 1) before
+// scaling to `size`.
 ChipRock chip_rock(const Params& params);
 
 }  // namespace rock

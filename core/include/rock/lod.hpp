@@ -41,8 +41,7 @@ std::vector<LodLevel> lod_chain(const Mesh& full, int levels, double crease_degr
 // ray. No level equals the one before; no simplifier runs, so the chain costs a few copies. The
 // error: the largest detail each dropped step added (a new vertex's distance from its edge's
 // midpoint), summed over the dropped steps, relative to the longest extent.
-std::vector<LodLevel> hierarchy_chain(const Mesh& full, Base base, int iterations, int levels,
-                                      double crease_degrees);
+std::vector<LodLevel> hierarchy_chain(const Mesh& full, Base base, int iterations, int levels, double crease_degrees);
 
 // hierarchy_chain()'s levels 1 … `levels` as triangles over `full`'s own vertices, each with its
 // ancestor among the triangles of the coarsest level's rock (iterations − ⌈levels / 2⌉ steps):

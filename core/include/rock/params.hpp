@@ -33,7 +33,7 @@ enum class ColliderKind { none, hull, box };         // rock/collider.hpp
 enum class Compress { none, quantize, meshopt };
 // Baked maps (rock/uv_atlas.hpp); names "0" "256" …
 enum class TextureSize { none, s256, s512, s1024, s2048 };
-enum class Pose { lying, standing };  // the longest axis horizontal (x) or vertical (y)
+enum class Pose { lying, standing };                                 // the longest axis horizontal (x) or vertical (y)
 enum class Tessellation { delaunay, subdivide, earclip, sharpest };  // method=chip face tessellation
 
 // Every parameter of a rock after the preset and the defaults are applied. The initialisers

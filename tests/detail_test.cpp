@@ -1,0 +1,106 @@
+// The detail stage (rock/detail.hpp) and the hierarchy it keeps: every rock it makes is still a
+// closed, outward genus-0 manifold without self-intersections; relief has the roughness
+// exponent it is given; levels of detail are the rock's own coarser levels.
+#include "rock/detail.hpp"
+
+#include <gtest/gtest.h>
+
+#include "mesh_check.hpp"
+#include "parsed.hpp"
+#include "rock/canonical_key.hpp"
+#include "rock/generate.hpp"
+#include "rock/inflate.hpp"
+#include "rock/lod.hpp"
+#include "rock/relief.hpp"
+
+namespace rock {
+namespace {
+
+// Both methods at the ends of every detail parameter's range, alone and together.
+TEST(Detail, EveryOperationAtEveryStrengthKeepsTheRockAValidSolid) {
+  const std::vector<std::vector<RawParam>> details = {
+      {{"relief", "0.1"}, {"hurst", "0.5"}},
+      {{"relief", "0.1"}, {"hurst", "1"}},
+      {{"facets", "1"}},
+      {{"cracks", "1"}},
+      {{"bedding", "1"}},
+      {{"weathering", "1"}, {"facets", "1"}},
+      {{"relief", "0.1"}, {"facets", "1"}, {"cracks", "1"}, {"bedding", "1"}, {"weathering", "1"}, {"hurst", "0.5"}},
+  };
+  const std::vector<std::vector<RawParam>> rocks = {
+      {{"iterations", "4"}},
+      {{"base", "tetra"}, {"iterations", "5"}, {"growth", "0,2"}, {"roughness", "0.25"}},
+      {{"method", "chip"}, {"subdivisions", "1"}, {"chips", "8"}, {"rounds", "3"}},
+      {{"method", "chip"}, {"shape", "blade"}, {"subdivisions", "2"}, {"pose", "standing"}},
+  };
+  for (const auto& rock : rocks)
+    for (const auto& detail : details)
+      for (const char* seed : {"1", "2"}) {
+        std::vector<RawParam> raw = rock;
+        raw.insert(raw.end(), detail.begin(), detail.end());
+        raw.emplace_back("seed", seed);
+        const Params p = test::parsed(raw);
+        SCOPED_TRACE(canonical_key(p).text);
+        const Mesh m = generate(p);
+        EXPECT_EQ(test::check_closed_manifold_genus0(m), "");
+        EXPECT_EQ(check_no_self_intersections(m), "");
+        EXPECT_NEAR(longest_extent(m), p.size, 1e-9 * p.size);
+      }
+}
+
+// The relief measure tells a smooth rock from a rough one, and relief's exponent shows in it:
+// relief grows with scale about as 2^hurst per doubling where the mesh holds the octaves.
+TEST(Detail, ReliefIsSelfAffineWithTheHurstExponentItIsGiven) {
+  constexpr double kScales[] = {0.02, 0.04, 0.08};
+  const auto exponents = [&](std::vector<RawParam> raw) {
+    raw.emplace_back("iterations", "6");
+    raw.emplace_back("seed", "3");
+    const std::vector<double> r = relief_at(generate(test::parsed(raw)), kScales);
+    return std::vector<double>{std::log2(r[1] / r[0]), std::log2(r[2] / r[1]), r[0]};
+  };
+  const auto smooth = exponents({});
+  const auto rough = exponents({{"relief", "0.02"}, {"hurst", "0.8"}});
+  const auto rougher = exponents({{"relief", "0.02"}, {"hurst", "0.6"}});
+  std::printf("H 2–4 %%, 4–8 %%: smooth %.2f %.2f; hurst 0.8: %.2f %.2f; hurst 0.6: %.2f %.2f\n", smooth[0], smooth[1],
+              rough[0], rough[1], rougher[0], rougher[1]);
+  EXPECT_GT(smooth[0], 1.3);
+  EXPECT_LT(rough[0], 1.05);
+  EXPECT_LT(rougher[0], rough[0]);
+  EXPECT_GT(rough[2], 4 * smooth[2]);  // relief at 2 % of the extent
+}
+
+TEST(Detail, StandingPutsTheLongestAxisUp) {
+  for (const char* seed : {"1", "2", "3"}) {
+    const Mesh m = generate(test::parsed({{"preset", "menhir"}, {"seed", seed}}));
+    Vec3 lo = m.positions[0], hi = m.positions[0];
+    for (const Vec3& q : m.positions) {
+      lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
+      hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
+    }
+    EXPECT_GT(hi.y - lo.y, hi.x - lo.x) << seed;
+    EXPECT_GT(hi.y - lo.y, hi.z - lo.z) << seed;
+  }
+}
+
+// Level 2k of an inflated rock's chain is the rock at iterations − k: its triangles are the
+// subdivision's, and its vertices are level 0's own, in place.
+TEST(Detail, LevelsOfDetailAreTheRocksOwnCoarserLevels) {
+  const Params p = test::parsed({{"preset", "boulder"}, {"seed", "8"}, {"iterations", "5"}});
+  const Mesh full = generate(p);
+  const std::vector<LodLevel> chain = rock_lods(full, p, kMaxLod);
+  for (int k = 1; k <= 2; ++k) {
+    const Mesh& level = chain[static_cast<std::size_t>(2 * k)].mesh;
+    const std::vector<Triangle> expected = inflation_triangles(p.base, p.iterations - k);
+    ASSERT_EQ(level.triangles.size(), expected.size());
+    for (std::size_t t = 0; t < expected.size(); ++t)
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(level.positions[level.triangles[t][c]].x, full.positions[expected[t][c]].x) << "level " << 2 * k;
+    // The half level between: twice the triangles, but for the few the matching leaves single.
+    const std::size_t half = chain[static_cast<std::size_t>(2 * k - 1)].mesh.triangles.size();
+    EXPECT_GE(half, 2 * expected.size() * 95 / 100);
+    EXPECT_LE(half, 2 * expected.size());
+  }
+}
+
+}  // namespace
+}  // namespace rock
