@@ -606,7 +606,7 @@ components:
     relief:
       name: relief
       in: query
-      description: 'self-affine relief: about the RMS of a fractal displacement, a fraction of the size; band-limited to two edge lengths (finer detail is the normal map''s)'
+      description: 'self-affine relief: about the RMS of a fractal displacement, a fraction of the size; no octave under 1.5 edge lengths (the finer ones are the bump''s and the normal map''s)'
       schema: {type: number, minimum: 0, maximum: 0.1, default: 0}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true
@@ -697,7 +697,7 @@ components:
     lod:
       name: lod
       in: query
-      description: 'level of detail: at most ½^lod of the full rock''s triangles (meshopt_simplify)'
+      description: 'level of detail: about ½^lod of the full rock''s triangles (inflation: its own coarser levels; chip: meshopt_simplify)'
       schema: {type: integer, minimum: 0, maximum: 4, default: 0}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true

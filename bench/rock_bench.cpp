@@ -172,7 +172,38 @@ void BM_GameReady(benchmark::State& state) {
   state.counters["x_lods"] = p50(lods) / p50(gen);
   state.counters["lod4_triangles"] = static_cast<double>(lod4);
 }
-BENCHMARK(BM_GameReady)->Arg(4)->Arg(5)->Iterations(15)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GameReady)->Arg(4)->Arg(5)->Arg(7)->Iterations(7)->Unit(benchmark::kMillisecond);
+
+// The detail stage's cost (rock/detail.hpp): generation + vertex normals of an icosa rock at
+// iterations range(0) without detail, with a boulder's (relief, weathering) and with a talus's
+// (facets, cracks, relief), p50 of each in the same run; x_* is each against the plain rock.
+void BM_DetailStage(benchmark::State& state) {
+  const rock::Params plain = icosa(static_cast<int>(state.range(0)));
+  rock::Params boulder = plain, talus = plain;
+  boulder.relief = 0.02;
+  boulder.weathering = 0.2;
+  talus.relief = 0.012;
+  talus.hurst = 0.75;
+  talus.facets = 0.85;
+  talus.cracks = 0.4;
+  std::vector<double> t_plain, t_boulder, t_talus;
+  const auto with_normals = [](const rock::Params& p) {
+    rock::Mesh mesh = rock::generate(p);
+    benchmark::DoNotOptimize(rock::vertex_normals(mesh).data());
+    return mesh;
+  };
+  for (auto _ : state) {
+    timed(t_plain, [&] { return with_normals(plain); });
+    timed(t_boulder, [&] { return with_normals(boulder); });
+    timed(t_talus, [&] { return with_normals(talus); });
+  }
+  state.counters["plain_ms"] = p50(t_plain);
+  state.counters["boulder_ms"] = p50(t_boulder);
+  state.counters["talus_ms"] = p50(t_talus);
+  state.counters["x_boulder"] = p50(t_boulder) / p50(t_plain);
+  state.counters["x_talus"] = p50(t_talus) / p50(t_plain);
+}
+BENCHMARK(BM_DetailStage)->Arg(5)->Arg(7)->Iterations(7)->Unit(benchmark::kMillisecond);
 
 // The checks every level of detail passes, on level 1 of an icosa rock at iterations range(0)
 // (10,240 triangles at 5): what each simplified candidate costs beside meshopt_simplify itself.

@@ -162,7 +162,9 @@ constexpr std::array kFields = {
     enumeration<&P::material>(
         "material", kMaterials,
         "the rock's material: its preview shader and its exported PBR colour and roughness (5.1.2)"),
-    integer<&P::lod>("lod", 0, 4, "level of detail: at most ½^lod of the full rock's triangles (meshopt_simplify)"),
+    integer<&P::lod>("lod", 0, 4,
+                     "level of detail: about ½^lod of the full rock's triangles (inflation: its own coarser levels; "
+                     "chip: meshopt_simplify)"),
     boolean<&P::lods>("lods", "glTF: every coarser level too, as nodes <name>_LOD1 … under MSFT_lod on <name>_LOD0"),
     enumeration<&P::collider>("collider", kColliders,
                               "collision shape shipped with the rock: none, its convex hull, or its oriented box"),
