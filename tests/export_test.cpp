@@ -232,7 +232,8 @@ TEST(Export, EveryMaterialHasItsOwnPbrFactors) {
     const Params p = params({{"material", material}, {"iterations", "1"}});
     const tinygltf::Model m = load(encode_rock(generate(p), p), true);
     ASSERT_EQ(m.materials.size(), 1u);
-    EXPECT_EQ(m.materials[0].name, material);
+    EXPECT_EQ(m.materials[0].name, std::string(material) + "-" + canonical_key(p).hex());  // many rocks, one project
+    EXPECT_EQ(m.meshes[0].name, "rock-" + canonical_key(p).hex());
     colours.push_back(m.materials[0].pbrMetallicRoughness.baseColorFactor);
   }
   for (std::size_t i = 0; i < colours.size(); ++i)

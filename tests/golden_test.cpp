@@ -21,25 +21,25 @@ struct Golden {
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x99aa283ed01e3a65ull},
+    {{{"seed", "42"}}, 0x70ba93d87aa7f30dull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
      0x13dc19ce4cc49a8full},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xaba011a3d7dec86full},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x35a3f18d52d6a90aull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x925cf34ebf6556f1ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x3c872680e06f785aull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x86d36de688932e22ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x5ba0fbee2382ff5eull},
     {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xc9f9edf5d74cd038ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x11b2980c33fe037eull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x1a959b650e7044a4ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x56065210e70dac72ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x65e6b8bf32c8aaaull},
     {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xf4eee0540d0e4d9aull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xbe3761d41e55a81ull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x5b92962c54c7a9daull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x32b10207ebec43e5ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa543474d31a818ccull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xc12522f6b07aaca8ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xd5510925e8975af5ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xbf8b09339818752cull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xab6b51ca9e582113ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xfe899c57862395d4ull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x29d1f820947122e9ull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x377d4202f6e57652ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x44a86b31cbc64296ull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0x3b9a23ccab60e5ffull},  // levels sharing one atlas
+     0x63bf4a94f055aeacull},  // levels sharing one atlas
 };
 
 std::string hex(std::uint64_t h) {

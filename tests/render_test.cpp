@@ -423,9 +423,9 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
     std::uint64_t hash;
   };
   const Case cases[] = {
-      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xbf184ba5b12f1344ull},
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x3ab63e1ce57c83c5ull},
-      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x982dd8206d77ba80ull},
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xccecb518e9f8648aull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x718cd856f2f41258ull},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0xc0d205339a41d168ull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

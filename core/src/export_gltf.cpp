@@ -331,7 +331,9 @@ json rock_node(const ExportInfo& info) {
 // (textures 0, 1, 2: base colour, tangent-space normal, occlusion/roughness/metallic), the
 // factors then 1 so that the maps alone decide.
 json material(const ExportInfo& info, const MaterialLook& look) {
-  json m = {{"name", to_string(info.material)}};
+  // Named after the rock's key, so that many rocks can live in one project (Godot keeps one
+  // material file per name).
+  json m = {{"name", std::string(to_string(info.material)) + "-" + info.key.hex()}};
   if (!info.textures) {
     m["pbrMetallicRoughness"] = {{"baseColorFactor", {look.base_color[0], look.base_color[1], look.base_color[2], 1.0}},
                                  {"metallicFactor", look.metallic},
@@ -390,9 +392,10 @@ MeshTables mesh_tables(const std::vector<Part>& parts, const ExportInfo& info) {
     const bool collider = info.collider && i + 1 == parts.size();
     json primitive = {{"attributes", std::move(attributes)}, {"indices", indices}, {"mode", 4}};
     if (!collider) primitive["material"] = 0;
-    t.meshes.push_back({{"name", collider ? "collider"
-                                 : i == 0 ? "rock"
-                                          : "rock_LOD" + std::to_string(i)},
+    const std::string rock = "rock-" + info.key.hex();
+    t.meshes.push_back({{"name", collider ? rock + "-collider"
+                                 : i == 0 ? rock
+                                          : rock + "_LOD" + std::to_string(i)},
                         {"primitives", json::array({primitive})}});
   }
   return t;
