@@ -18,10 +18,11 @@ namespace {
 // A textured inflated rock's atlas is made on the rock this many steps coarser and refined.
 constexpr int kAtlasSteps = 2;
 
-// Whether `mesh` is the whole inflated rock of `params` (not one of its levels), so that its own
-// hierarchy can carry its atlas and its levels.
+// Whether `mesh` is the whole inflated rock of `params` (not one of its levels), deep enough that
+// its own hierarchy can carry its atlas and its levels: the coarse level has at least two steps
+// (the base solid's flat faces lie too far from a rock for its charts to fit it).
 bool whole_inflated(const Mesh& mesh, const Params& p) {
-  return p.method == Method::inflate && p.iterations >= kAtlasSteps && mesh.triangles.size() == triangle_count(p);
+  return p.method == Method::inflate && p.iterations >= kAtlasSteps + 2 && mesh.triangles.size() == triangle_count(p);
 }
 
 // The atlas of the whole inflated rock: charts of its smooth coarse level, refined to every
