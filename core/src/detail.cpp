@@ -112,14 +112,17 @@ struct DetailPlan {
         relief_noise(splitmix64(params.seed ^ kRelief)) {
     Rng rng(params.seed, kSites);
     for (Vec3& s : sites) s = random_direction(rng);
+    std::vector<double> radius;
+    if (p.facets > 0)
+      for (const Vec3& q : mesh.positions) radius.push_back(length(q));
     if (p.facets > 0)
       for (const Vec3& s : sites) {
         const Vec3 n = normalize(s + random_direction(rng) * 0.3);
         // Below the surface where the plane's normal meets it (the vertex nearest that ray), not
         // below its farthest point: a cut then takes a broad face off a lumpy rock, not a bump's tip.
         double nearest = -2, at = 0;
-        for (const Vec3& q : mesh.positions) {
-          const double r = length(q), c = r > 0 ? dot(q, n) / r : -2;
+        for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+          const double r = radius[v], c = r > 0 ? dot(mesh.positions[v], n) / r : -2;
           if (c > nearest) {
             nearest = c;
             at = r;
@@ -226,13 +229,6 @@ struct DetailPlan {
 bool has_detail(const Params& p) {
   return p.relief > 0 || p.facets > 0 || p.cracks > 0 || p.bedding > 0 ||
          (p.weathering > 0 && p.method == Method::chip);
-}
-
-double mean_edge(const Mesh& mesh) {
-  double sum = 0;
-  for (const Triangle& t : mesh.triangles)
-    for (int e = 0; e < 3; ++e) sum += length(mesh.positions[t[(e + 1) % 3]] - mesh.positions[t[e]]);
-  return mesh.triangles.empty() ? 0 : sum / (3.0 * static_cast<double>(mesh.triangles.size()));
 }
 
 FineRelief fine_relief(const Params& p, double edge) {

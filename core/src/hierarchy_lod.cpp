@@ -1,7 +1,6 @@
 // Levels of detail from sphere inflation's own hierarchy (rock/lod.hpp: hierarchy_chain).
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "rock/inflate.hpp"
 #include "rock/lod.hpp"
@@ -12,10 +11,6 @@ namespace rock {
 namespace {
 
 constexpr std::uint32_t kNone = UINT32_MAX;
-
-std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
-  return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
-}
 
 // A maximal matching of the triangles across edges: greedy in triangle order, then one round of
 // augmenting paths of three edges (t – u = w – x becomes t = u, w = x), which on these regular
@@ -52,8 +47,9 @@ std::vector<std::uint32_t> pair_triangles(const Mesh& m) {
 }
 
 // The rock at `steps` with its triangles paired and each pair split at their shared edge's
-// midpoint (made by the next step): {a, m, c} and {m, b, c} from {a, b, c} with m on a–b. Each
-// output triangle's own triangle among `coarse` goes to `from`.
+// midpoint (made by the next step): {a, m, c} and {m, b, c} from {a, b, c} with m on a–b. The
+// midpoint of edge e of triangle t is corner e of t's centre child, 4t + 3, one step finer
+// (rock/inflate.hpp). Each output triangle's own triangle among `coarse` goes to `from`.
 std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, Base base, int steps,
                                   std::vector<std::uint32_t>& from) {
   Mesh shape;
@@ -62,8 +58,7 @@ std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, Base base
   for (const Triangle& t : coarse) vertices = std::max({vertices, t[0] + 1, t[1] + 1, t[2] + 1});
   shape.positions.resize(vertices);
   const std::vector<std::uint32_t> partner = pair_triangles(shape);
-  std::unordered_map<std::uint64_t, std::uint32_t> midpoint;
-  for (const auto& [a, b, m] : inflation_midpoints(base, steps + 1)) midpoint.emplace(edge_key(a, b), m);
+  const std::vector<Triangle> finer = inflation_triangles(base, steps + 1);
   std::vector<Triangle> out;
   out.reserve(2 * coarse.size());
   from.clear();
@@ -83,7 +78,7 @@ std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, Base base
       continue;
     }
     const std::uint32_t a = tri[shared], b = tri[(shared + 1) % 3], c = tri[(shared + 2) % 3];
-    const std::uint32_t m = midpoint.at(edge_key(a, b));
+    const std::uint32_t m = finer[4 * t + 3][shared];
     out.push_back({a, m, c});
     out.push_back({m, b, c});
     from.insert(from.end(), 2, t);

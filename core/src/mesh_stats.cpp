@@ -29,4 +29,11 @@ double longest_extent(const Mesh& mesh) {
   return std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
 }
 
+double mean_edge(const Mesh& mesh) {
+  double sum = 0;
+  for (const Triangle& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) sum += length(mesh.positions[t[(e + 1) % 3]] - mesh.positions[t[e]]);
+  return mesh.triangles.empty() ? 0 : sum / (3.0 * static_cast<double>(mesh.triangles.size()));
+}
+
 }  // namespace rock

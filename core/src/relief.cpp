@@ -10,14 +10,12 @@ std::vector<double> relief_at(const Mesh& mesh, std::span<const double> scales) 
   const std::size_t V = mesh.positions.size();
   std::vector<std::vector<std::uint32_t>> around(V);
   std::vector<Vec3> normal(V);
-  double edges = 0;
   for (const Triangle& t : mesh.triangles) {
     const Vec3 n = cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
     for (int e = 0; e < 3; ++e) {
       around[t[e]].push_back(t[(e + 1) % 3]);
       around[t[e]].push_back(t[(e + 2) % 3]);
       normal[t[e]] = normal[t[e]] + n;
-      edges += length(mesh.positions[t[(e + 1) % 3]] - mesh.positions[t[e]]);
     }
   }
   for (auto& a : around) {
@@ -25,7 +23,7 @@ std::vector<double> relief_at(const Mesh& mesh, std::span<const double> scales) 
     a.erase(std::unique(a.begin(), a.end()), a.end());
   }
   for (Vec3& n : normal) n = normalize(n);
-  const double edge = edges / (3.0 * static_cast<double>(std::max<std::size_t>(1, mesh.triangles.size())));
+  const double edge = mean_edge(mesh);
   const double extent = longest_extent(mesh);
   std::vector<Vec3> p = mesh.positions, next(V);
   std::vector<double> out;

@@ -62,7 +62,4 @@ struct FineRelief {
 };
 FineRelief fine_relief(const Params& params, double mean_edge);
 
-// The mean edge length of a mesh.
-double mean_edge(const Mesh& mesh);
-
 }  // namespace rock

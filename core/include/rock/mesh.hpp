@@ -49,4 +49,7 @@ MeshStats mesh_stats(const Mesh& mesh);
 // The longest side of the bounding box (cheaper than mesh_stats when that is all one needs).
 double longest_extent(const Mesh& mesh);
 
+// The mean length of the triangles' edges (each shared edge counted from both sides).
+double mean_edge(const Mesh& mesh);
+
 }  // namespace rock

@@ -44,7 +44,7 @@ struct ServiceConfig {
   int max_texture_pixels = 2048;
   // Levels of detail (lod > 0, lods=true, /rock.json "lods"): simplified ones (chipped rocks)
   // cost about 200× generation and fail more often on big meshes, an inflated rock's hierarchy
-  // 8–11×; all only for rocks up to this many triangles (icosa iterations 6).
+  // 3.4–5.1×; all only for rocks up to this many triangles (icosa iterations 6).
   std::uint64_t max_lod_triangles = 81'920;
   std::size_t max_inflight = 2;                  // generations at once
   std::size_t queue = 64;                        // requests waiting for a generation slot before 503
