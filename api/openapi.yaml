@@ -74,6 +74,7 @@ paths:
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/compress'
+        - $ref: '#/components/parameters/layout'
         - $ref: '#/components/parameters/textures'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
@@ -161,6 +162,7 @@ paths:
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/compress'
+        - $ref: '#/components/parameters/layout'
         - $ref: '#/components/parameters/textures'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
@@ -265,6 +267,7 @@ paths:
         - $ref: '#/components/parameters/collider'
         - $ref: '#/components/parameters/hull_vertices'
         - $ref: '#/components/parameters/compress'
+        - $ref: '#/components/parameters/layout'
         - $ref: '#/components/parameters/textures'
         - $ref: '#/components/parameters/density'
         - $ref: '#/components/parameters/seed'
@@ -727,6 +730,13 @@ components:
       in: query
       description: 'glTF vertex data: floats, quantized (KHR_mesh_quantization), or quantized and meshopt-compressed (EXT_meshopt_compression)'
       schema: {type: string, enum: [none, quantize, meshopt], default: 'none'}
+      x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    layout:
+      name: layout
+      in: query
+      description: 'glTF node layout: gltf (a root node with the rigid body, the levels under MSFT_lod and a collider only physics reads, OMI_physics_shape) or godot3 (Godot 3''s import hints: the collider as a <name>-convcolonly mesh; no levels, no compression)'
+      schema: {type: string, enum: [gltf, godot3], default: 'gltf'}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true
     textures:

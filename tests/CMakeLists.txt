@@ -41,6 +41,9 @@ if(ROCK_BUILD_CLI)
   add_test(NAME rockgen_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rockgen>)
   # The Khronos glTF Validator over a sample of outputs: 0 errors, 0 warnings.
   add_test(NAME gltf_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_test.sh $<TARGET_FILE:rockgen>)
+  # Real importers (Babylon.js, three.js, glTF-Transform, assimp) read the game package right or
+  # refuse it loudly (issue 25; scripts/engines adds Blender and Godot 3).
+  add_test(NAME importers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/importers_test.sh $<TARGET_FILE:rockgen>)
   # The installed core, found by a standalone project (examples/embed), makes rockgen's bytes.
   add_test(NAME embed_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/embed_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rockgen>)
 endif()

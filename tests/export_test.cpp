@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "rock/collider.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/noise.hpp"
@@ -87,7 +88,13 @@ TEST(Export, TheNodeCarriesItsRigidBody) {
   const Mesh mesh = generate(p);
   const RigidBody body = rigid_body(mesh, 2500);
   const tinygltf::Model m = load(encode_rock(mesh, p), true);
-  ASSERT_EQ(m.nodes.size(), 1u);
+  // The root carries the body, the render node beneath it the mesh.
+  ASSERT_EQ(m.nodes.size(), 2u);
+  EXPECT_EQ(m.scenes[0].nodes, std::vector<int>{0});
+  EXPECT_EQ(m.nodes[0].mesh, -1);
+  EXPECT_EQ(m.nodes[0].children, std::vector<int>{1});
+  EXPECT_EQ(m.nodes[1].name, "rock-" + canonical_key(p).hex() + "-mesh");
+  EXPECT_EQ(m.nodes[1].mesh, 0);
   ASSERT_TRUE(m.nodes[0].extensions.count("OMI_physics_body"));
   const auto& motion = m.nodes[0].extensions.at("OMI_physics_body").Get("motion");
   EXPECT_EQ(motion.Get("type").Get<std::string>(), "dynamic");
@@ -100,36 +107,93 @@ TEST(Export, TheNodeCarriesItsRigidBody) {
                    body.inertia[2][2]);
 }
 
-// lods=true and collider=hull: one file for engines that take one — LOD nodes under MSFT_lod
-// with screen coverages, and the collider as a child node named for Godot's importer.
+// lods=true and collider=hull: one file for engines that take one. The root carries the body;
+// beneath it LOD0 lists the coarser nodes (outside the scene) under MSFT_lod, and the collider is
+// a node without a mesh, so no viewer draws it, that OMI_physics_shape makes the body's shape.
 TEST(Export, GameReadyGlbHasLodNodesAndACollider) {
   const Params p = params({{"seed", "5"}, {"lods", "true"}, {"collider", "hull"}, {"hull_vertices", "32"}});
   const Mesh mesh = generate(p);
   const tinygltf::Model m = load(encode_rock(mesh, p), true);
   const std::string name = "rock-" + canonical_key(p).hex();
-  ASSERT_EQ(m.nodes.size(), 6u);  // LOD0 … LOD4 and the collider
-  EXPECT_EQ(m.nodes[0].name, name + "_LOD0");
-  const auto& lod = m.nodes[0].extensions.at("MSFT_lod").Get("ids");
+  ASSERT_EQ(m.nodes.size(), 7u);  // the root, LOD0 … LOD4 and the collider
+  EXPECT_EQ(m.nodes[0].name, name);
+  EXPECT_TRUE(m.nodes[0].extensions.count("OMI_physics_body"));
+  ASSERT_EQ(m.nodes[0].children.size(), 2u);
+  const auto& lod0 = m.nodes[static_cast<std::size_t>(m.nodes[0].children[0])];
+  EXPECT_EQ(lod0.name, name + "_LOD0");
+  const auto& lod = lod0.extensions.at("MSFT_lod").Get("ids");
   ASSERT_EQ(lod.ArrayLen(), 4u);
   const auto chain = rock_lods(mesh, p, kMaxLod);
   for (int n = 1; n <= 4; ++n) {
-    const auto& node = m.nodes[static_cast<std::size_t>(lod.Get(n - 1).GetNumberAsInt())];
+    const int id = lod.Get(n - 1).GetNumberAsInt();
+    for (const auto& other : m.nodes) EXPECT_EQ(std::count(other.children.begin(), other.children.end(), id), 0);
+    const auto& node = m.nodes[static_cast<std::size_t>(id)];
     EXPECT_EQ(node.name, name + "_LOD" + std::to_string(n));
     const auto& indices = m.accessors[static_cast<std::size_t>(m.meshes[node.mesh].primitives[0].indices)];
     EXPECT_EQ(indices.count, 3 * chain[n].mesh.triangles.size());
   }
-  EXPECT_EQ(m.nodes[0].extras.Get("MSFT_screencoverage").ArrayLen(), 5u);
-  ASSERT_EQ(m.nodes[0].children.size(), 1u);
-  const auto& collider = m.nodes[static_cast<std::size_t>(m.nodes[0].children[0])];
+  EXPECT_EQ(lod0.extras.Get("MSFT_screencoverage").ArrayLen(), 5u);
+  const auto& collider = m.nodes[static_cast<std::size_t>(m.nodes[0].children[1])];
   EXPECT_EQ(collider.name, name + "-convcolonly");
+  EXPECT_EQ(collider.mesh, -1);  // nothing to draw
   EXPECT_EQ(collider.extensions.at("OMI_physics_body").Get("collider").Get("shape").GetNumberAsInt(), 0);
   const auto& shape = m.extensions.at("OMI_physics_shape").Get("shapes").Get(0);
   EXPECT_EQ(shape.Get("type").Get<std::string>(), "convex");
-  EXPECT_EQ(shape.Get("convex").Get("mesh").GetNumberAsInt(), collider.mesh);
-  EXPECT_EQ(m.meshes[collider.mesh].primitives[0].material, -1);  // no material: not for show
-  // Without them the file is the plain rock.
+  const auto& hull = m.meshes[static_cast<std::size_t>(shape.Get("convex").Get("mesh").GetNumberAsInt())];
+  EXPECT_EQ(hull.name, name + "-collider");
+  EXPECT_EQ(hull.primitives[0].material, -1);  // no material: not for show
+  EXPECT_LE(m.accessors[static_cast<std::size_t>(hull.primitives[0].attributes.at("POSITION"))].count, 32u);
+  // Without them the file is the root and the rock.
   const Params plain = params({{"seed", "5"}});
-  EXPECT_EQ(load(encode_rock(generate(plain), plain), true).nodes.size(), 1u);
+  EXPECT_EQ(load(encode_rock(generate(plain), plain), true).nodes.size(), 2u);
+}
+
+// collider=box: OMI_physics_shape's box, sized and placed by the collider node's translation and
+// rotation, containing every vertex; no mesh at all for it under layout=gltf.
+TEST(Export, BoxColliderIsAnOmiBox) {
+  const Params p = params({{"preset", "block"}, {"seed", "3"}, {"collider", "box"}});
+  const Mesh mesh = generate(p);
+  const tinygltf::Model m = load(encode_rock(mesh, p), true);
+  ASSERT_EQ(m.meshes.size(), 1u);
+  const auto& node = m.nodes[static_cast<std::size_t>(m.nodes[0].children.at(1))];
+  const auto& shape = m.extensions.at("OMI_physics_shape").Get("shapes").Get(0);
+  ASSERT_EQ(shape.Get("type").Get<std::string>(), "box");
+  const auto& size = shape.Get("box").Get("size");
+  ASSERT_EQ(node.rotation.size(), 4u);
+  ASSERT_EQ(node.translation.size(), 3u);
+  const double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
+  EXPECT_NEAR(x * x + y * y + z * z + w * w, 1, 1e-12);
+  // The box's axes are the columns of the quaternion's rotation matrix.
+  const Vec3 axes[3] = {{1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)},
+                        {2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w)},
+                        {2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)}};
+  const Vec3 c{node.translation[0], node.translation[1], node.translation[2]};
+  for (const Vec3& q : mesh.positions)
+    for (int a = 0; a < 3; ++a) EXPECT_LE(std::abs(dot(q - c, axes[a])), 0.5 * size.Get(a).GetNumberAsDouble() + 1e-9);
+  // The box is tight: its volume is that of the principal box the collider routes serve.
+  EXPECT_NEAR(size.Get(0).GetNumberAsDouble() * size.Get(1).GetNumberAsDouble() * size.Get(2).GetNumberAsDouble(),
+              make_collider(mesh, ColliderKind::box, 64).volume, 1e-9);
+}
+
+// layout=godot3: Godot 3's import hints instead: the collider node draws its mesh (8 corners for
+// a box, placed by the node) so that the -convcolonly suffix makes a convex shape of it; levels
+// and compression are refused, naming the parameter.
+TEST(Export, Godot3LayoutDrawsTheColliderMeshForItsImporter) {
+  const Params p = params({{"seed", "3"}, {"collider", "box"}, {"layout", "godot3"}});
+  const tinygltf::Model m = load(encode_rock(generate(p), p), true);
+  const auto& node = m.nodes[static_cast<std::size_t>(m.nodes[0].children.at(1))];
+  EXPECT_EQ(node.name, "rock-" + canonical_key(p).hex() + "-convcolonly");
+  ASSERT_GE(node.mesh, 0);
+  EXPECT_EQ(m.accessors[static_cast<std::size_t>(m.meshes[node.mesh].primitives[0].attributes.at("POSITION"))].count,
+            8u);
+  EXPECT_EQ(node.rotation.size(), 4u);
+  for (const RawParam& bad :
+       std::vector<RawParam>{{"lods", "true"}, {"compress", "quantize"}, {"compress", "meshopt"}}) {
+    const std::vector<RawParam> raw{{"layout", "godot3"}, bad};
+    const auto e = parse_params(raw);
+    ASSERT_FALSE(e) << bad.second;
+    EXPECT_EQ(e.error().param, "layout") << bad.second;
+  }
 }
 
 // compress=quantize: tinygltf reads 16-bit positions and 8-bit normals on a child node whose
@@ -150,6 +214,7 @@ TEST(Export, QuantizedAndMeshoptFilesRoundTrip) {
   ASSERT_EQ(m.nodes.size(), 2u);
   ASSERT_EQ(m.nodes[0].children, std::vector<int>{1});
   EXPECT_EQ(m.nodes[0].mesh, -1);  // the body node stays in metres
+  EXPECT_TRUE(m.nodes[0].translation.empty() && m.nodes[0].scale.empty());
   const auto& node = m.nodes[1];
   const auto& prim = m.meshes[node.mesh].primitives[0];
   const auto& pos = m.accessors[prim.attributes.at("POSITION")];

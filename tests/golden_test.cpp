@@ -14,32 +14,35 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 7;
+constexpr int kGoldenGeneratorVersion = 8;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x70ba93d87aa7f30dull},
+    {{{"seed", "42"}}, 0x815002da1a0cae86ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0x13dc19ce4cc49a8full},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x3c872680e06f785aull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x86d36de688932e22ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0x5ba0fbee2382ff5eull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xc9f9edf5d74cd038ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x56065210e70dac72ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x65e6b8bf32c8aaaull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xf4eee0540d0e4d9aull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xc12522f6b07aaca8ull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xd5510925e8975af5ull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xbf8b09339818752cull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xab6b51ca9e582113ull},
+     0xf62e3ca6fe7f0dabull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x48c5e687bec31abull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x5132a68379f8d727ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xc227b659f15eb8b8ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xa52897d3491da6c8ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x57033c6b401bd732ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x73aa80dc7050f277ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x9f540fdf39984344ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xa70795806767ae64ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x8a8c68643df305f4ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x6d06293e200e7d9full},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xe4aa2456be1ba930ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x377d4202f6e57652ull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x44a86b31cbc64296ull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x94aed2a2c102aba5ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x8074a6e25bfbaddull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0x63bf4a94f055aeacull},  // levels sharing one atlas
+     0xcf9eed7bcb2bebfull},  // levels sharing one atlas
+    // The importers' layouts: an OMI box, and Godot 3's drawn -convcolonly mesh.
+    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0xf3eb05d12680bb0bull},
+    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0xe93961c5acb32dfull},
 };
 
 std::string hex(std::uint64_t h) {

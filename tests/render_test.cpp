@@ -397,7 +397,7 @@ namespace rock::render {
 namespace {
 
 // The generator version the texture hashes below were recorded with (as in golden_test.cpp).
-constexpr int kGoldenTextureVersion = 7;
+constexpr int kGoldenTextureVersion = 8;
 
 // A textured GLB made as rockgen and rockd make it: the one textured pipeline, with this renderer.
 std::string textured_glb(const std::vector<RawParam>& raw, MeshRenderer& renderer) {
@@ -423,9 +423,9 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
     std::uint64_t hash;
   };
   const Case cases[] = {
-      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xccecb518e9f8648aull},
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x718cd856f2f41258ull},
-      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0xc0d205339a41d168ull},
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xded629d3410ba9cull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xf29d83fd9d17615full},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0xfb39135529e4cf7aull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

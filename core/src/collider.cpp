@@ -383,22 +383,33 @@ std::optional<Mesh> bounded_hull(const std::vector<Vec3>& points, std::size_t ma
 
 }  // namespace
 
-Mesh oriented_box(const Mesh& mesh) {
+OrientedBox principal_box(const Mesh& mesh) {
   const ShapeStats s = shape_stats(mesh);
+  OrientedBox box{{}, s.axes, {}};
+  // The principal axes may form a left-handed frame; a rotation needs a right-handed one.
+  if (dot(cross(box.axes[0], box.axes[1]), box.axes[2]) < 0) box.axes[2] = box.axes[2] * -1.0;
   double lo[3], hi[3];
   for (int i = 0; i < 3; ++i) {
-    lo[i] = hi[i] = mesh.positions.empty() ? 0 : dot(mesh.positions[0], s.axes[i]);
+    lo[i] = hi[i] = mesh.positions.empty() ? 0 : dot(mesh.positions[0], box.axes[i]);
     for (const Vec3& p : mesh.positions) {
-      lo[i] = std::min(lo[i], dot(p, s.axes[i]));
-      hi[i] = std::max(hi[i], dot(p, s.axes[i]));
+      lo[i] = std::min(lo[i], dot(p, box.axes[i]));
+      hi[i] = std::max(hi[i], dot(p, box.axes[i]));
     }
   }
+  box.center = box.axes[0] * (0.5 * (lo[0] + hi[0])) + box.axes[1] * (0.5 * (lo[1] + hi[1])) +
+               box.axes[2] * (0.5 * (lo[2] + hi[2]));
+  box.size = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  return box;
+}
+
+Mesh box_mesh(const OrientedBox& b) {
   Mesh box;
+  const double half[3] = {0.5 * b.size.x, 0.5 * b.size.y, 0.5 * b.size.z};
   for (int z = 0; z < 2; ++z)
     for (int y = 0; y < 2; ++y)
       for (int x = 0; x < 2; ++x)
-        box.positions.push_back(s.axes[0] * (x ? hi[0] : lo[0]) + s.axes[1] * (y ? hi[1] : lo[1]) +
-                                s.axes[2] * (z ? hi[2] : lo[2]));
+        box.positions.push_back(b.center + b.axes[0] * (x ? half[0] : -half[0]) + b.axes[1] * (y ? half[1] : -half[1]) +
+                                b.axes[2] * (z ? half[2] : -half[2]));
   // Corner i has bits x, y, z; the faces as quads, then each split in two.
   const std::uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                                      {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
@@ -406,18 +417,24 @@ Mesh oriented_box(const Mesh& mesh) {
     box.triangles.push_back({q[0], q[1], q[2]});
     box.triangles.push_back({q[0], q[2], q[3]});
   }
-  // The axes may form a left-handed frame: then every triangle faces inward.
-  if (signed_volume(box) < 0)
+  if (signed_volume(box) < 0)  // a frame given left-handed: every triangle faced inward
     for (Triangle& t : box.triangles) std::swap(t[1], t[2]);
   return box;
 }
+
+Mesh oriented_box(const Mesh& mesh) { return box_mesh(principal_box(mesh)); }
 
 Collider make_collider(const Mesh& mesh, ColliderKind kind, int max_vertices) {
   Collider c;
   if (kind == ColliderKind::none || mesh.positions.empty()) return c;
   std::optional<Mesh> hull =
       kind == ColliderKind::hull ? bounded_hull(mesh.positions, static_cast<std::size_t>(max_vertices)) : std::nullopt;
-  c.mesh = hull ? std::move(*hull) : oriented_box(mesh);
+  if (hull) {
+    c.mesh = std::move(*hull);
+  } else {
+    c.box = principal_box(mesh);
+    c.mesh = box_mesh(*c.box);
+  }
   c.volume = signed_volume(c.mesh);
   return c;
 }

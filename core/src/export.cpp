@@ -80,6 +80,7 @@ ExportInfo export_info(const Params& params) {
   info.fields = canonical_fields(params);
   info.material = params.material;
   info.compress = params.compress;
+  info.layout = params.layout;
   return info;
 }
 
@@ -125,9 +126,20 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
       out.lod_errors.push_back(chain[i].error);
     }
   }
-  if (params.collider != ColliderKind::none)
-    out.info.collider =
-        make_vertex_buffer(make_collider(mesh, params.collider, params.hull_vertices).mesh, Normals::flat, 0);
+  if (params.collider != ColliderKind::none) {
+    // Shared corners (smooth normals): a shape is its points, and Godot 3 makes a convex shape of
+    // every vertex of the mesh, so a box stays 8 points.
+    const Collider c = make_collider(mesh, params.collider, params.hull_vertices);
+    out.info.collider_box = c.box;
+    if (!c.box) {
+      out.info.collider = make_vertex_buffer(c.mesh, Normals::smooth, 0);
+    } else if (params.layout == Layout::godot3) {
+      // The box in its own frame: the collider node's translation and rotation place it, as they
+      // place OMI's box shape.
+      const OrientedBox local{{0, 0, 0}, {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}, c.box->size};
+      out.info.collider = make_vertex_buffer(box_mesh(local), Normals::smooth, 0);
+    }
+  }
   return out;
 }
 

@@ -308,9 +308,11 @@ Binary binary_of(const std::vector<Part>& parts, const ExportInfo& info, bool wi
   return out;
 }
 
-// The rock's node: its mesh, and as a dynamic rigid body when the physics is known.
-json rock_node(const ExportInfo& info) {
-  json node = {{"name", "rock-" + info.key.hex()}, {"mesh", 0}};
+// The rock's root node: the rigid body when the physics is known (OMI_physics_body's motion),
+// the render levels and the collider beneath it, so that whatever an engine does with a level
+// never takes the body or its shape along.
+json root_node(const ExportInfo& info) {
+  json node = {{"name", "rock-" + info.key.hex()}, {"children", json::array()}};
   if (!info.body) return node;
   const RigidBody& b = *info.body;
   node["extensions"]["OMI_physics_body"]["motion"] = {
@@ -325,6 +327,31 @@ json rock_node(const ExportInfo& info) {
   physics.erase("orientation");
   node["extras"]["rockd"]["physics"] = std::move(physics);
   return node;
+}
+
+// The unit quaternion (x, y, z, w) of the rotation taking the x, y, z axes to `axes`
+// (orthonormal, right-handed): Shepperd's method, from the largest of the four candidates.
+json rotation(const std::array<Vec3, 3>& axes) {
+  const double m00 = axes[0].x, m01 = axes[1].x, m02 = axes[2].x;
+  const double m10 = axes[0].y, m11 = axes[1].y, m12 = axes[2].y;
+  const double m20 = axes[0].z, m21 = axes[1].z, m22 = axes[2].z;
+  const double trace = m00 + m11 + m22;
+  double q[4];  // x, y, z, w
+  if (trace > 0) {
+    const double s = 2 * std::sqrt(trace + 1);
+    q[0] = (m21 - m12) / s, q[1] = (m02 - m20) / s, q[2] = (m10 - m01) / s, q[3] = 0.25 * s;
+  } else if (m00 > m11 && m00 > m22) {
+    const double s = 2 * std::sqrt(1 + m00 - m11 - m22);
+    q[0] = 0.25 * s, q[1] = (m01 + m10) / s, q[2] = (m02 + m20) / s, q[3] = (m21 - m12) / s;
+  } else if (m11 > m22) {
+    const double s = 2 * std::sqrt(1 + m11 - m00 - m22);
+    q[0] = (m01 + m10) / s, q[1] = 0.25 * s, q[2] = (m12 + m21) / s, q[3] = (m02 - m20) / s;
+  } else {
+    const double s = 2 * std::sqrt(1 + m22 - m00 - m11);
+    q[0] = (m02 + m20) / s, q[1] = (m12 + m21) / s, q[2] = 0.25 * s, q[3] = (m10 - m01) / s;
+  }
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  return {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
 }
 
 // Without textures the material's mean colour and roughness as factors; with them the baked maps
@@ -401,14 +428,16 @@ MeshTables mesh_tables(const std::vector<Part>& parts, const ExportInfo& info) {
   return t;
 }
 
-// The scene's nodes: the rock's (the rigid body), a quantized mesh's own node, the levels of
-// detail (MSFT_lod) and the collider; the extensions they use are added to `used`, in order.
+// The scene's nodes (the layout of rock/export.hpp's ExportInfo): the root, the render node
+// (<name>_LOD0 with MSFT_lod over the coarser levels, else <name>-mesh), the coarser levels outside
+// the scene as MSFT_lod asks, and the collider; the extensions they use are added to `used`.
 json scene_nodes(const std::vector<Part>& parts, const ExportInfo& info, std::size_t mesh_count, json& used,
                  json& extensions) {
   const std::string name = "rock-" + info.key.hex();
-  // A quantized mesh hangs from its own node with the transform back to metres, so that the
-  // rock's node, the rigid body, stays in metres.
-  auto mesh_node = [&](json node, std::size_t mesh) {
+  // A quantized mesh carries the transform back to metres on its own node, so that the root, the
+  // rigid body, stays in metres.
+  auto mesh_node = [&](const std::string& node_name, std::size_t mesh) {
+    json node = {{"name", node_name}};
     const Part& part = parts[mesh];
     if (part.quantized) {
       node["translation"] = vec3(part.translation);
@@ -417,36 +446,44 @@ json scene_nodes(const std::vector<Part>& parts, const ExportInfo& info, std::si
     node["mesh"] = mesh;
     return node;
   };
-  json nodes = json::array({rock_node(info)});
-  if (parts[0].quantized) {
-    nodes[0].erase("mesh");
-    nodes[0]["children"] = json::array({1});
-    nodes.push_back(mesh_node({{"name", name + "-mesh"}}, 0));
-  }
+  json nodes = json::array({root_node(info)});
+  nodes[0]["children"].push_back(1);
+  nodes.push_back(mesh_node(info.lods.empty() ? name + "-mesh" : name + "_LOD0", 0));
   if (!info.lods.empty()) {
-    // MSFT_lod: the rock's node lists the coarser nodes; each level is drawn while the rock covers
-    // at least its share of the screen's height (halving with each level, the last one down to 0).
-    nodes[0]["name"] = name + "_LOD0";
+    // MSFT_lod on LOD0 lists the coarser nodes, which stay out of the scene: a reader without the
+    // extension draws LOD0 alone. Each level is drawn while the rock covers at least its share of
+    // the screen's height (halving with each level, the last one down to 0).
     json ids = json::array(), coverage = json::array();
     double share = 0.5;
     for (std::size_t n = 1; n <= info.lods.size(); ++n, share /= 2) {
       ids.push_back(nodes.size());
       coverage.push_back(share);
-      nodes.push_back(mesh_node({{"name", name + "_LOD" + std::to_string(n)}}, n));
+      nodes.push_back(mesh_node(name + "_LOD" + std::to_string(n), n));
     }
     coverage.push_back(0);
-    nodes[0]["extensions"]["MSFT_lod"] = {{"ids", ids}};
-    nodes[0]["extras"]["MSFT_screencoverage"] = coverage;
+    nodes[1]["extensions"]["MSFT_lod"] = {{"ids", ids}};
+    nodes[1]["extras"]["MSFT_screencoverage"] = coverage;
     used.push_back("MSFT_lod");
   }
-  if (info.collider) {
-    // A child of the rock's body node, so engines take it as that body's shape.
+  if (info.collider || info.collider_box) {
+    // The body's shape, a child of the root. Under layout=gltf it has no mesh, so that no viewer
+    // draws it; under layout=godot3 it draws its mesh, which Godot 3 turns into a collision shape
+    // by the -convcolonly suffix and then does not draw.
+    json node = {{"name", name + "-convcolonly"}};
+    json shape;
+    if (info.collider_box) {
+      const OrientedBox& box = *info.collider_box;
+      node["translation"] = vec3(box.center);
+      node["rotation"] = rotation(box.axes);
+      shape = {{"type", "box"}, {"box", {{"size", vec3(box.size)}}}};
+    } else {
+      shape = {{"type", "convex"}, {"convex", {{"mesh", mesh_count - 1}}}};
+    }
+    if (info.layout == Layout::godot3) node["mesh"] = mesh_count - 1;
+    node["extensions"]["OMI_physics_body"] = {{"collider", {{"shape", 0}}}};
+    extensions["OMI_physics_shape"]["shapes"] = json::array({shape});
     nodes[0]["children"].push_back(nodes.size());
-    nodes.push_back({{"name", name + "-convcolonly"},
-                     {"mesh", mesh_count - 1},
-                     {"extensions", {{"OMI_physics_body", {{"collider", {{"shape", 0}}}}}}}});
-    extensions["OMI_physics_shape"]["shapes"] =
-        json::array({{{"type", "convex"}, {"convex", {{"mesh", mesh_count - 1}}}}});
+    nodes.push_back(std::move(node));
     if (!info.body) used.push_back("OMI_physics_body");
     used.push_back("OMI_physics_shape");
   }

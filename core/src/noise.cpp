@@ -37,15 +37,24 @@ GradientNoise::GradientNoise(std::uint64_t seed) {
 double GradientNoise::eval(double x, double y, double z, int period, double* gradient) const {
   const double fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
   const double dx = x - fx, dy = y - fy, dz = z - fz;
-  // Lattice coordinates wrapped to the period (256 when not periodic: the permutation's own).
+  // The two lattice coordinates on each axis, wrapped to the period (256 when not periodic: the
+  // permutation's own), computed once: an integer division per corner was most of the cost.
   auto wrap = [period](double v) {
     long long i = static_cast<long long>(v) % period;
     return static_cast<int>(i < 0 ? i + period : i);
   };
-  const int ix = wrap(fx), iy = wrap(fy), iz = wrap(fz);
+  const auto cells = [&](double f) -> std::array<int, 2> {
+    if (period == 256) {
+      const int i = static_cast<int>(static_cast<long long>(f) & 255);
+      return {i, (i + 1) & 255};
+    }
+    const int i = wrap(f);
+    return {i & 255, (i + 1) % period & 255};
+  };
+  const std::array<int, 2> cx = cells(fx), cy = cells(fy), cz = cells(fz);
+  const int px[2] = {perm_[cx[0]], perm_[cx[1]]};
   auto grad = [&](int ox, int oy, int oz) -> const std::array<double, 3>& {
-    const int cx = (ix + ox) % period & 255, cy = (iy + oy) % period & 255, cz = (iz + oz) % period & 255;
-    return grad_[perm_[perm_[perm_[cx] + cy] + cz]];
+    return grad_[perm_[perm_[px[ox] + cy[oy]] + cz[oz]]];
   };
   auto corner = [&](int ox, int oy, int oz) {
     const auto& g = grad(ox, oy, oz);

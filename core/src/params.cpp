@@ -23,6 +23,7 @@ constexpr std::string_view kMaterials[] = {"granite", "basalt", "sandstone", "li
 constexpr std::string_view kShapes[] = {"any", "equant", "disc", "rod", "blade"};
 constexpr std::string_view kColliders[] = {"none", "hull", "box"};
 constexpr std::string_view kCompress[] = {"none", "quantize", "meshopt"};
+constexpr std::string_view kLayouts[] = {"gltf", "godot3"};
 constexpr std::string_view kTextureSizes[] = {"0", "256", "512", "1024", "2048"};
 constexpr std::string_view kTessellations[] = {"delaunay", "subdivide", "earclip", "sharpest"};
 constexpr std::string_view kPoses[] = {"lying", "standing"};
@@ -174,6 +175,10 @@ constexpr std::array kFields = {
     enumeration<&P::compress>("compress", kCompress,
                               "glTF vertex data: floats, quantized (KHR_mesh_quantization), or quantized and "
                               "meshopt-compressed (EXT_meshopt_compression)"),
+    enumeration<&P::layout>("layout", kLayouts,
+                            "glTF node layout: gltf (a root node with the rigid body, the levels under MSFT_lod and "
+                            "a collider only physics reads, OMI_physics_shape) or godot3 (Godot 3's import hints: "
+                            "the collider as a <name>-convcolonly mesh; no levels, no compression)"),
     enumeration<&P::textures>("textures", kTextureSizes,
                               "glTF: a UV atlas and baked PBR maps (base colour, normal, occlusion/roughness/metallic) "
                               "of this many pixels square, embedded as PNG; 0 = none"),
@@ -307,6 +312,19 @@ std::optional<ParamError> validate(const Params& p) {
                                         " with lods=true needs normals=smooth: flat and mixed normals give every "
                                         "triangle its own vertices, which the levels could not share"};
   }
+  if (p.layout == Layout::godot3) {
+    // Godot 3 reads neither MSFT_lod (it would draw every level at once) nor the compression
+    // extensions (it draws quantized positions unscaled and meshopt buffers as nothing): refuse
+    // here rather than hand it a file it shows wrong.
+    if (p.lods)
+      return ParamError{"layout",
+                        "layout=godot3 allows lods=false only: Godot 3 has no levels of detail and would "
+                        "draw every level at once; ask each level with lod=0 … 4"};
+    if (p.compress != Compress::none)
+      return ParamError{"layout",
+                        "layout=godot3 allows compress=none only: Godot 3 reads neither "
+                        "KHR_mesh_quantization nor EXT_meshopt_compression"};
+  }
   return std::nullopt;
 }
 
@@ -349,6 +367,7 @@ std::string_view to_string(Material m) { return name_of(kMaterials, m); }
 std::string_view to_string(Shape s) { return name_of(kShapes, s); }
 std::string_view to_string(ColliderKind c) { return name_of(kColliders, c); }
 std::string_view to_string(Compress c) { return name_of(kCompress, c); }
+std::string_view to_string(Layout l) { return name_of(kLayouts, l); }
 std::string_view to_string(TextureSize t) { return name_of(kTextureSizes, t); }
 int texture_pixels(TextureSize t) { return t == TextureSize::none ? 0 : 128 << static_cast<int>(t); }
 std::string_view file_extension(Format f) { return to_string(f); }

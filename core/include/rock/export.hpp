@@ -33,12 +33,17 @@ struct ExportInfo {
   // with mass, centre of mass and the inertia's principal moments and orientation) and in the
   // node's extras.rockd.physics with the whole tensor. None: no physics in the file.
   std::optional<RigidBody> body;
-  // Further levels of detail (lods=true): LOD1 … as nodes <name>_LOD1 …, listed by MSFT_lod on the
-  // rock's node (then <name>_LOD0) with screen-coverage hints, for engines that take one file.
+  // Further levels of detail (lods=true): LOD1 … as nodes <name>_LOD1 …, listed by MSFT_lod on
+  // <name>_LOD0 with screen-coverage hints, for engines that take one file.
   std::vector<VertexBuffer> lods;
-  // A collision shape (collider=hull|box): a child node <name>-convcolonly (Godot's importer
-  // convention) carrying OMI_physics_shape's convex shape through OMI_physics_body's collider.
+  // A collision shape (collider=hull|box), always a child <name>-convcolonly of the rock's root
+  // node. layout=gltf: a node without a mesh, so no viewer draws it, that is the body's collider
+  // through OMI_physics_body and OMI_physics_shape (convex over this mesh, or `box` with the
+  // node's translation and rotation); layout=godot3: a node drawing this mesh, which Godot 3's
+  // importer turns into a collision shape by the name's suffix.
   std::optional<VertexBuffer> collider;
+  std::optional<OrientedBox> collider_box;  // collider=box: the box itself
+  Layout layout = Layout::gltf;
   // quantize: KHR_mesh_quantization (positions as 16-bit, normals as 8-bit normalized integers
   // on a child node that scales them back); meshopt: that, and EXT_meshopt_compression.
   Compress compress = Compress::none;

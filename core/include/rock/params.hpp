@@ -31,6 +31,8 @@ enum class Material { granite, basalt, sandstone, limestone, gem };
 enum class Shape { any, equant, disc, rod, blade };  // Zingg's classes (rock/shape.hpp); any: unsteered
 enum class ColliderKind { none, hull, box };         // rock/collider.hpp
 enum class Compress { none, quantize, meshopt };
+// The glTF node layout (rock/export.hpp): the glTF and OMI standards, or Godot 3's import hints.
+enum class Layout { gltf, godot3 };
 // Baked maps (rock/uv_atlas.hpp); names "0" "256" …
 enum class TextureSize { none, s256, s512, s1024, s2048 };
 enum class Pose { lying, standing };                                 // the longest axis horizontal (x) or vertical (y)
@@ -71,6 +73,7 @@ struct Params {
   bool lods = false;      // glTF: the coarser levels too, as MSFT_lod nodes
   ColliderKind collider = ColliderKind::none;
   Compress compress = Compress::none;
+  Layout layout = Layout::gltf;
   TextureSize textures = TextureSize::none;  // glTF: UV atlas and baked PBR maps of this many pixels
   int hull_vertices = 64;
 
@@ -149,6 +152,7 @@ std::string_view to_string(Material);
 std::string_view to_string(Shape);
 std::string_view to_string(ColliderKind);
 std::string_view to_string(Compress);
+std::string_view to_string(Layout);
 std::string_view to_string(TextureSize);
 int texture_pixels(TextureSize);  // 0, 256 … 2048
 std::string_view to_string(Tessellation);
