@@ -115,6 +115,9 @@ void BM_VertexCacheOrder(benchmark::State& state) {
     benchmark::DoNotOptimize(vb.indices.data());
   }
   if (vb.vertex_count() != n) state.SkipWithError("the optimised buffer lost or gained vertices");
+  // compress=meshopt's order (GpuOrder::compact): what its denser packing costs the cache.
+  const rock::VertexBuffer compact =
+      rock::make_vertex_buffer(mesh, rock::Normals::smooth, 0, nullptr, rock::GpuOrder::compact);
   std::vector<std::uint32_t> forsyth(original.size());
   const auto t = Clock::now();
   meshopt_optimizeVertexCache(forsyth.data(), original.data(), original.size(), n);
@@ -131,6 +134,7 @@ void BM_VertexCacheOrder(benchmark::State& state) {
     if (name == "fifo16") state.counters["acmr_before"] = acmr(original);
     state.counters["acmr_" + name] = acmr(vb.indices);
     state.counters["forsyth_" + name] = acmr(forsyth);
+    state.counters["compact_" + name] = acmr(compact.indices);
   }
   state.SetLabel(state.range(1) ? "chip" : "inflate");
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());

@@ -66,7 +66,7 @@ void expect_round_trip(const std::string& bytes, bool binary, const VertexBuffer
   const auto key = canonical_key(p);
   EXPECT_EQ(m.asset.extras.Get("rockd").Get("key").Get<std::string>(), key.hex());
   EXPECT_EQ(m.asset.extras.Get("rockd").Get("canonical").Get<std::string>(), key.text);
-  EXPECT_EQ(m.asset.extras.Get("rockd").Get("params").Get("seed").Get<std::string>(), std::to_string(p.seed));
+  EXPECT_FALSE(m.asset.extras.Get("rockd").Has("params"));  // the canonical text says it once
   ASSERT_EQ(m.materials.size(), 1u);
 }
 

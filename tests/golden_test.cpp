@@ -21,28 +21,28 @@ struct Golden {
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x815002da1a0cae86ull},
+    {{{"seed", "42"}}, 0x9267f3744e60d94aull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
      0xf62e3ca6fe7f0dabull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x48c5e687bec31abull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x5132a68379f8d727ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xc227b659f15eb8b8ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x4b79e35d4946d14ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xeb03ef676b7b7683ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xa072243f16f5982aull},
     {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xa52897d3491da6c8ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x57033c6b401bd732ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x73aa80dc7050f277ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x2bf892cdc5a5896ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0xe8411adb95a85ff1ull},
     {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x9f540fdf39984344ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xa70795806767ae64ull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x8a8c68643df305f4ull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x6d06293e200e7d9full},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xe4aa2456be1ba930ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x30f7ef62f3663e4bull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x4eb5fa0401199b1eull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x14faf4978a448b5dull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xcbe96b291f2dc9b0ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x94aed2a2c102aba5ull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x8074a6e25bfbaddull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x9a58fe921bb95a52ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x77f8aa8deb8b845full},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0xcf9eed7bcb2bebfull},  // levels sharing one atlas
+     0xbe0b2c0651ab606bull},  // levels sharing one atlas
     // The importers' layouts: an OMI box, and Godot 3's drawn -convcolonly mesh.
-    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0xf3eb05d12680bb0bull},
-    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0xe93961c5acb32dfull},
+    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0x4b74dc4793a6b09ull},
+    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x78b03b238440c55dull},
 };
 
 std::string hex(std::uint64_t h) {

@@ -423,9 +423,9 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
     std::uint64_t hash;
   };
   const Case cases[] = {
-      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xded629d3410ba9cull},
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xf29d83fd9d17615full},
-      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0xfb39135529e4cf7aull},
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x64dec0066124d5e2ull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xc83b68f041483bc5ull},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0xa1ad4a82d8829293ull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

@@ -77,7 +77,6 @@ std::vector<BufferLod> hierarchy_buffer_lods(const VertexBuffer& vb, const UvAtl
 ExportInfo export_info(const Params& params) {
   ExportInfo info;
   info.key = canonical_key(params);
-  info.fields = canonical_fields(params);
   info.material = params.material;
   info.compress = params.compress;
   info.layout = params.layout;
@@ -101,7 +100,8 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
   out.info = export_info(params);
   const bool gltf = params.format != Format::obj;  // OBJ carries neither physics, levels nor colliders
   if (gltf && texture_pixels(params.textures) > 0) out.atlas = atlas_for(mesh, params);
-  out.vb = make_vertex_buffer(mesh, params.normals, params.mix, out.atlas ? &*out.atlas : nullptr);
+  const GpuOrder order = params.compress == Compress::meshopt ? GpuOrder::compact : GpuOrder::cache;
+  out.vb = make_vertex_buffer(mesh, params.normals, params.mix, out.atlas ? &*out.atlas : nullptr, order);
   if (!gltf) return out;
   out.info.body = rigid_body(mesh, params.density);
   if (params.lods && out.atlas) {
@@ -115,14 +115,14 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
     }
     if (chain.empty()) chain = seam_preserving_lods(out.vb, mesh, levels);
     for (std::size_t i = 1; i < chain.size(); ++i) {
-      out.info.lods.push_back(sub_buffer(out.vb, chain[i].indices));
+      out.info.lods.push_back(sub_buffer(out.vb, chain[i].indices, order));
       out.lod_errors.push_back(chain[i].error);
     }
   } else if (params.lods) {
     // Level 0 is `mesh` itself; the file carries the coarser ones beside it.
     const std::vector<LodLevel> chain = rock_lods(mesh, params, kMaxLod - params.lod);
     for (std::size_t i = 1; i < chain.size(); ++i) {
-      out.info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix));
+      out.info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix, nullptr, order));
       out.lod_errors.push_back(chain[i].error);
     }
   }

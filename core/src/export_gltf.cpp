@@ -40,6 +40,9 @@ struct Block {
   std::size_t stride = 0;  // for vertex attributes
   std::size_t count = 0;   // elements (vertices or indices)
   bool indices = false;
+  // EXT_meshopt_compression's OCTAHEDRAL filter: `bytes` hold the filter's encoding, which the
+  // decoder turns into the 8-bit normalized vectors the accessor reads.
+  bool octahedral = false;
   void own(std::size_t size) {
     owned.resize(size);
     bytes = {owned.data(), owned.size()};
@@ -85,8 +88,21 @@ void float_attributes(Part& part, const VertexBuffer& vb) {
   }
 }
 
-// The attributes as normalized integers (KHR_mesh_quantization).
-void quantized_attributes(Part& part, const VertexBuffer& vb) {
+// Unit vectors (normals: stride 3, w 0; tangents: stride 4, with their sign) as the OCTAHEDRAL
+// filter's 8-bit encoding: two coordinates on the octahedron instead of three on the sphere, which
+// meshoptimizer's codec packs to about half (gltfpack's choice for normals and tangents).
+void octahedral_block(Block& block, const float* data, std::size_t n, std::size_t stride) {
+  std::vector<float> vectors(4 * n, 0.0f);
+  for (std::size_t v = 0; v < n; ++v)
+    for (std::size_t a = 0; a < stride; ++a) vectors[4 * v + a] = data[stride * v + a];
+  block.own(4 * n);
+  meshopt_encodeFilterOct(block.owned.data(), n, 4, 8, vectors.data());
+  block.octahedral = true;
+}
+
+// The attributes as normalized integers (KHR_mesh_quantization); `octahedral`: normals and
+// tangents in the OCTAHEDRAL filter's encoding (compress=meshopt).
+void quantized_attributes(Part& part, const VertexBuffer& vb, bool octahedral) {
   const std::size_t n = vb.vertex_count();
   // Positions: (p − centre) / half the longest side, as 16-bit normalized integers. One scale
   // for all axes, so normals need no correction for the node's transform.
@@ -120,6 +136,7 @@ void quantized_attributes(Part& part, const VertexBuffer& vb) {
     std::memcpy(&part.positions.owned[8 * v], q, 8);
     std::memcpy(&part.normals.owned[4 * v], m, 4);
   }
+  if (octahedral) octahedral_block(part.normals, vb.normals.data(), n, 3);
   if (part.textured) {  // UVs as 16-bit unsigned, tangents as 8-bit signed normalized integers
     part.uv_type = kUnsignedShort;
     part.tangent_type = kByte;
@@ -136,6 +153,7 @@ void quantized_attributes(Part& part, const VertexBuffer& vb) {
       std::memcpy(&part.uvs.owned[4 * v], uv, 4);
       std::memcpy(&part.tangents.owned[4 * v], t, 4);
     }
+    if (octahedral) octahedral_block(part.tangents, vb.tangents.data(), n, 4);
   }
 }
 
@@ -159,13 +177,13 @@ void index_block(Part& part, const VertexBuffer& vb) {
   }
 }
 
-Part encode_part(const VertexBuffer& vb, bool quantize) {
+Part encode_part(const VertexBuffer& vb, Compress compress) {
   Part part;
   const std::size_t n = vb.vertex_count();
   part.textured = !vb.uvs.empty();
   for (Block* b : {&part.positions, &part.normals, &part.uvs, &part.tangents}) b->count = n;
-  if (quantize)
-    quantized_attributes(part, vb);
+  if (compress != Compress::none)
+    quantized_attributes(part, vb, compress == Compress::meshopt);
   else
     float_attributes(part, vb);
   index_block(part, vb);
@@ -175,11 +193,10 @@ Part encode_part(const VertexBuffer& vb, bool quantize) {
 // Every mesh of the file in buffer order: the rock, its further levels, its collider. The
 // collider stays in floats: its containment of every vertex is exact only there.
 std::vector<Part> parts_of(const VertexBuffer& vb, const ExportInfo& info) {
-  const bool quantize = info.compress != Compress::none;
   std::vector<Part> parts;
-  parts.push_back(encode_part(vb, quantize));
-  for (const VertexBuffer& lod : info.lods) parts.push_back(encode_part(lod, quantize));
-  if (info.collider) parts.push_back(encode_part(*info.collider, false));
+  parts.push_back(encode_part(vb, info.compress));
+  for (const VertexBuffer& lod : info.lods) parts.push_back(encode_part(lod, info.compress));
+  if (info.collider) parts.push_back(encode_part(*info.collider, Compress::none));
   std::size_t view = 0;
   for (Part& part : parts) {
     part.first_view = view;
@@ -234,6 +251,10 @@ std::string meshopt_packed(const Block& b) {
         std::memcpy(&indices[i], &b.bytes[4 * i], 4);
       }
     }
+    // Version 1 of the index codec (decoders since meshoptimizer 0.14, every EXT_meshopt_compression
+    // reader): about a quarter smaller. The setting is the library's global, set once.
+    static const bool version_set = (meshopt_encodeIndexVersion(1), true);
+    (void)version_set;
     packed.resize(meshopt_encodeIndexBufferBound(b.count, b.count));
     packed.resize(meshopt_encodeIndexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
                                             indices.data(), indices.size()));
@@ -290,6 +311,7 @@ Binary binary_of(const std::vector<Part>& parts, const ExportInfo& info, bool wi
                                                          {"byteStride", b->stride},
                                                          {"count", b->count},
                                                          {"mode", b->indices ? "TRIANGLES" : "ATTRIBUTES"}};
+        if (b->octahedral) view["extensions"]["EXT_meshopt_compression"]["filter"] = "OCTAHEDRAL";
         out.bytes += packed;
       } else {
         view["byteOffset"] = out.bytes.size();
@@ -504,8 +526,6 @@ void add_textures(json& doc, const std::string& name) {
 }
 
 json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& binary, json buffer) {
-  json params = json::object();
-  for (const auto& [name, value] : info.fields) params[name] = value;
   MeshTables tables = mesh_tables(parts, info);
   json used = info.body ? json::array({"OMI_physics_body"}) : json::array();
   json required = json::array(), extensions = json::object();
@@ -525,7 +545,9 @@ json document(const std::vector<Part>& parts, const ExportInfo& info, Binary& bi
       {"asset",
        {{"version", "2.0"},
         {"generator", std::string("rockd ") + kRockdVersion},
-        {"extras", {{"rockd", {{"key", info.key.hex()}, {"canonical", info.key.text}, {"params", params}}}}}}},
+        // The key and the canonical parameters, a query string that asks rockd for this file again
+        // (its pairs are every parameter that shapes the bytes; no second copy as an object).
+        {"extras", {{"rockd", {{"key", info.key.hex()}, {"canonical", info.key.text}}}}}}},
       {"scene", 0},
       {"scenes", json::array({{{"nodes", {0}}}})},
       {"nodes", nodes},

@@ -31,10 +31,13 @@ void set_bounds(VertexBuffer& vb) {
     }
 }
 
-void optimize_for_gpu(VertexBuffer& vb) {
+void optimize_for_gpu(VertexBuffer& vb, GpuOrder order) {
   const std::size_t n = vb.vertex_count();
   if (n == 0) return;
-  meshopt_optimizeVertexCacheFifo(vb.indices.data(), vb.indices.data(), vb.indices.size(), n, kVertexCacheSize);
+  if (order == GpuOrder::compact)
+    meshopt_optimizeVertexCacheStrip(vb.indices.data(), vb.indices.data(), vb.indices.size(), n);
+  else
+    meshopt_optimizeVertexCacheFifo(vb.indices.data(), vb.indices.data(), vb.indices.size(), n, kVertexCacheSize);
   std::vector<unsigned int> remap(n);
   meshopt_optimizeVertexFetchRemap(remap.data(), vb.indices.data(), vb.indices.size(), n);
   meshopt_remapIndexBuffer(vb.indices.data(), vb.indices.data(), vb.indices.size(), remap.data());
@@ -148,7 +151,7 @@ void corner_vertices(VertexBuffer& vb, const Mesh& mesh, const CreasedVertices& 
 
 }  // namespace
 
-VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix, const UvAtlas* atlas) {
+VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix, const UvAtlas* atlas, GpuOrder order) {
   VertexBuffer vb;
   // Flat normals need no vertex normals at all.
   CreasedVertices smooth = mode == Normals::flat ? CreasedVertices{} : split_at_creases(mesh);
@@ -161,12 +164,12 @@ VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals mode, double mix, cons
   // The split vertices' normals and sources are in the buffer now: their memory goes back before
   // the GPU order's own large temporaries are made, not after.
   smooth = CreasedVertices{};
-  optimize_for_gpu(vb);
+  optimize_for_gpu(vb, order);
   set_bounds(vb);
   return vb;
 }
 
-VertexBuffer sub_buffer(const VertexBuffer& vb, const std::vector<std::uint32_t>& indices) {
+VertexBuffer sub_buffer(const VertexBuffer& vb, const std::vector<std::uint32_t>& indices, GpuOrder order) {
   VertexBuffer out;
   std::vector<std::uint32_t> remap(vb.vertex_count(), UINT32_MAX);
   const bool textured = !vb.uvs.empty();
@@ -185,7 +188,7 @@ VertexBuffer sub_buffer(const VertexBuffer& vb, const std::vector<std::uint32_t>
     }
     out.indices.push_back(r);
   }
-  optimize_for_gpu(out);
+  optimize_for_gpu(out, order);
   set_bounds(out);
   return out;
 }

@@ -5,16 +5,15 @@
 // "drawn" are the meshes the client would render (enabled, visible, in the scene); "body" says
 // whether the root node with the rigid body's extras survived loading.
 //   node tests/tools/importers.mjs [--clients babylon,three,gltf-transform,assimp] a.glb ...
-import { createRequire } from 'node:module';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchChromium } from '../browser/chromium.mjs';
+import { importTool } from './tool_import.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const modules = path.join(here, '../../tools/node_modules');
-const require = createRequire(path.join(here, '../../tools/package.json'));
 
 let args = process.argv.slice(2);
 let clients = ['babylon', 'three', 'gltf-transform', 'assimp'];
@@ -28,9 +27,9 @@ const isCollider = (name) => /-convcolonly$/.test(name || '');
 
 // glTF-Transform: a document model, so "drawn" is every node with a mesh reachable from the scene.
 async function gltfTransform(file) {
-  const { NodeIO } = await import(require.resolve('@gltf-transform/core'));
-  const { ALL_EXTENSIONS } = await import(require.resolve('@gltf-transform/extensions'));
-  const { MeshoptDecoder } = await import(require.resolve('meshoptimizer'));
+  const { NodeIO } = await importTool('@gltf-transform/core');
+  const { ALL_EXTENSIONS } = await importTool('@gltf-transform/extensions');
+  const { MeshoptDecoder } = await importTool('meshoptimizer');
   await MeshoptDecoder.ready;
   const io = new NodeIO().registerExtensions(ALL_EXTENSIONS).registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
   const doc = await io.read(file);

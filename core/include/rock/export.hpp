@@ -27,7 +27,6 @@ struct TextureMaps {
 
 struct ExportInfo {
   CanonicalKey key;
-  std::vector<std::pair<std::string, std::string>> fields;  // canonical_fields(params)
   Material material = Material::granite;
   // The rock as a rigid body: glTF carries it on the node as OMI_physics_body (a dynamic body
   // with mass, centre of mass and the inertia's principal moments and orientation) and in the

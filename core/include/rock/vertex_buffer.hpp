@@ -28,16 +28,23 @@ struct VertexBuffer {
 };
 
 // Every buffer is in GPU order: triangles reordered for the vertex cache and vertices for fetch
-// (meshoptimizer), so the same mesh in another order is another file.
+// (meshoptimizer), so the same mesh in another order is another file. GpuOrder::cache is the FIFO
+// optimiser's order (the best post-transform cache use per millisecond, docs/game-servers.md);
+// GpuOrder::compact is meshopt_optimizeVertexCacheStrip's, which keeps consecutive triangles
+// sharing edges, so meshoptimizer's index and vertex codecs pack it about a tenth smaller
+// (compress=meshopt, where bytes on the wire are the point) for a little more vertex shading.
+enum class GpuOrder { cache, compact };
 // normals=smooth shares vertices and uses vertex normals, split along the mesh's creases. normals=flat gives each
 // triangle its own three vertices with the face normal; normals=mix does the same with normalize(lerp(face, vertex,
 // mix)) (3.4.2), so mix = 0 is flat and mix = 1 is smooth.
 // With `atlas`, vertices are split along chart borders too, and carry UVs, tangents and sources.
-VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals normals, double mix, const UvAtlas* atlas = nullptr);
+VertexBuffer make_vertex_buffer(const Mesh& mesh, Normals normals, double mix, const UvAtlas* atlas = nullptr,
+                                GpuOrder order = GpuOrder::cache);
 
 // The vertices of `vb` that `indices` (into vb's vertices) use, with their attributes as they are,
 // in GPU order: a level of detail that keeps level 0's normals, UVs and tangents, so it shares
 // the textured rock's atlas and maps.
-VertexBuffer sub_buffer(const VertexBuffer& vb, const std::vector<std::uint32_t>& indices);
+VertexBuffer sub_buffer(const VertexBuffer& vb, const std::vector<std::uint32_t>& indices,
+                        GpuOrder order = GpuOrder::cache);
 
 }  // namespace rock
