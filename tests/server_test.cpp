@@ -278,13 +278,19 @@ TEST(Server, RockJsonHasMetadataAndLinks) {
   auto lod2_params = rock::parse_params(
       std::vector<rock::RawParam>{{"seed", "3"}, {"base", "octa"}, {"iterations", "2"}, {"lod", "2"}});
   EXPECT_EQ(lod2_body->body, rock::encode_rock(rock::generate(lod2_params.value()), lod2_params.value()));
-  // Levels of detail only up to --max-lod-triangles (81,920): beyond, a 400 naming the parameter
-  // and an empty list, before any work.
-  auto big = c.Get("/rock?seed=3&iterations=7&lods=true");
+  // Simplified levels of detail only up to --max-lod-triangles (81,920): beyond, a 400 naming the
+  // parameter and an empty list, before any work. An inflated rock's come from its hierarchy and
+  // have no cap below --max-triangles.
+  auto big = c.Get("/rock?method=chip&unit=0.03&subdivisions=1&lods=true");
   EXPECT_EQ(big->status, 400);
   EXPECT_EQ(nlohmann::json::parse(big->body)["param"], "lods");
-  EXPECT_EQ(nlohmann::json::parse(c.Get("/rock?seed=3&iterations=7&lod=1")->body)["param"], "lod");
-  EXPECT_EQ(nlohmann::json::parse(c.Get("/rock.json?seed=3&iterations=7")->body)["lods"].size(), 0u);
+  EXPECT_EQ(nlohmann::json::parse(c.Get("/rock?method=chip&unit=0.03&subdivisions=1&lod=1")->body)["param"], "lod");
+  EXPECT_EQ(nlohmann::json::parse(c.Get("/rock.json?method=chip&unit=0.03&subdivisions=1")->body)["lods"].size(), 0u);
+  const auto big_inflated = nlohmann::json::parse(c.Get("/rock.json?seed=3&iterations=7")->body)["lods"];
+  ASSERT_EQ(big_inflated.size(), 5u);
+  for (int n = 0; n <= 4; ++n)
+    EXPECT_NEAR(big_inflated[n]["triangles"].get<double>(), 327680 >> n, 0.1 * (327680 >> n)) << n;
+  EXPECT_EQ(c.Get("/rock?seed=3&iterations=7&lod=1")->status, 200);
   auto rod = c.Get("/rock.json?seed=3&shape=rod");
   EXPECT_EQ(nlohmann::json::parse(rod->body)["shape"]["zingg"], "rod");
   for (const char* link : {"glb", "gltf", "obj", "preview"})

@@ -69,6 +69,10 @@ Mesh full_rock(const Params& params) {
 }
 }  // namespace
 
+bool levels_from_hierarchy(const Params& params) {
+  return params.method == Method::inflate && 2 * params.iterations >= kMaxLod + 1;
+}
+
 std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int levels) {
   // A chipped rock's feature edges do not survive collapses; its simplified faces meet at 30° or more.
   const double crease = params.normals != Normals::smooth ? 180 : params.method == Method::chip ? 30 : params.crease;

@@ -95,7 +95,9 @@ void add_capacity_flags(CLI::App& app, Flags& f) {
       ->envname(env("MAX_TEXTURES"))
       ->check(CLI::IsMember({0, 256, 512, 1024, 2048}));
   app.add_option("--max-lod-triangles", f.config.max_lod_triangles,
-                 "largest rock that gets levels of detail (lod, lods, /rock.json lods), in triangles of level 0")
+                 "largest rock whose levels of detail are simplified (lod, lods, /rock.json lods: method=chip, and "
+                 "inflation below iterations 3), in triangles of level 0; inflated rocks take theirs from the "
+                 "hierarchy at any size")
       ->envname(env("MAX_LOD_TRIANGLES"))
       ->check(CLI::Range(0, 1 << 30))
       ->capture_default_str();

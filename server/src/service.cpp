@@ -304,10 +304,12 @@ std::optional<RockService::RockRequest> RockService::accept_rock(std::span<const
     return std::nullopt;
   }
   if (tris <= config_.max_triangles) {
-    if ((params.lod == 0 && !params.lods) || tris <= config_.max_lod_triangles)
+    // An inflated rock's levels are its own hierarchy, cheap at any size; the cap is for the
+    // simplifier's (method=chip, inflation below iterations 3).
+    if ((params.lod == 0 && !params.lods) || rock::levels_from_hierarchy(params) || tris <= config_.max_lod_triangles)
       return RockRequest{params, rock::canonical_key(params), tris, pixels};
     send_problem(res, 400,
-                 std::string(params.lod > 0 ? "lod" : "lods") + " is for rocks of at most " +
+                 std::string(params.lod > 0 ? "lod" : "lods") + " is for simplified rocks of at most " +
                      std::to_string(config_.max_lod_triangles) + " triangles on this server (--max-lod-triangles); " +
                      "this one has " + std::to_string(tris),
                  params.lod > 0 ? "lod" : "lods");
@@ -388,9 +390,11 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
                     : rock.params.format == rock::Format::gltf ? Work::gltf
                                                                : Work::glb;
   auto identity = [&] {
-    return serve_made(scope, cache_, identity_key, rock,
-                      work_estimate(rock.triangles, work) + texture_work(rock.texture_pixels),
-                      [&](const MeshPtr& mesh) { return rock_file(rock, mesh, identity_key); });
+    return serve_made(
+        scope, cache_, identity_key, rock,
+        // lods=true: levels 1–4 add fewer triangles than level 0 has.
+        work_estimate(rock.params.lods ? 2 * rock.triangles : rock.triangles, work) + texture_work(rock.texture_pixels),
+        [&](const MeshPtr& mesh) { return rock_file(rock, mesh, identity_key); });
   };
   if (!want_gzip) return answer(req, res, scope, identity());
   answer(req, res, scope, obtain(scope, cache_, identity_key + ".gz", [&]() -> Outcome {
@@ -454,7 +458,7 @@ nlohmann::json RockService::lods_json(const rock::Params& params, const std::str
   full.lod = 0;
   nlohmann::json out = nlohmann::json::array();
   // Over the LOD budget the levels are not made: the list is empty, as the links would be refused.
-  if (rock::triangle_count(full) > config_.max_lod_triangles) return out;
+  if (!rock::levels_from_hierarchy(full) && rock::triangle_count(full) > config_.max_lod_triangles) return out;
   const auto mesh = mesh_for(full, rock::canonical_key(full).hex()).value;
   if (!mesh) return out;
   const auto chain = rock::rock_lods(*mesh, full, rock::kMaxLod);

@@ -22,6 +22,11 @@ Mesh generate(const Params& params);
 // them: the same bytes as asking for each level on its own.
 std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int levels);
 
+// Whether rock_lods() takes every level of such a rock from its subdivision hierarchy (inflation
+// from iterations 3 on) rather than from the simplifier: then the levels cost a few times
+// generation whatever the rock's size, so a server needs no cap below its largest rock for them.
+bool levels_from_hierarchy(const Params& params);
+
 // The roughness pass (thesis 5.1.2): every vertex moves along its own ray by
 // roughness · extent · fBm(p), 5 octaves of the seeded gradient noise. It moves radially rather
 // than along the vertex normal so that the star-shape argument of rock/inflate.hpp still holds;
