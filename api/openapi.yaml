@@ -567,7 +567,7 @@ components:
     rounds:
       name: rounds
       in: query
-      description: 'method=chip: rounds of chipping, each on the corners the last one made'
+      description: 'method=chip: rounds of chipping: the first chips the box''s corners, each later one breaks a plane across the corners the last one made'
       schema: {type: integer, minimum: 0, maximum: 6, default: 1}
       x-rock-methods: [chip]
       x-rock-in-key: true
@@ -588,7 +588,7 @@ components:
     subdivisions:
       name: subdivisions
       in: query
-      description: 'method=chip: each triangle of the tessellated polytope split into four this many times (the surface unchanged), so the detail stage has a resolution to work at'
+      description: 'method=chip: each triangle of the tessellated polytope split into four this many times (the surface unchanged), so the detail stage has a resolution to work at; from 2 on, the levels of detail are these steps'
       schema: {type: integer, minimum: 0, maximum: 4, default: 0}
       x-rock-methods: [chip]
       x-rock-in-key: true
@@ -700,7 +700,7 @@ components:
     lod:
       name: lod
       in: query
-      description: 'level of detail: about ½^lod of the full rock''s triangles (inflation: its own coarser levels; chip: meshopt_simplify)'
+      description: 'level of detail: about ½^lod of the full rock''s triangles (the rock''s own coarser subdivision steps from iterations=3 or subdivisions=2 on; else meshopt_simplify)'
       schema: {type: integer, minimum: 0, maximum: 4, default: 0}
       x-rock-methods: [inflate, chip]
       x-rock-in-key: true

@@ -139,6 +139,64 @@ TEST(Chip, FeatureInvariantsHoldAfterEveryChip) {
   }
 }
 
+// A plane cut of the unit cube through x + y + z = 1.2 takes the (+,+,+) corner; one through
+// x + y = 0.6 takes a whole edge (two corners) and leaves a quad cap: both keep the invariants.
+TEST(Chip, APlaneCutClipsTheFacesAndClosesTheHole) {
+  Polyhedron cube = make_box({1, 1, 1});
+  const double r3 = 1 / std::sqrt(3.0), r2 = 1 / std::sqrt(2.0);
+  ASSERT_TRUE(cut_by_plane(cube, {r3, r3, r3}, 0.6 * r3 * 1, 0.05));
+  EXPECT_EQ(check_features(cube), "");
+  EXPECT_EQ(cube.faces.size(), 7u);
+  EXPECT_EQ(cube.faces.back().size(), 3u);
+  Polyhedron other = make_box({1, 1, 1});
+  ASSERT_TRUE(cut_by_plane(other, {r2, r2, 0}, 0.3 * r2 * 2, 0.05));
+  EXPECT_EQ(check_features(other), "");
+  EXPECT_EQ(other.faces.size(), 7u);
+  EXPECT_EQ(other.faces.back().size(), 4u);
+  // Refused, and nothing changed: a plane through a corner, one that cuts nothing, one that
+  // would leave the origin outside.
+  Polyhedron same = make_box({1, 1, 1});
+  EXPECT_FALSE(cut_by_plane(same, {r3, r3, r3}, 1.5 * r3, 0.05));
+  EXPECT_FALSE(cut_by_plane(same, {1, 0, 0}, 0.7, 0.05));
+  EXPECT_FALSE(cut_by_plane(same, {1, 0, 0}, -0.1, 0.05));
+  EXPECT_EQ(same.faces, make_box({1, 1, 1}).faces);
+}
+
+TEST(Chip, RandomPlaneCutsKeepTheInvariants) {
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    Polyhedron p = make_box({1, 0.3 + 0.017 * seed, 0.5});
+    Rng rng(seed, 99);
+    int cut = 0;
+    for (int attempt = 0; attempt < 40; ++attempt) {
+      Vec3 n{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+      if (!(length(n) > 0.1)) continue;
+      n = normalize(n);
+      double reach = 0;
+      for (const auto& f : p.faces)
+        for (std::uint32_t v : f) reach = std::max(reach, dot(n, p.vertices[v]));
+      if (!cut_by_plane(p, n, reach * rng.uniform(0.6, 0.95), 0.02)) continue;
+      ++cut;
+      ASSERT_EQ(check_features(p), "") << "seed " << seed << " after cut " << cut;
+    }
+    EXPECT_GT(cut, 3) << seed;
+  }
+}
+
+// Later rounds break what the round before made: rounds=3 gives polytopes of more faces than
+// rounds=1, for the same seeds.
+TEST(Chip, LaterRoundsBreakMore) {
+  double faces[2] = {0, 0};
+  for (std::uint64_t seed = 0; seed < 30; ++seed)
+    for (int i = 0; i < 2; ++i) {
+      Params p = chip_params(seed);
+      p.chips = 8;
+      p.rounds = i == 0 ? 1 : 3;
+      faces[i] += static_cast<double>(chip_rock(p).planes.size()) / 30;
+    }
+  std::printf("polytope faces, mean of 30 seeds: rounds=1 %.1f, rounds=3 %.1f\n", faces[0], faces[1]);
+  EXPECT_GT(faces[1], faces[0] + 4);
+}
+
 // Seeds × box shapes × chips/rounds × tessellations.
 TEST(Chip, EveryRockIsAClosedStarShapedGenusZeroManifoldWithItsFeatureEdges) {
   int cases = 0;

@@ -51,6 +51,27 @@ TEST(Lod, EveryLevelKeepsTheInvariantsAndMostHalveTheTriangles) {
   std::printf("levels at ½ⁿ ± 10 %%: %zu of %zu (inflate %zu of %zu)\n", reached, levels, inflate_reached,
               inflate_levels);
   EXPECT_GE(inflate_reached * 10, inflate_levels * 9);  // at least 90 % of the inflated rocks' levels
+  EXPECT_GE(reached * 10, levels * 9);                  // and of the chipped ones': their presets subdivide twice
+}
+
+// A chipped rock of subdivisions ≥ 2 is its own hierarchy too: level 4 is its polytope's own
+// tessellation (the rock at subdivisions − 2), its planar faces in few triangles, and level 2
+// the rock one subdivision coarser.
+TEST(Lod, ChippedLevelsAreTheTessellationsCoarserSubdivisions) {
+  for (const char* preset : {"block", "slab", "eroded", "shard"})
+    for (int seed = 0; seed < 3; ++seed) {
+      SCOPED_TRACE(testing::Message() << preset << " seed " << seed);
+      const Params p = test::parsed({{"preset", preset}, {"seed", std::to_string(seed)}});
+      ASSERT_EQ(p.subdivisions, 2);
+      ASSERT_TRUE(levels_from_hierarchy(p));
+      const auto chain = rock_lods(generate(p), p, kMaxLod);
+      Params once = p, none = p;
+      once.subdivisions = 1;
+      none.subdivisions = 0;
+      EXPECT_EQ(chain[2].mesh.triangles.size(), generate(once).triangles.size());
+      EXPECT_EQ(chain[4].mesh.triangles.size(), generate(none).triangles.size());
+      EXPECT_EQ(chain[4].mesh.triangles.size() * 16, chain[0].mesh.triangles.size());
+    }
 }
 
 // A textured rock's levels (lods=true with textures) are simplified over its textured vertex

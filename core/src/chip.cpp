@@ -23,7 +23,13 @@
 namespace rock {
 namespace {
 
-enum Stream : std::uint64_t { kChipOrder = 11, kChipDepth, kSegmentJitter, kBoxVariation, kChipCount };
+enum Stream : std::uint64_t { kChipOrder = 11, kChipDepth, kSegmentJitter, kBoxVariation, kChipCount, kChipTilt };
+
+// A later round's cut: its depth below the corner, a share of chip_depth that shrinks by kLaterShrink
+// with each further round, and how far its plane tilts from square to the corner's ray.
+constexpr double kLaterDepth = 0.3;
+constexpr double kLaterShrink = 0.75;
+constexpr double kLaterTilt = 0.45;
 
 Vec3 newell_normal(const Polyhedron& p, const std::vector<std::uint32_t>& f) {
   Vec3 n;
@@ -191,10 +197,108 @@ bool chip_corner(Polyhedron& p, std::uint32_t v, const std::array<double, 3>& t,
   return true;
 }
 
+bool cut_by_plane(Polyhedron& p, Vec3 n, double d, double min_edge) {
+  const double margin = 0.05 * min_edge;
+  if (!(d > margin)) return false;  // the origin stays well inside: the rock stays star-shaped
+  std::set<std::uint32_t> used;
+  for (const auto& f : p.faces) used.insert(f.begin(), f.end());
+  std::unordered_map<std::uint32_t, double> side;  // signed distance of every used vertex
+  bool cuts = false;
+  for (std::uint32_t v : used) {
+    const double s = dot(n, p.vertices[v]) - d;
+    if (std::abs(s) <= margin) return false;  // a new vertex of degree four, or a sliver
+    cuts |= s > 0;
+    side[v] = s;
+  }
+  if (!cuts) return false;
+  // The clipped faces: the inside corners in order, with a new vertex where an edge crosses the
+  // plane (one per edge, shared by its two faces).
+  Polyhedron out{p.vertices, {}};
+  std::map<std::uint64_t, std::uint32_t> crossing;
+  auto point_on = [&](std::uint32_t a, std::uint32_t b) {
+    const auto [it, fresh] = crossing.try_emplace(edge_id(a, b), static_cast<std::uint32_t>(out.vertices.size()));
+    if (fresh) {
+      const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);  // the same point from either face
+      const double t = side[lo] / (side[lo] - side[hi]);
+      out.vertices.push_back(p.vertices[lo] + (p.vertices[hi] - p.vertices[lo]) * t);
+    }
+    return it->second;
+  };
+  std::map<std::uint32_t, std::uint32_t> cap_next;  // the cap's loop: enter point → exit point
+  for (const auto& f : p.faces) {
+    std::vector<std::uint32_t> kept;
+    std::uint32_t exit_point = 0, enter_point = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::uint32_t a = f[i], b = f[(i + 1) % f.size()];
+      if (side[a] < 0) kept.push_back(a);
+      if ((side[a] < 0) != (side[b] < 0)) {
+        const std::uint32_t q = point_on(a, b);
+        kept.push_back(q);
+        (side[a] < 0 ? exit_point : enter_point) = q;
+      }
+    }
+    if (kept.empty()) continue;  // wholly cut away
+    if (kept.size() != f.size() || kept != f) cap_next[enter_point] = exit_point;
+    out.faces.push_back(std::move(kept));
+  }
+  // The face walks exit → enter along the cut; the cap walks each such edge the other way.
+  std::vector<std::uint32_t> cap{cap_next.begin()->first};
+  while (cap.size() <= cap_next.size()) {
+    const auto it = cap_next.find(cap.back());
+    if (it == cap_next.end()) return false;  // not one loop: never for a convex polyhedron
+    if (it->second == cap.front()) break;
+    cap.push_back(it->second);
+  }
+  if (cap.size() != cap_next.size()) return false;
+  out.faces.push_back(cap);
+  // Shape: no new edge under min_edge, no corner of a face at a new vertex under 40° (a plane
+  // meets faces at any angle, a corner chip's equal fractions do not; 30° let Delaunay make 9°).
+  constexpr double kCos40 = 0.766044443118978;
+  const std::uint32_t first_new = static_cast<std::uint32_t>(p.vertices.size());
+  for (const auto& f : out.faces)
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::uint32_t a = f[(i + f.size() - 1) % f.size()], b = f[i], c = f[(i + 1) % f.size()];
+      if (b < first_new && c < first_new) continue;
+      if (length(out.vertices[c] - out.vertices[b]) < min_edge) return false;
+      if (b >= first_new &&
+          dot(normalize(out.vertices[a] - out.vertices[b]), normalize(out.vertices[c] - out.vertices[b])) > kCos40)
+        return false;
+    }
+  // No face through a new vertex narrower than min_edge anywhere: a vertex that close to an edge
+  // of its own face leaves the tessellation a sliver whatever its corners.
+  for (const auto& f : out.faces) {
+    if (std::none_of(f.begin(), f.end(), [&](std::uint32_t v) { return v >= first_new; })) continue;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      for (std::size_t j = 0; j < f.size(); ++j) {
+        const std::size_t k = (j + 1) % f.size();
+        if (i == j || i == k) continue;
+        const Vec3 x = out.vertices[f[i]], a = out.vertices[f[j]], b = out.vertices[f[k]];
+        const double t = std::clamp(dot(x - a, b - a) / dot(b - a, b - a), 0.0, 1.0);
+        if (length(x - (a + (b - a) * t)) < min_edge) return false;
+      }
+  }
+  // The vertices cut away stay in the array, unused, as chip_corner leaves its corner: every
+  // other vertex keeps its number.
+  p = std::move(out);
+  return true;
+}
+
 namespace {
 
-// Phase 1 — chipping rounds (3.3.6). Round 1 picks among the box's corners, every later round
-// among the corners the round before it made: many rounds erode, few break off blocks.
+// A uniformly random unit vector (rejection from the cube).
+Vec3 random_direction(Rng& rng) {
+  for (;;) {
+    const Vec3 v{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    const double l2 = dot(v, v);
+    if (l2 > 1e-4 && l2 <= 1) return v * (1 / std::sqrt(l2));
+  }
+}
+
+// Phase 1 — chipping rounds (3.3.6). Round 1 chips among the box's corners; every later round
+// breaks chunks off where the round before left corners: a plane across the corner's ray, tilted
+// at random, as deep as a shrinking share of chip_depth, which may take neighbouring corners with
+// it (cut_by_plane). So each round breaks what the last one made, and the polytope grows
+// irregular instead of a box with bevels.
 // Before: `params` valid. After: check_features(result) is empty (exact, convex, degree three).
 Polyhedron chip_rounds(const Params& params, double min_edge) {
   Polyhedron poly = make_box(chip_box(params));
@@ -202,6 +306,7 @@ Polyhedron chip_rounds(const Params& params, double min_edge) {
   Rng order(params.seed, kChipOrder);
   Rng depth(params.seed, kChipDepth);
   Rng count(params.seed, kChipCount);
+  Rng tilt(params.seed, kChipTilt);
   // The rock's own depth: chip_depth varied by chip_variation, then each edge by it again.
   const double rock_depth = params.chip_depth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
   for (int round = 0; round < params.rounds && !candidates.empty(); ++round) {
@@ -214,10 +319,27 @@ Polyhedron chip_rounds(const Params& params, double min_edge) {
     int chipped = 0;
     for (std::uint32_t v : candidates) {
       if (chipped == chips) break;
-      std::array<double, 3> t;
-      for (double& x : t) x = rock_depth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
       const std::uint32_t before = static_cast<std::uint32_t>(poly.vertices.size());
-      if (!chip_corner(poly, v, t, min_edge)) continue;
+      bool chipped_here = false;
+      if (round == 0) {
+        std::array<double, 3> t;
+        for (double& x : t) x = rock_depth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
+        chipped_here = chip_corner(poly, v, t, min_edge);
+      } else {
+        // An earlier chip of this round may have taken the corner already.
+        if (std::none_of(poly.faces.begin(), poly.faces.end(),
+                         [&](const auto& f) { return std::find(f.begin(), f.end(), v) != f.end(); }))
+          continue;
+        const Vec3 at = poly.vertices[v];
+        double h = rock_depth * kLaterDepth * (1 + params.chip_variation * (2 * depth.next_unit() - 1));
+        for (int r = 1; r < round; ++r) h *= kLaterShrink;
+        // A few tilts, the first that leaves a well-shaped polytope.
+        for (int attempt = 0; attempt < 3 && !chipped_here; ++attempt) {
+          const Vec3 n = normalize(normalize(at) + random_direction(tilt) * kLaterTilt);
+          chipped_here = cut_by_plane(poly, n, dot(n, at) - h, min_edge);
+        }
+      }
+      if (!chipped_here) continue;
       assert(check_features(poly).empty());  // debug builds check the invariant after every chip
       ++chipped;
       for (std::uint32_t w = before; w < poly.vertices.size(); ++w) made.push_back(w);

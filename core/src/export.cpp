@@ -41,7 +41,7 @@ UvAtlas atlas_for(const Mesh& mesh, const Params& p) {
 // the chart of the triangle's coarse ancestor (every level refines the atlas's coarse level, so
 // no triangle spans two charts). Empty when some corner has none (never expected).
 std::vector<BufferLod> hierarchy_buffer_lods(const VertexBuffer& vb, const UvAtlas& atlas, const Mesh& mesh,
-                                             const Params& p, int levels) {
+                                             int levels) {
   const int size = atlas.texture_size;
   std::unordered_map<std::uint64_t, std::uint32_t> vertex_in_chart;
   for (std::uint32_t v = 0; v < vb.vertex_count(); ++v) {
@@ -56,7 +56,7 @@ std::vector<BufferLod> hierarchy_buffer_lods(const VertexBuffer& vb, const UvAtl
   }
   const std::size_t per = std::size_t{1} << (2 * kAtlasSteps);
   std::vector<BufferLod> out;
-  for (const HierarchyLevel& level : hierarchy_levels(mesh, p.base, p.iterations, levels)) {
+  for (const HierarchyLevel& level : hierarchy_levels(mesh, levels)) {
     BufferLod lod{{}, level.error};
     lod.indices.reserve(3 * level.triangles.size());
     for (std::size_t t = 0; t < level.triangles.size(); ++t) {
@@ -110,7 +110,7 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
     const int levels = kMaxLod - params.lod;
     std::vector<BufferLod> chain;
     if (whole_inflated(mesh, params) && 2 * params.iterations >= levels + 1) {
-      chain = hierarchy_buffer_lods(out.vb, *out.atlas, mesh, params, levels);
+      chain = hierarchy_buffer_lods(out.vb, *out.atlas, mesh, levels);
       if (!chain.empty()) chain.insert(chain.begin(), BufferLod{out.vb.indices, 0});
     }
     if (chain.empty()) chain = seam_preserving_lods(out.vb, mesh, levels);

@@ -70,16 +70,20 @@ Mesh full_rock(const Params& params) {
 }  // namespace
 
 bool levels_from_hierarchy(const Params& params) {
-  return params.method == Method::inflate && 2 * params.iterations >= kMaxLod + 1;
+  // Two steps of subdivision give all kMaxLod levels; inflation below three steps is a few
+  // hundred triangles, which the simplifier takes.
+  return params.method == Method::inflate ? params.iterations >= 3 : params.subdivisions >= 2;
 }
 
 std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int levels) {
   // A chipped rock's feature edges do not survive collapses; its simplified faces meet at 30° or more.
   const double crease = params.normals != Normals::smooth ? 180 : params.method == Method::chip ? 30 : params.crease;
-  // An inflated rock is its own hierarchy (rock/lod.hpp); the simplifier takes the rest.
-  if (params.method == Method::inflate && 2 * params.iterations >= levels + 1 &&
-      full.triangles.size() == triangle_count(params))  // the whole rock, not one of its levels
-    return hierarchy_chain(full, params.base, params.iterations, levels, crease);
+  // A subdivided rock is its own hierarchy (rock/lod.hpp); the simplifier takes the rest. The
+  // choice depends on the parameters alone, so that lod=n and the chain's level n are the same.
+  const int steps = params.method == Method::inflate ? params.iterations : params.subdivisions;
+  const bool whole = full.triangles.size() % (std::size_t{1} << (2 * steps)) == 0 &&
+                     (params.method == Method::chip || full.triangles.size() == triangle_count(params));
+  if (levels_from_hierarchy(params) && whole && levels <= kMaxLod) return hierarchy_chain(full, levels, crease);
   return lod_chain(full, levels, crease);
 }
 

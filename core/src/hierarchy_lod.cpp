@@ -1,8 +1,7 @@
-// Levels of detail from sphere inflation's own hierarchy (rock/lod.hpp: hierarchy_chain).
+// Levels of detail from a subdivided rock's own hierarchy (rock/lod.hpp: hierarchy_chain).
 #include <algorithm>
 #include <cmath>
 
-#include "rock/inflate.hpp"
 #include "rock/lod.hpp"
 #include "rock/normals.hpp"
 #include "rock/topology.hpp"
@@ -46,11 +45,21 @@ std::vector<std::uint32_t> pair_triangles(const Mesh& m) {
   return partner;
 }
 
-// The rock at `steps` with its triangles paired and each pair split at their shared edge's
-// midpoint (made by the next step): {a, m, c} and {m, b, c} from {a, b, c} with m on a–b. The
-// midpoint of edge e of triangle t is corner e of t's centre child, 4t + 3, one step finer
-// (rock/inflate.hpp). Each output triangle's own triangle among `coarse` goes to `from`.
-std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, Base base, int steps,
+// The triangles one step coarser than `fine`. Both subdivisions (inflation's and chipping's)
+// make the children of triangle t as 4t … 4t + 3, child i < 3 at corner i of t, so t's corner i
+// is corner i of child 4t + i; and child 4t + 3 is the centre, its corner e the midpoint of t's
+// edge e.
+std::vector<Triangle> coarser(const std::vector<Triangle>& fine) {
+  std::vector<Triangle> out(fine.size() / 4);
+  for (std::size_t t = 0; t < out.size(); ++t) out[t] = {fine[4 * t][0], fine[4 * t + 1][1], fine[4 * t + 2][2]};
+  return out;
+}
+
+// The rock's triangles with its triangles paired and each pair split at their shared edge's
+// midpoint (made by the next step, `finer`): {a, m, c} and {m, b, c} from {a, b, c} with m on
+// a–b, the corner of t's centre child 4t + 3 on that edge. Each output triangle's own triangle
+// among `coarse` goes to `from`.
+std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, const std::vector<Triangle>& finer,
                                   std::vector<std::uint32_t>& from) {
   Mesh shape;
   shape.triangles = coarse;
@@ -58,7 +67,6 @@ std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, Base base
   for (const Triangle& t : coarse) vertices = std::max({vertices, t[0] + 1, t[1] + 1, t[2] + 1});
   shape.positions.resize(vertices);
   const std::vector<std::uint32_t> partner = pair_triangles(shape);
-  const std::vector<Triangle> finer = inflation_triangles(base, steps + 1);
   std::vector<Triangle> out;
   out.reserve(2 * coarse.size());
   from.clear();
@@ -86,12 +94,16 @@ std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, Base base
   return out;
 }
 
-// The largest detail `step` added: a new vertex's distance from its edge's midpoint, relative to
-// the extent.
-double step_detail(const Mesh& full, Base base, int step, double extent) {
+// The largest detail the step from `coarse` to `finer` added: a new vertex's distance from its
+// edge's midpoint, relative to the extent.
+double step_detail(const Mesh& full, const std::vector<Triangle>& coarse, const std::vector<Triangle>& finer,
+                   double extent) {
   double most = 0;
-  for (const auto& [a, b, m] : inflation_midpoints(base, step))
-    most = std::max(most, length(full.positions[m] - (full.positions[a] + full.positions[b]) * 0.5));
+  for (std::size_t t = 0; t < coarse.size(); ++t)
+    for (int e = 0; e < 3; ++e) {
+      const Vec3 a = full.positions[coarse[t][e]], b = full.positions[coarse[t][(e + 1) % 3]];
+      most = std::max(most, length(full.positions[finer[4 * t + 3][e]] - (a + b) * 0.5));
+    }
   return most / (extent > 0 ? extent : 1);
 }
 
@@ -117,31 +129,34 @@ Mesh level_of(const Mesh& full, const std::vector<Triangle>& triangles, double c
 
 }  // namespace
 
-std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, Base base, int iterations, int levels) {
+std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, int levels) {
   const double extent = longest_extent(full);
-  const int coarsest = iterations - (levels + 1) / 2;
+  const int deepest = (levels + 1) / 2;  // steps up from `full` to the coarsest level
+  // steps[k]: the triangles k steps coarser than full's.
+  std::vector<std::vector<Triangle>> steps{full.triangles};
+  for (int k = 1; k <= deepest; ++k) steps.push_back(coarser(steps.back()));
   std::vector<HierarchyLevel> out;
   double error = 0;
   for (int n = 1; n <= levels; ++n) {
-    const int steps = iterations - (n + 1) / 2;
-    if (n % 2 == 1) error += step_detail(full, base, steps + 1, extent);  // the step this level drops
+    const int k = (n + 1) / 2;
+    if (n % 2 == 1) error += step_detail(full, steps[k], steps[k - 1], extent);  // the step this level drops
     HierarchyLevel level;
     level.error = error;
-    const std::vector<Triangle> coarse = inflation_triangles(base, steps);
+    const std::vector<Triangle>& coarse = steps[static_cast<std::size_t>(k)];
     std::vector<std::uint32_t> from(coarse.size());
     for (std::uint32_t t = 0; t < from.size(); ++t) from[t] = t;
-    level.triangles = n % 2 == 0 ? coarse : split_pairs(coarse, base, steps, from);
-    // A triangle's ancestor k steps up is its index over 4^k (children are made 4t … 4t + 3).
-    for (std::uint32_t& t : from) t >>= 2 * (steps - coarsest);
+    level.triangles = n % 2 == 0 ? coarse : split_pairs(coarse, steps[static_cast<std::size_t>(k - 1)], from);
+    // A triangle's ancestor j steps up is its index over 4^j (children are made 4t … 4t + 3).
+    for (std::uint32_t& t : from) t >>= 2 * (deepest - k);
     level.origin = std::move(from);
     out.push_back(std::move(level));
   }
   return out;
 }
 
-std::vector<LodLevel> hierarchy_chain(const Mesh& full, Base base, int iterations, int levels, double crease_degrees) {
+std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees) {
   std::vector<LodLevel> chain{{full, 0}};
-  for (const HierarchyLevel& level : hierarchy_levels(full, base, iterations, levels))
+  for (const HierarchyLevel& level : hierarchy_levels(full, levels))
     chain.push_back({level_of(full, level.triangles, crease_degrees), level.error});
   return chain;
 }

@@ -120,7 +120,10 @@ constexpr std::array kFields = {
     integer<&P::chips>("chips", 0, 8,
                        "most corners chipped per round (3.3.6); the seed chips between half of them and all")
         .only_for(kChip),
-    integer<&P::rounds>("rounds", 0, 6, "rounds of chipping, each on the corners the last one made").only_for(kChip),
+    integer<&P::rounds>("rounds", 0, 6,
+                        "rounds of chipping: the first chips the box's corners, each later one breaks a plane across "
+                        "the corners the last one made")
+        .only_for(kChip),
     number<&P::chip_depth>("chip_depth", 0.05, 0.45, "fraction of each feature edge cut away at a corner")
         .only_for(kChip),
     number<&P::chip_variation>("chip_variation", 0, 0.9,
@@ -128,7 +131,8 @@ constexpr std::array kFields = {
         .only_for(kChip),
     integer<&P::subdivisions>("subdivisions", 0, 4,
                               "each triangle of the tessellated polytope split into four this many times (the "
-                              "surface unchanged), so the detail stage has a resolution to work at")
+                              "surface unchanged), so the detail stage has a resolution to work at; from 2 on, the "
+                              "levels of detail are these steps")
         .only_for(kChip),
     enumeration<&P::tessellation>(
         "tessellation", kTessellations,
@@ -164,8 +168,8 @@ constexpr std::array kFields = {
         "material", kMaterials,
         "the rock's material: its preview shader and its exported PBR colour and roughness (5.1.2)"),
     integer<&P::lod>("lod", 0, 4,
-                     "level of detail: about ½^lod of the full rock's triangles (inflation: its own coarser levels; "
-                     "chip: meshopt_simplify)"),
+                     "level of detail: about ½^lod of the full rock's triangles (the rock's own coarser subdivision "
+                     "steps from iterations=3 or subdivisions=2 on; else meshopt_simplify)"),
     boolean<&P::lods>("lods", "glTF: every coarser level too, as nodes <name>_LOD1 … under MSFT_lod on <name>_LOD0"),
     enumeration<&P::collider>("collider", kColliders,
                               "collision shape shipped with the rock: none, its convex hull, or its oriented box"),

@@ -49,6 +49,14 @@ std::string check_features(const Polyhedron& p);
 // edge shorter than `min_edge` or put the origin outside.
 bool chip_corner(Polyhedron& p, std::uint32_t v, const std::array<double, 3>& fractions, double min_edge);
 
+// Cuts away everything on the positive side of the plane {x : dot(n, x) = d} (n a unit vector):
+// each face is clipped, a new face closes the cut, so the result is again a convex polyhedron
+// whose every vertex has three feature edges. A chip of later rounds: it may take several corners
+// at once, which a corner chip cannot. False (and no change) if the plane passes within a margin
+// of a vertex, cuts nothing, would put the origin outside, or leaves an edge shorter than
+// `min_edge` or a corner of a face under 30° (no good tessellation beats a face's own corner).
+bool cut_by_plane(Polyhedron& p, Vec3 n, double d, double min_edge);
+
 struct ChipRock {
   Mesh mesh;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> feature_edges;  // mesh edges on feature edges

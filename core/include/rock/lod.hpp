@@ -30,28 +30,31 @@ struct LodLevel {
 // each simplified level again (the full mesh's own creases do not survive collapses); 180: none.
 std::vector<LodLevel> lod_chain(const Mesh& full, int levels, double crease_degrees);
 
-// The same from an inflated rock's own hierarchy (rock/inflate.hpp), for `full` as generate()
-// made it at `iterations` ≥ (levels + 1) / 2 steps of `base`: level 2k is the rock at
-// iterations − k steps, its vertices level 0's own (a subset, in place: every operation after
-// inflation moves a vertex by a function of its own position); level 2k − 1 is that rock with
-// its triangles paired across edges and each pair split at the midpoint the next step made
-// there, so twice its triangles (but for the few a maximal matching leaves single). Every level
-// is closed, outward and free of self-intersections by inflation's own argument: its triangles,
-// seen from the origin, are a subdivision of the base solid's, and each vertex lies on its own
-// ray. No level equals the one before; no simplifier runs, so the chain costs a few copies. The
-// error: the largest detail each dropped step added (a new vertex's distance from its edge's
-// midpoint), summed over the dropped steps, relative to the longest extent.
-std::vector<LodLevel> hierarchy_chain(const Mesh& full, Base base, int iterations, int levels, double crease_degrees);
+// The same from a subdivided rock's own hierarchy, for `full` as generate() made it with at least
+// ⌈levels / 2⌉ steps of subdivision: inflation's (rock/inflate.hpp) or chipping's
+// (`subdivisions`, rock/chip.hpp), which both make triangle t's children as 4t … 4t + 3, child
+// i < 3 at t's corner i and child 4t + 3 in the centre, so every coarser step can be read off
+// `full`'s own triangle list. Level 2k is the rock k steps coarser, its vertices level 0's own
+// (a subset, in place: every operation after subdivision moves a vertex by a function of its own
+// position); level 2k − 1 is that rock with its triangles paired across edges and each pair split
+// at the midpoint the next step made there, so twice its triangles (but for the few a maximal
+// matching leaves single). Every level is closed, outward and free of self-intersections by the
+// star-shape argument: its triangles, seen from the origin, subdivide the coarsest level's, and
+// each vertex lies on its own ray. No level equals the one before; no simplifier runs, so the
+// chain costs a few copies. The error: the largest detail each dropped step added (a new vertex's
+// distance from its edge's midpoint), summed over the dropped steps, relative to the longest
+// extent.
+std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees);
 
 // hierarchy_chain()'s levels 1 … `levels` as triangles over `full`'s own vertices, each with its
-// ancestor among the triangles of the coarsest level's rock (iterations − ⌈levels / 2⌉ steps):
-// what a textured rock needs to give every level the charts of one atlas.
+// ancestor among the triangles of the coarsest level (⌈levels / 2⌉ steps up): what a textured
+// rock needs to give every level the charts of one atlas.
 struct HierarchyLevel {
   std::vector<Triangle> triangles;
   std::vector<std::uint32_t> origin;
   double error = 0;
 };
-std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, Base base, int iterations, int levels);
+std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, int levels);
 
 // Levels 0 … `levels` of a vertex buffer split from `full` at chart seams and creases (a textured
 // rock's: vb.source names each vertex's vertex in `full`), as index buffers over vb's own
