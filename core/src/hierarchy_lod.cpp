@@ -107,8 +107,10 @@ double step_detail(const Mesh& full, const std::vector<Triangle>& coarse, const 
   return most / (extent > 0 ? extent : 1);
 }
 
-Mesh level_of(const Mesh& full, const std::vector<Triangle>& triangles, double crease_degrees) {
-  std::vector<std::uint32_t> remap(full.positions.size(), kNone);
+// The level's own mesh over the vertices it uses. `remap` (full's size, all kNone) is scratch
+// shared by the levels, and left all kNone again.
+Mesh level_of(const Mesh& full, const std::vector<Triangle>& triangles, double crease_degrees,
+              std::vector<std::uint32_t>& remap) {
   Mesh out;
   out.triangles.reserve(triangles.size());
   for (const Triangle& t : triangles) {
@@ -123,6 +125,8 @@ Mesh level_of(const Mesh& full, const std::vector<Triangle>& triangles, double c
     }
     out.triangles.push_back(r);
   }
+  for (const Triangle& t : triangles)
+    for (std::uint32_t v : t) remap[v] = kNone;
   out.creases = crease_edges(out, crease_degrees);
   return out;
 }
@@ -132,20 +136,23 @@ Mesh level_of(const Mesh& full, const std::vector<Triangle>& triangles, double c
 std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, int levels) {
   const double extent = longest_extent(full);
   const int deepest = (levels + 1) / 2;  // steps up from `full` to the coarsest level
-  // steps[k]: the triangles k steps coarser than full's.
-  std::vector<std::vector<Triangle>> steps{full.triangles};
-  for (int k = 1; k <= deepest; ++k) steps.push_back(coarser(steps.back()));
+  // steps[k]: the triangles k steps coarser than full's (steps[0], full's own, is not copied).
+  std::vector<std::vector<Triangle>> steps(1);
+  for (int k = 1; k <= deepest; ++k) steps.push_back(coarser(k == 1 ? full.triangles : steps.back()));
+  const auto at = [&](int k) -> const std::vector<Triangle>& {
+    return k == 0 ? full.triangles : steps[static_cast<std::size_t>(k)];
+  };
   std::vector<HierarchyLevel> out;
   double error = 0;
   for (int n = 1; n <= levels; ++n) {
     const int k = (n + 1) / 2;
-    if (n % 2 == 1) error += step_detail(full, steps[k], steps[k - 1], extent);  // the step this level drops
+    if (n % 2 == 1) error += step_detail(full, at(k), at(k - 1), extent);  // the step this level drops
     HierarchyLevel level;
     level.error = error;
-    const std::vector<Triangle>& coarse = steps[static_cast<std::size_t>(k)];
+    const std::vector<Triangle>& coarse = at(k);
     std::vector<std::uint32_t> from(coarse.size());
     for (std::uint32_t t = 0; t < from.size(); ++t) from[t] = t;
-    level.triangles = n % 2 == 0 ? coarse : split_pairs(coarse, steps[static_cast<std::size_t>(k - 1)], from);
+    level.triangles = n % 2 == 0 ? coarse : split_pairs(coarse, at(k - 1), from);
     // A triangle's ancestor j steps up is its index over 4^j (children are made 4t … 4t + 3).
     for (std::uint32_t& t : from) t >>= 2 * (deepest - k);
     level.origin = std::move(from);
@@ -156,8 +163,9 @@ std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, int levels) {
 
 std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees) {
   std::vector<LodLevel> chain{{full, 0}};
+  std::vector<std::uint32_t> remap(full.positions.size(), kNone);
   for (const HierarchyLevel& level : hierarchy_levels(full, levels))
-    chain.push_back({level_of(full, level.triangles, crease_degrees), level.error});
+    chain.push_back({level_of(full, level.triangles, crease_degrees, remap), level.error});
   return chain;
 }
 
