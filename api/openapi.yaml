@@ -61,6 +61,7 @@ paths:
         - $ref: '#/components/parameters/facets'
         - $ref: '#/components/parameters/cracks'
         - $ref: '#/components/parameters/bedding'
+        - $ref: '#/components/parameters/conchoidal'
         - $ref: '#/components/parameters/weathering'
         - $ref: '#/components/parameters/pose'
         - $ref: '#/components/parameters/size'
@@ -149,6 +150,7 @@ paths:
         - $ref: '#/components/parameters/facets'
         - $ref: '#/components/parameters/cracks'
         - $ref: '#/components/parameters/bedding'
+        - $ref: '#/components/parameters/conchoidal'
         - $ref: '#/components/parameters/weathering'
         - $ref: '#/components/parameters/pose'
         - $ref: '#/components/parameters/size'
@@ -255,6 +257,7 @@ paths:
         - $ref: '#/components/parameters/facets'
         - $ref: '#/components/parameters/cracks'
         - $ref: '#/components/parameters/bedding'
+        - $ref: '#/components/parameters/conchoidal'
         - $ref: '#/components/parameters/weathering'
         - $ref: '#/components/parameters/pose'
         - $ref: '#/components/parameters/size'
@@ -640,6 +643,13 @@ components:
       description: 'sedimentary bedding: ledges and grooves along a seeded bedding plane'
       schema: {type: number, minimum: 0, maximum: 1, default: 0}
       x-rock-methods: [inflate, chip]
+      x-rock-in-key: true
+    conchoidal:
+      name: conchoidal
+      in: query
+      description: 'method=chip: conchoidal fracture: each face of the chipped polytope scooped around a seeded point of impact, with concentric ripples, its rims kept sharp (flint, obsidian, basalt shards)'
+      schema: {type: number, minimum: 0, maximum: 1, default: 0}
+      x-rock-methods: [chip]
       x-rock-in-key: true
     weathering:
       name: weathering

@@ -8,6 +8,7 @@
 #include "mesh_check.hpp"
 #include "parsed.hpp"
 #include "rock/canonical_key.hpp"
+#include "rock/chip.hpp"
 #include "rock/generate.hpp"
 #include "rock/inflate.hpp"
 #include "rock/lod.hpp"
@@ -25,6 +26,8 @@ TEST(Detail, EveryOperationAtEveryStrengthKeepsTheRockAValidSolid) {
       {{"cracks", "1"}},
       {{"bedding", "1"}},
       {{"weathering", "1"}, {"facets", "1"}},
+      {{"conchoidal", "1"}},
+      {{"conchoidal", "1"}, {"weathering", "1"}, {"relief", "0.05"}},
       {{"relief", "0.1"}, {"facets", "1"}, {"cracks", "1"}, {"bedding", "1"}, {"weathering", "1"}, {"hurst", "0.5"}},
   };
   const std::vector<std::vector<RawParam>> rocks = {
@@ -46,6 +49,34 @@ TEST(Detail, EveryOperationAtEveryStrengthKeepsTheRockAValidSolid) {
         EXPECT_EQ(check_no_self_intersections(m), "");
         EXPECT_NEAR(longest_extent(m), p.size, 1e-9 * p.size);
       }
+}
+
+// Conchoidal fracture scoops the faces of a chipped rock and keeps its edges: every corner of
+// the polytope stays on its ray at the same radius (both rocks scaled to size alike), the faces'
+// insides move in, never out, and by a visible share. (Facets, relief and roughness off, so the
+// scoops alone differ.)
+TEST(Detail, ConchoidalFractureScoopsFacesAndKeepsTheEdges) {
+  for (const char* seed : {"1", "2", "3"}) {
+    const std::vector<RawParam> base{
+        {"preset", "shard"}, {"facets", "0"}, {"relief", "0"}, {"roughness", "0"}, {"seed", seed}};
+    std::vector<RawParam> with = base;
+    with.emplace_back("conchoidal", "1");
+    std::vector<RawParam> without = base;
+    without.emplace_back("conchoidal", "0");
+    const Params plain = test::parsed(without), shell = test::parsed(with);
+    const ChipRock rock = chip_rock(plain);
+    const Mesh a = generate(plain), b = generate(shell);
+    ASSERT_EQ(a.positions.size(), b.positions.size());
+    const std::uint32_t first = rock.corners.front();
+    const double k = length(b.positions[first]) / length(a.positions[first]);  // scale_to_size's ratio
+    for (std::uint32_t c : rock.corners) EXPECT_NEAR(length(b.positions[c]), k * length(a.positions[c]), 1e-9) << c;
+    double deepest = 0;
+    for (std::size_t v = 0; v < a.positions.size(); ++v) {
+      EXPECT_LE(length(b.positions[v]), k * length(a.positions[v]) + 1e-9);
+      deepest = std::max(deepest, k * length(a.positions[v]) - length(b.positions[v]));
+    }
+    EXPECT_GT(deepest, 0.01 * shell.size) << seed;  // a scoop of a centimetre or more on a 1 m shard
+  }
 }
 
 // The relief measure tells a smooth rock from a rough one, and relief's exponent shows in it:

@@ -476,6 +476,7 @@ TEST(Creases, ChippedRocksSplitSmoothNormalsAlongFeatureEdges) {
                              {"facets", "0"},
                              {"cracks", "0"},
                              {"bedding", "0"},
+                             {"conchoidal", "0"},
                              {"weathering", "0"},
                              {"seed", "4"}});
     const Mesh mesh = generate(p);

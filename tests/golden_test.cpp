@@ -25,23 +25,23 @@ const Golden kGolden[] = {
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
      0xf62e3ca6fe7f0dabull},
     {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x4b79e35d4946d14ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x14b2470d8e64488ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xa072243f16f5982aull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x1f4a500999527fb5ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x2bf892cdc5a5896ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x66513d251e9e57aeull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xeab0043b494ce5c3ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x689e6eb3dc50d023ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x117ad9d5b4e950e8ull},
     {{{"preset", "menhir"}, {"seed", "11"}}, 0xe8411adb95a85ff1ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x9f540fdf39984344ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xf03d2b9ba196d189ull},
     {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x30f7ef62f3663e4bull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x64c754b5e5b9a846ull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xf946ea14f6c67427ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x4458b0c9c29bd2f5ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xc573ce9034a009aeull},
     {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xcbe96b291f2dc9b0ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xfca6a9cebf53b0f9ull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x8f6611ffc9b73bf6ull},
     {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x77f8aa8deb8b845full},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
      0xbe0b2c0651ab606bull},  // levels sharing one atlas
     // The importers' layouts: an OMI box, and Godot 3's drawn -convcolonly mesh.
-    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0x4b74dc4793a6b09ull},
+    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0xacce98da0cdad500ull},
     {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x78b03b238440c55dull},
 };
 

@@ -424,7 +424,7 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
   };
   const Case cases[] = {
       {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x64dec0066124d5e2ull},
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xc83b68f041483bc5ull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x89b22ea0c795f415ull},
       {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0xa1ad4a82d8829293ull},
   };
   for (const Case& c : cases) {

@@ -55,6 +55,8 @@ double utilisation_floor(const std::vector<RawParam>& raw) {
   for (const auto& [name, value] : raw)
     if (name == "squash_y" || (name == "roughness" && value == "0.25")) return 0.3;
   const auto p = parse_params(raw);
+  // Detail makes more, smaller charts; a conchoidal rock's scoops more again (shard: 0.37–0.38).
+  if (p && p.value().method == Method::chip && p.value().conchoidal > 0) return 0.33;
   return p && has_detail(p.value()) ? 0.4 : 0.6;
 }
 

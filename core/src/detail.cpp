@@ -12,7 +12,7 @@ namespace rock {
 namespace {
 
 // Streams of the seed for each operation, so that turning one on changes no other.
-enum Stream : std::uint64_t { kSites = 0x64657461, kCrackNoise, kBedding, kLayer, kRelief };
+enum Stream : std::uint64_t { kSites = 0x64657461, kCrackNoise, kBedding, kLayer, kRelief, kImpact };
 
 constexpr int kFacetPlanes = 24;
 constexpr double kMaxCut = 0.15;        // the deepest facet cut, a fraction of the extent
@@ -20,6 +20,13 @@ constexpr double kCrackDepth = 0.035;   // the deepest crevice, a fraction of th
 constexpr double kCrackWidth = 0.06;    // of Worley's F2 − F1 on the sphere of directions
 constexpr double kBeddingDepth = 0.03;  // the deepest ledge, a fraction of the extent
 constexpr double kRoundWidth = 0.25;    // weathering 1 rounds over this share of the extent
+// Conchoidal fracture: the deepest scoop, its reach from the point of impact and the ripples'
+// spacing, as shares of the extent; the rim, over which a scoop fades out towards the face's
+// edges, keeping them sharp.
+constexpr double kConchDepth = 0.06;
+constexpr double kConchReach = 0.45;
+constexpr double kConchRing = 0.06;
+constexpr double kConchRim = 0.06;
 // The relief's first octave: a wavelength (two lattice cells of the noise) of half the extent.
 constexpr double kFirstWavelength = 0.5;
 constexpr int kMaxOctaves = 12;
@@ -95,6 +102,8 @@ struct DetailPlan {
   const Params& p;
   double extent = 0, edge = 0;
   std::vector<Plane> chip_planes;
+  std::vector<Vec3> impact;  // per chip plane: the seeded point of impact on it
+  std::vector<double> ring;  // per chip plane: its ripples' spacing
   std::array<Vec3, kFacetPlanes> sites{};
   std::vector<Plane> facet_planes;
   Vec3 bedding_normal;
@@ -131,6 +140,16 @@ struct DetailPlan {
         const double cut = p.facets * extent * kMaxCut * rng.uniform(0.4, 1);
         facet_planes.push_back({n, std::max(at - cut, 0.3 * at)});
       }
+    if (p.conchoidal > 0) {
+      Rng impacts(params.seed, kImpact);
+      for (const Plane& q : chip_planes) {
+        // The plane's point nearest the centre, moved along it by up to a fifth of the extent.
+        const Vec3 r = random_direction(impacts);
+        const Vec3 along = r - q.n * dot(r, q.n);
+        impact.push_back(q.n * q.d + along * (0.2 * extent * impacts.next_unit()));
+        ring.push_back(kConchRing * extent * impacts.uniform(0.7, 1.3));
+      }
+    }
     Rng layers(params.seed, kBedding);
     bedding_normal = normalize(Vec3{0, 1, 0} + random_direction(layers) * 0.3);
     layer = extent * layers.uniform(0.08, 0.14);
@@ -166,6 +185,43 @@ struct DetailPlan {
     if (scratch.empty()) return r;
     const double exact = *std::min_element(scratch.begin(), scratch.end());
     return r + (smooth_min_of(scratch, rounding()) - exact);
+  }
+
+  // Conchoidal fracture along ray u at radius r: the face the ray leaves the polytope through (the
+  // nearest plane along it) is scooped around its point of impact, a bowl with ripples of a
+  // smooth triangle wave (polynomials only: the same with every libm), fading to nothing where
+  // another face is as near (the polytope's edges stay sharp). The new radius.
+  double conchoidal(Vec3 u, double r) const {
+    if (impact.empty()) return r;
+    double first = 1e300, second = 1e300;
+    std::size_t face = 0;
+    for (std::size_t i = 0; i < chip_planes.size(); ++i) {
+      const double c = dot(u, chip_planes[i].n);
+      if (!(c > 1e-9)) continue;
+      const double t = chip_planes[i].d / c;
+      if (t < first) {
+        second = first;
+        first = t;
+        face = i;
+      } else if (t < second) {
+        second = t;
+      }
+    }
+    if (first == 1e300) return r;
+    const Plane& q = chip_planes[face];
+    const Vec3 on = u * first;  // where the ray meets the face
+    const double reach = kConchReach * extent, rho = length(on - impact[face]);
+    if (!(rho < reach)) return r;
+    const double w = rho / ring[face], fraction = w - std::floor(w);
+    const double tri = 1 - 4 * std::abs(fraction - 0.5);  // −1 … 1
+    const double ripple = tri * (1.5 - 0.5 * tri * tri);  // smoothed: flat at its crests
+    const double fall = 1 - rho / reach;
+    // Never above the fracture plane: a conchoidal face is a hollow, its ripples inside it.
+    const double depth = p.conchoidal * kConchDepth * extent * fall * std::max(0.6 * fall + 0.4 * ripple, 0.0);
+    const double rim = smoothstep((second - first) / (kConchRim * extent));
+    // Along the ray, a face's depth is depth / cos; never more than twice it where the ray grazes.
+    const double c = std::max(dot(u, q.n), 0.5);
+    return r - depth * rim / c;
   }
 
   double crevice(Vec3 u, Vec3 q) const {
@@ -216,7 +272,7 @@ struct DetailPlan {
     const double r0 = length(q);
     if (!(r0 > 0)) return r0;
     const Vec3 u = q * (1 / r0);
-    double r = chip_rounding(u, r0, scratch);
+    double r = conchoidal(u, chip_rounding(u, r0, scratch));
     if (!facet_planes.empty()) r = cut_by(facet_planes, u, r, rounding(), scratch);
     r -= crevice(u, q) + ledge(q);
     r += relief(q);
@@ -228,7 +284,7 @@ struct DetailPlan {
 
 bool has_detail(const Params& p) {
   return p.relief > 0 || p.facets > 0 || p.cracks > 0 || p.bedding > 0 ||
-         (p.weathering > 0 && p.method == Method::chip);
+         (p.method == Method::chip && (p.weathering > 0 || p.conchoidal > 0));
 }
 
 FineRelief fine_relief(const Params& p, double edge) {

@@ -60,9 +60,9 @@ constexpr std::array kPresets = {
            "subdivisions=2 bedding=1 relief=0.01 hurst=0.7 material=sandstone",
            "a flat sandstone slab with broken-off corners and its bedding in the geometry"},
     Preset{"shard",
-           "method=chip shape=blade chips=8 rounds=1 chip_depth=0.4 chip_variation=0.5 subdivisions=2 facets=0.4 "
-           "relief=0.012 hurst=0.6 roughness=0.01 material=basalt",
-           "a long, flat basalt shard, blade-shaped, with fracture faces"},
+           "method=chip shape=blade chips=8 rounds=1 chip_depth=0.4 chip_variation=0.5 unit=0.05 subdivisions=2 "
+           "facets=0.15 conchoidal=0.8 relief=0.012 hurst=0.6 roughness=0.01 material=basalt",
+           "a long, flat basalt shard, blade-shaped, with conchoidal fracture faces"},
     Preset{"eroded",
            "method=chip box=1,0.6,0.75 box_variation=0.5 chips=8 rounds=3 chip_depth=0.32 chip_variation=0.8 "
            "unit=0.06 subdivisions=2 weathering=0.7 relief=0.02 hurst=0.55 roughness=0.01 material=limestone",
@@ -149,6 +149,10 @@ constexpr std::array kFields = {
     number<&P::facets>("facets", 0, 1, "fracture facets: planar faces cut into the surface, as a share of the deepest"),
     number<&P::cracks>("cracks", 0, 1, "crevices between the fracture cells, as a share of the deepest"),
     number<&P::bedding>("bedding", 0, 1, "sedimentary bedding: ledges and grooves along a seeded bedding plane"),
+    number<&P::conchoidal>("conchoidal", 0, 1,
+                           "conchoidal fracture: each face of the chipped polytope scooped around a seeded point of "
+                           "impact, with concentric ripples, its rims kept sharp (flint, obsidian, basalt shards)")
+        .only_for(kChip),
     number<&P::weathering>("weathering", 0, 1,
                            "rounding of edges and corners (facets, chips) and wear of the finest relief"),
     enumeration<&P::pose>("pose", kPoses, "lying: the longest axis horizontal; standing: vertical (a menhir)"),

@@ -61,6 +61,7 @@ struct Params {
   double cracks = 0;
   double bedding = 0;
   double weathering = 0;
+  double conchoidal = 0;  // method=chip: shell-like scoops with ripples in the fracture faces
   Pose pose = Pose::lying;
   double size = 1;
   Format format = Format::glb;
