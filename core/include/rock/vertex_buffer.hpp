@@ -32,7 +32,9 @@ struct VertexBuffer {
 // optimiser's order (the best post-transform cache use per millisecond, docs/game-servers.md);
 // GpuOrder::compact is meshopt_optimizeVertexCacheStrip's, which keeps consecutive triangles
 // sharing edges, so meshoptimizer's index and vertex codecs pack it about a tenth smaller
-// (compress=meshopt, where bytes on the wire are the point) for a little more vertex shading.
+// (compress=meshopt, where bytes on the wire are the point, as gltfpack -cc chooses), at the
+// price of about 1.6× the vertex shading (ACMR 0.98 against 0.62 under a 16-entry FIFO at
+// iterations 7; BM_VertexCacheOrder's compact_* counters).
 enum class GpuOrder { cache, compact };
 // normals=smooth shares vertices and uses vertex normals, split along the mesh's creases. normals=flat gives each
 // triangle its own three vertices with the face normal; normals=mix does the same with normalize(lerp(face, vertex,
