@@ -237,8 +237,8 @@ bool cut_by_plane(Polyhedron& p, Vec3 n, double d, double min_edge) {
         (side[a] < 0 ? exit_point : enter_point) = q;
       }
     }
-    if (kept.empty()) continue;  // wholly cut away
-    if (kept.size() != f.size() || kept != f) cap_next[enter_point] = exit_point;
+    if (kept.empty()) continue;                         // wholly cut away
+    if (kept != f) cap_next[enter_point] = exit_point;  // the face was clipped
     out.faces.push_back(std::move(kept));
   }
   // The face walks exit → enter along the cut; the cap walks each such edge the other way.
@@ -284,15 +284,6 @@ bool cut_by_plane(Polyhedron& p, Vec3 n, double d, double min_edge) {
 }
 
 namespace {
-
-// A uniformly random unit vector (rejection from the cube).
-Vec3 random_direction(Rng& rng) {
-  for (;;) {
-    const Vec3 v{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
-    const double l2 = dot(v, v);
-    if (l2 > 1e-4 && l2 <= 1) return v * (1 / std::sqrt(l2));
-  }
-}
 
 // Phase 1 — chipping rounds (3.3.6). Round 1 chips among the box's corners; every later round
 // breaks chunks off where the round before left corners: a plane across the corner's ray, tilted

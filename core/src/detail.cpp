@@ -65,15 +65,6 @@ double smooth_min_of(std::vector<double>& values, double k) {
   return m;
 }
 
-// A uniformly random unit vector (rejection from the cube, as noise.hpp draws its gradients).
-Vec3 random_direction(Rng& rng) {
-  for (;;) {
-    const Vec3 v{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
-    const double l2 = dot(v, v);
-    if (l2 > 1e-4 && l2 <= 1) return v * (1 / std::sqrt(l2));
-  }
-}
-
 // Relief octave o: its wavelength and amplitude over `extent`, worn by weathering.
 struct Octave {
   double wavelength, amplitude;

@@ -109,7 +109,7 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
     // its UVs and share its maps: from the hierarchy where there is one, else simplified.
     const int levels = kMaxLod - params.lod;
     std::vector<BufferLod> chain;
-    if (whole_inflated(mesh, params) && 2 * params.iterations >= levels + 1) {
+    if (whole_inflated(mesh, params)) {  // iterations ≥ 4: deep enough for every level
       chain = hierarchy_buffer_lods(out.vb, *out.atlas, mesh, levels);
       if (!chain.empty()) chain.insert(chain.begin(), BufferLod{out.vb.indices, 0});
     }

@@ -88,20 +88,29 @@ void float_attributes(Part& part, const VertexBuffer& vb) {
   }
 }
 
-// Unit vectors (normals: stride 3, w 0; tangents: stride 4, with their sign) as the OCTAHEDRAL
-// filter's 8-bit encoding: two coordinates on the octahedron instead of three on the sphere, which
-// meshoptimizer's codec packs to about half (gltfpack's choice for normals and tangents).
-void octahedral_block(Block& block, const float* data, std::size_t n, std::size_t stride) {
+// Unit vectors (normals: 3 components; tangents: 4, with their sign) in 4-byte strides: 8-bit
+// normalized integers, or with `octahedral` the OCTAHEDRAL filter's 8-bit encoding, two
+// coordinates on the octahedron instead of three on the sphere, which meshoptimizer's codec packs
+// to about half (gltfpack's choice for normals and tangents; compress=meshopt).
+void unit_vector_block(Block& block, const float* data, std::size_t n, std::size_t components, bool octahedral) {
+  block.stride = 4;
+  block.own(4 * n);  // zeroed: a normal's fourth byte stays 0
+  if (!octahedral) {
+    for (std::size_t v = 0; v < n; ++v)
+      for (std::size_t a = 0; a < components; ++a)
+        block.owned[4 * v + a] = static_cast<char>(
+            static_cast<std::int8_t>(std::clamp(std::llround(data[components * v + a] * 127.0), -127LL, 127LL)));
+    return;
+  }
   std::vector<float> vectors(4 * n, 0.0f);
   for (std::size_t v = 0; v < n; ++v)
-    for (std::size_t a = 0; a < stride; ++a) vectors[4 * v + a] = data[stride * v + a];
-  block.own(4 * n);
+    for (std::size_t a = 0; a < components; ++a) vectors[4 * v + a] = data[components * v + a];
   meshopt_encodeFilterOct(block.owned.data(), n, 4, 8, vectors.data());
   block.octahedral = true;
 }
 
 // The attributes as normalized integers (KHR_mesh_quantization); `octahedral`: normals and
-// tangents in the OCTAHEDRAL filter's encoding (compress=meshopt).
+// tangents in the OCTAHEDRAL filter's encoding (compress=meshopt), made once, not over the others.
 void quantized_attributes(Part& part, const VertexBuffer& vb, bool octahedral) {
   const std::size_t n = vb.vertex_count();
   // Positions: (p − centre) / half the longest side, as 16-bit normalized integers. One scale
@@ -116,44 +125,34 @@ void quantized_attributes(Part& part, const VertexBuffer& vb, bool octahedral) {
   for (int a = 0; a < 3; ++a) part.scale = std::max(part.scale, 0.5 * (double(vb.max[a]) - vb.min[a]));
   if (part.scale <= 0) part.scale = 1;
   part.positions.stride = 8;
-  part.normals.stride = 4;
   part.positions.own(8 * n);
-  part.normals.own(4 * n);
   for (int a = 0; a < 3; ++a) {
     part.min[a] = 32767;
     part.max[a] = -32767;
   }
   for (std::size_t v = 0; v < n; ++v) {
     std::int16_t q[4] = {0, 0, 0, 0};
-    std::int8_t m[4] = {0, 0, 0, 0};
     for (int a = 0; a < 3; ++a) {
       const double x = (vb.positions[3 * v + a] - centre[a]) / part.scale * 32767;
       q[a] = static_cast<std::int16_t>(std::clamp(std::llround(x), -32767LL, 32767LL));
       part.min[a] = std::min(part.min[a], double(q[a]));
       part.max[a] = std::max(part.max[a], double(q[a]));
-      m[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.normals[3 * v + a] * 127.0), -127LL, 127LL));
     }
     std::memcpy(&part.positions.owned[8 * v], q, 8);
-    std::memcpy(&part.normals.owned[4 * v], m, 4);
   }
-  if (octahedral) octahedral_block(part.normals, vb.normals.data(), n, 3);
+  unit_vector_block(part.normals, vb.normals.data(), n, 3, octahedral);
   if (part.textured) {  // UVs as 16-bit unsigned, tangents as 8-bit signed normalized integers
     part.uv_type = kUnsignedShort;
     part.tangent_type = kByte;
-    part.uvs.stride = part.tangents.stride = 4;
+    part.uvs.stride = 4;
     part.uvs.own(4 * n);
-    part.tangents.own(4 * n);
     for (std::size_t v = 0; v < n; ++v) {
       const std::uint16_t uv[2] = {
           static_cast<std::uint16_t>(std::clamp(std::llround(vb.uvs[2 * v] * 65535.0), 0LL, 65535LL)),
           static_cast<std::uint16_t>(std::clamp(std::llround(vb.uvs[2 * v + 1] * 65535.0), 0LL, 65535LL))};
-      std::int8_t t[4];
-      for (int a = 0; a < 4; ++a)
-        t[a] = static_cast<std::int8_t>(std::clamp(std::llround(vb.tangents[4 * v + a] * 127.0), -127LL, 127LL));
       std::memcpy(&part.uvs.owned[4 * v], uv, 4);
-      std::memcpy(&part.tangents.owned[4 * v], t, 4);
     }
-    if (octahedral) octahedral_block(part.tangents, vb.tangents.data(), n, 4);
+    unit_vector_block(part.tangents, vb.tangents.data(), n, 4, octahedral);
   }
 }
 

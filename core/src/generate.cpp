@@ -80,9 +80,10 @@ std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int leve
   const double crease = params.normals != Normals::smooth ? 180 : params.method == Method::chip ? 30 : params.crease;
   // A subdivided rock is its own hierarchy (rock/lod.hpp); the simplifier takes the rest. The
   // choice depends on the parameters alone, so that lod=n and the chain's level n are the same.
-  const int steps = params.method == Method::inflate ? params.iterations : params.subdivisions;
-  const bool whole = full.triangles.size() % (std::size_t{1} << (2 * steps)) == 0 &&
-                     (params.method == Method::chip || full.triangles.size() == triangle_count(params));
+  // The whole rock, not one of its levels: inflation's count is exact, chipping's a bound.
+  const bool whole = params.method == Method::inflate
+                         ? full.triangles.size() == triangle_count(params)
+                         : full.triangles.size() % (std::size_t{1} << (2 * params.subdivisions)) == 0;
   if (levels_from_hierarchy(params) && whole && levels <= kMaxLod) return hierarchy_chain(full, levels, crease);
   return lod_chain(full, levels, crease);
 }

@@ -304,9 +304,7 @@ std::optional<RockService::RockRequest> RockService::accept_rock(std::span<const
     return std::nullopt;
   }
   if (tris <= config_.max_triangles) {
-    // An inflated rock's levels are its own hierarchy, cheap at any size; the cap is for the
-    // simplifier's (method=chip, inflation below iterations 3).
-    if ((params.lod == 0 && !params.lods) || rock::levels_from_hierarchy(params) || tris <= config_.max_lod_triangles)
+    if ((params.lod == 0 && !params.lods) || makes_levels(params))
       return RockRequest{params, rock::canonical_key(params), tris, pixels};
     send_problem(res, 400,
                  std::string(params.lod > 0 ? "lod" : "lods") + " is for simplified rocks of at most " +
@@ -452,13 +450,18 @@ nlohmann::json shape_json(const rock::ShapeStats& s) {
 
 }  // namespace
 
+bool RockService::makes_levels(const rock::Params& params) const {
+  // A rock's own hierarchy is cheap at any size; the cap is for the simplifier's levels.
+  return rock::levels_from_hierarchy(params) || rock::triangle_count(params) <= config_.max_lod_triangles;
+}
+
 nlohmann::json RockService::lods_json(const rock::Params& params, const std::string& host) {
   if (params.lods && rock::texture_pixels(params.textures) > 0) return embedded_lods_json(params, host);
   rock::Params full = params;
   full.lod = 0;
   nlohmann::json out = nlohmann::json::array();
   // Over the LOD budget the levels are not made: the list is empty, as the links would be refused.
-  if (!rock::levels_from_hierarchy(full) && rock::triangle_count(full) > config_.max_lod_triangles) return out;
+  if (!makes_levels(full)) return out;
   const auto mesh = mesh_for(full, rock::canonical_key(full).hex()).value;
   if (!mesh) return out;
   const auto chain = rock::rock_lods(*mesh, full, rock::kMaxLod);

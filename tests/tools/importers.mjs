@@ -143,7 +143,9 @@ async function browserClients(wanted) {
           const materials = new Set(), images = new Set();
           let collider = 'absent', body = false;
           gltf.scene.traverse((o) => {
-            if (isCollider(o.name) || isCollider(o.parent?.name)) collider = o.isMesh ? 'drawn' : collider === 'drawn' ? 'drawn' : 'hidden';
+            // The collider node, or (a mesh of several primitives) a mesh beneath it.
+            if (isCollider(o.name) && collider === 'absent') collider = 'hidden';
+            if (o.isMesh && (isCollider(o.name) || isCollider(o.parent?.name))) collider = 'drawn';
             if (o.userData?.rockd?.physics) body = true;
             if (o.isMesh && o.visible) {
               drawn.push({ name: o.name, triangles: (o.geometry.index ? o.geometry.index.count : o.geometry.attributes.position.count) / 3 });

@@ -6,7 +6,10 @@
 // Doubles are made from the top 53 bits: exact, and identical on every platform.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+
+#include "rock/mesh.hpp"
 
 namespace rock {
 
@@ -39,6 +42,17 @@ class Rng {
 constexpr double unit_at(std::uint64_t seed, std::uint64_t stream, std::uint64_t index) {
   const std::uint64_t h = splitmix64(splitmix64(seed ^ (stream * 0xd1b54a32d192ed03ull)) + index);
   return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+// A uniformly random unit vector: rejection from the cube [−1, 1]³ (noise.hpp draws its
+// gradients the same way), then projected onto the sphere. sqrt is correctly rounded: the same
+// vector on every platform.
+inline Vec3 random_direction(Rng& rng) {
+  for (;;) {
+    const Vec3 v{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    const double l2 = dot(v, v);
+    if (l2 > 1e-4 && l2 <= 1) return v * (1 / std::sqrt(l2));
+  }
 }
 
 }  // namespace rock

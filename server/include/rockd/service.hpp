@@ -177,6 +177,9 @@ class RockService {
   // The rock, or nullopt after answering 400: malformed, out of range, or over --max-triangles
   // (naming iterations, or unit for method=chip), --max-textures or --max-lod-triangles.
   std::optional<RockRequest> accept_rock(std::span<const rock::RawParam> raw, httplib::Response& res) const;
+  // Whether this server makes the levels of detail of the rock of `params` (lod=0): those from the
+  // rock's own hierarchy at any size, simplified ones up to --max-lod-triangles.
+  bool makes_levels(const rock::Params& params) const;
   // The same from the request's whole query (a 400 for a malformed one).
   std::optional<RockRequest> accept_query(const httplib::Request& req, httplib::Response& res) const;
   nlohmann::json renderer_state() const;
