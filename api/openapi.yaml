@@ -1011,6 +1011,18 @@ components:
             max_stretch: {type: number, description: Largest ratio of a triangle map's singular values (≤ 2).}
             texels_per_metre: {type: number}
             padding_texels: {type: integer, description: Least gap between two charts.}
+            normal_map_source:
+              type: [object, 'null']
+              description: >-
+                The finer rock the normal map is baked from (rock/normal_transfer.hpp): the same rock at level 0,
+                subdivided further while it has at most one triangle per two texels (and at most 1,310,720);
+                null when that is this mesh itself. Its preview is what the maps show.
+              properties:
+                method: {type: string, enum: [inflate, chip]}
+                iterations: {type: integer, description: method=inflate}
+                subdivisions: {type: integer, description: method=chip}
+                triangles_at_most: {type: integer, description: Exact for inflation; a bound for chipping.}
+                preview: {type: string, format: uri}
         links:
           type: object
           description: With textures > 0 there is no obj link (OBJ has no place for the maps).

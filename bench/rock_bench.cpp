@@ -15,6 +15,7 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/lod.hpp"
+#include "rock/normal_transfer.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
@@ -417,6 +418,62 @@ void BM_Bake(benchmark::State& state) {
   state.SetLabel(std::string(state.range(0) == 0 ? "iterations=5 " : "preset=block ") + std::to_string(size) + "²");
 }
 BENCHMARK(BM_Bake)->ArgsProduct({{0, 1}, {1024, 2048}})->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The high-to-low bake (rock/normal_transfer.hpp) beside today's analytic one, p50 of 5 in the
+// same run, for 1024² maps of the served rocks below: the served rock's generation, the finer
+// source's, the transfer, and the bake with and without the source's normals (draw, readback,
+// dilation). Case 0: seed=104 iterations=4 (a 5,120-triangle rock from its 327,680-triangle
+// self at iterations 7); 1: preset=boulder lod=2 (level 2 from level 0, subdivided twice more);
+// 2: preset=talus iterations=4.
+void BM_HighToLow(benchmark::State& state) {
+  std::string error;
+  auto context = rock::render::GlContext::create(&error);
+  auto renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
+  if (!renderer) {
+    state.SkipWithError(("no GL: " + error).c_str());
+    return;
+  }
+  const char* cases[] = {"seed=104 iterations=4", "preset=boulder lod=2", "preset=talus iterations=4"};
+  std::vector<rock::RawParam> raw{{"textures", "1024"}};
+  std::string text = cases[state.range(0)];
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find(' ', start), text.size()), eq = text.find('=', start);
+    raw.emplace_back(text.substr(start, eq - start), text.substr(eq + 1, end - eq - 1));
+    start = end + 1;
+  }
+  const rock::Params p = rock::parse_params(raw).value();
+  const rock::Params source_params = rock::bake_source(p).value();
+  rock::Mesh mesh, source;
+  std::vector<double> served_ms, source_ms, transfer_ms, bake_ms, analytic_ms;
+  for (auto _ : state) {
+    for (int i = 0; i < 5; ++i) {
+      mesh = timed(served_ms, [&] { return rock::generate(p); });
+      source = timed(source_ms, [&] { return rock::generate(source_params); });
+      const rock::PreparedRock rock = rock::prepare_rock(mesh, p);
+      const std::vector<float> occlusion = rock::vertex_occlusion(mesh);
+      rock::render::BakeParams bake = rock::render::bake_params(p);
+      renderer->bake(mesh, rock.vb, occlusion, bake);  // warm
+      rock::render::BakeTiming t;
+      renderer->bake(mesh, rock.vb, occlusion, bake, &t);
+      analytic_ms.push_back(t.upload_ms + t.draw_ms + t.readback_ms + t.dilate_ms);
+      bake.detail = std::make_shared<const rock::TexelNormals>(
+          timed(transfer_ms, [&] { return rock::transfer_normals(mesh, *rock.atlas, source); }));
+      renderer->bake(mesh, rock.vb, occlusion, bake, &t);
+      bake_ms.push_back(t.upload_ms + t.draw_ms + t.readback_ms + t.dilate_ms);
+      if (bake.detail->missed != 0) state.SkipWithError("the transfer missed texels");
+    }
+  }
+  state.counters["served_tris"] = static_cast<double>(mesh.triangles.size());
+  state.counters["source_tris"] = static_cast<double>(source.triangles.size());
+  state.counters["served_ms"] = p50(served_ms);
+  state.counters["source_ms"] = p50(source_ms);
+  state.counters["transfer_ms"] = p50(transfer_ms);
+  state.counters["bake_ms"] = p50(bake_ms);
+  state.counters["analytic_bake_ms"] = p50(analytic_ms);
+  state.counters["added_ms"] = p50(source_ms) + p50(transfer_ms) + p50(bake_ms) - p50(analytic_ms);
+  state.SetLabel(cases[state.range(0)]);
+}
+BENCHMARK(BM_HighToLow)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

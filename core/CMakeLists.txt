@@ -28,6 +28,7 @@ add_library(rock_core STATIC
   src/export_obj.cpp
   src/export_collider.cpp
   src/uv_atlas.cpp
+  src/normal_transfer.cpp
 )
 add_library(rock::core ALIAS rock_core)
 set_target_properties(rock_core PROPERTIES EXPORT_NAME core OUTPUT_NAME rock_core)

@@ -2,6 +2,11 @@
 // PBR maps. Base colour in sRGB; the bumped normal in the tangent space a viewer rebuilds from
 // TANGENT and NORMAL (the inverse of its TBN matrix, so it decodes to the same direction even
 // where the interpolated frame is not orthogonal); occlusion, roughness and metallic in R, G, B.
+// With `has_detail` the surface is a finer rock's (rock/normal_transfer.hpp: its object-space
+// normal at this texel), seen through this mesh's frame: a high-to-low bake.
+uniform sampler2D detail_normals;
+uniform bool has_detail;
+
 in vec3 v_model_position;
 in vec3 v_normal;
 in vec3 v_tangent;
@@ -21,8 +26,13 @@ void main() {
   vec3 coord = v_model_position * grain;
   Surface s = surface_at(coord);
   vec3 n = normalize(v_normal);
+  vec3 surface = n;
+  if (has_detail) {
+    vec3 d = texelFetch(detail_normals, ivec2(gl_FragCoord.xy), 0).xyz;
+    if (dot(d, d) > 0.5) surface = d;  // 0 where the transfer found none (never expected)
+  }
   vec3 g = bump_gradient(coord, v_model_position, s);
-  vec3 bumped_normal = normalize(n - (g - dot(g, n) * n));
+  vec3 bumped_normal = normalize(surface - (g - dot(g, surface) * surface));
   mat3 tbn = mat3(normalize(v_tangent), normalize(v_bitangent), n);
   vec3 t = normalize(inverse(tbn) * bumped_normal);
   base_color_out = vec4(linear_to_srgb(s.albedo), 1.0);

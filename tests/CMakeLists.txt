@@ -16,6 +16,7 @@ add_executable(rock_tests
   collider_test.cpp
   schema_test.cpp
   detail_test.cpp
+  normal_transfer_test.cpp
 )
 target_link_libraries(rock_tests PRIVATE rock_core GTest::gtest_main TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 gtest_discover_tests(rock_tests DISCOVERY_TIMEOUT 60)

@@ -14,35 +14,35 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 8;
+constexpr int kGoldenGeneratorVersion = 9;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x9267f3744e60d94aull},
+    {{{"seed", "42"}}, 0x2674d951b250aa63ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0xf62e3ca6fe7f0dabull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x4b79e35d4946d14ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x66513d251e9e57aeull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xeab0043b494ce5c3ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x689e6eb3dc50d023ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0x117ad9d5b4e950e8ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0xe8411adb95a85ff1ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xf03d2b9ba196d189ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x30f7ef62f3663e4bull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x4458b0c9c29bd2f5ull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xc573ce9034a009aeull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xcbe96b291f2dc9b0ull},
+     0x74008c5de52e4450ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x61a23a1df5f1a82aull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x9eb717f0e440a05cull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xddae83844bc8ab67ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x5362227ac2347c2dull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xa18332ee2e9609b7ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x73020558bba42736ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x25da9db24edcabf3ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x5e2e2667cefa1cfull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x5b0f424cde450545ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xb8b98ccbe8683d20ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xd1e387f560f49192ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x8f6611ffc9b73bf6ull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x77f8aa8deb8b845full},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x1bdd5acf30f339ccull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xc3a72f77c2245823ull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0xbe0b2c0651ab606bull},  // levels sharing one atlas
+     0x494cad1fe15cc3f1ull},  // levels sharing one atlas
     // The importers' layouts: an OMI box, and Godot 3's drawn -convcolonly mesh.
-    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0xacce98da0cdad500ull},
-    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x78b03b238440c55dull},
+    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0x3156aa9aebd5e2e4ull},
+    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x6323b433ed15aac3ull},
 };
 
 std::string hex(std::uint64_t h) {

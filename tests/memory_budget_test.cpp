@@ -6,6 +6,7 @@
 #include <atomic>
 #include <thread>
 
+#include "rock/normal_transfer.hpp"
 #include "rockd/admission.hpp"
 #include "rockd/lru_cache.hpp"
 
@@ -96,23 +97,28 @@ TEST(MemoryBudget, ThePlanBakesTheLargestTexturesTheWorkReserveHolds) {
   EXPECT_EQ(plan->max_texture_pixels, 1024);  // 2048's bake would not fit the reserve
   EXPECT_LE(work_estimate(400'000, Work::glb) + texture_work(1024), plan->shares.work);
   EXPECT_GT(work_estimate(400'000, Work::glb) + texture_work(2048), plan->shares.work);
-  // Asked for, 2048 is planned for: the reserve grows to hold it.
+  // Asked for, 2048 is planned for: the reserve grows to hold it (beside a finer rock of up to
+  // 1,310,720 triangles to bake its normal map from, which 512 MiB cannot hold).
   r.max_textures = 2048;
+  EXPECT_FALSE(plan_memory(r, error));
+  r.memory.budget_mb = 768;
   const auto asked = plan_memory(r, error);
   ASSERT_TRUE(asked) << error;
   EXPECT_EQ(asked->max_texture_pixels, 2048);
-  EXPECT_GE(asked->shares.work, work_estimate(400'000, Work::glb) + texture_work(2048));
+  EXPECT_GE(asked->shares.work, work_estimate(400'000, Work::glb) + texture_work(2048) +
+                                    work_estimate(rock::kMaxBakeSourceTriangles, Work::bake_source));
   // A budget too small for it says which flags to change.
   r.memory.budget_mb = 256;
   EXPECT_FALSE(plan_memory(r, error));
   EXPECT_NE(error.find("--memory-mb 256"), std::string::npos) << error;
-  // Without a renderer no preview counts: a quarter of a larger budget bakes 2048 beside small rocks.
+  // Without a renderer no preview counts: a quarter of a larger budget bakes 2048 beside small
+  // rocks (and the finer rock it reads).
   MemoryPlanRequest small;
   small.max_triangles = 20'000;
-  small.memory.budget_mb = 1024;
+  small.memory.budget_mb = 2048;
   const auto meshes_only = plan_memory(small, error);
   ASSERT_TRUE(meshes_only) << error;
-  EXPECT_EQ(meshes_only->shares.work, 1024 * MiB / 4);
+  EXPECT_EQ(meshes_only->shares.work, 2048 * MiB / 4);
   EXPECT_EQ(meshes_only->max_texture_pixels, 2048);
 }
 

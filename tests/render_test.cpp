@@ -17,6 +17,7 @@
 #include "rock/canonical_key.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/normal_transfer.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
@@ -390,6 +391,80 @@ TEST_F(Render, BakeCoversEveryTexelOfEveryTriangleAndDilationFillsTheRest) {
   for (const std::string* f : {&files.base_color, &files.normal, &files.orm}) EXPECT_EQ(f->substr(1, 3), "PNG");
 }
 
+// The high-to-low bake (rock/normal_transfer.hpp): on a coarser level, the normal map decodes,
+// in the frame a viewer builds from the level's NORMAL and TANGENT (three.js: normalize(TBN · n)
+// with the interpolated, normalised vectors), to the finer rock's own normal at that texel,
+// within the map's 8 bits; without the finer rock it decodes to the level's own normal. (bump = 0:
+// the grain and the relief below the source, which the map adds on top, are off.)
+TEST_F(Render, NormalMapOfACoarserLevelDecodesToTheFinerRocksNormals) {
+  for (const char* lod : {"2", "3"}) {
+    SCOPED_TRACE(std::string("lod=") + lod);
+    const std::vector<RawParam> raw = {{"preset", "boulder"}, {"seed", "6"}, {"lod", lod}, {"textures", "512"}};
+    const auto p = parse_params(raw);
+    ASSERT_TRUE(p) << p.error().detail;
+    const Mesh mesh = generate(p.value()), source = generate(bake_source(p.value()).value());
+    const PreparedRock rock = prepare_rock(mesh, p.value());
+    auto detail = std::make_shared<const TexelNormals>(transfer_normals(mesh, *rock.atlas, source));
+    BakeParams bake = bake_params(p.value());
+    bake.bump = 0;
+    std::string gl_error;
+    const BakedMaps own = renderer_->bake(mesh, rock.vb, vertex_occlusion(mesh), bake, nullptr, &gl_error);
+    bake.detail = detail;
+    const BakedMaps fine = renderer_->bake(mesh, rock.vb, vertex_occlusion(mesh), bake, nullptr, &gl_error);
+    ASSERT_EQ(gl_error, "");
+    const int n = bake.size;
+    const VertexBuffer& vb = rock.vb;
+    const auto at = [&](const std::vector<float>& a, int k, std::uint32_t v) {
+      return Vec3{a[k * v], a[k * v + 1], a[k * v + 2]};
+    };
+    std::size_t texels = 0, close_to_source = 0, close_to_own = 0, own_close_to_own = 0;
+    for (std::size_t i = 0; i < vb.indices.size(); i += 3) {
+      const std::uint32_t c[3] = {vb.indices[i], vb.indices[i + 1], vb.indices[i + 2]};
+      double x[3], y[3];
+      for (int k = 0; k < 3; ++k) {
+        x[k] = vb.uvs[2 * c[k]] * n;
+        y[k] = vb.uvs[2 * c[k] + 1] * n;
+      }
+      const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+      if (!(std::abs(area) > 1e-9)) continue;
+      for (int py = int(std::min({y[0], y[1], y[2]})); py <= int(std::max({y[0], y[1], y[2]})) && py < n; ++py)
+        for (int px = int(std::min({x[0], x[1], x[2]})); px <= int(std::max({x[0], x[1], x[2]})) && px < n; ++px) {
+          const double cx = px + 0.5, cy = py + 0.5;
+          const double b1 = ((cx - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (cy - y[0])) / area;
+          const double b2 = ((x[1] - x[0]) * (cy - y[0]) - (cx - x[0]) * (y[1] - y[0])) / area;
+          const double b[3] = {1 - b1 - b2, b1, b2};
+          if (!(b[0] > 0.01 && b[1] > 0.01 && b[2] > 0.01)) continue;
+          Vec3 normal{}, tangent{}, bitangent{};
+          for (int k = 0; k < 3; ++k) {
+            const Vec3 nk = at(vb.normals, 3, c[k]), tk = at(vb.tangents, 4, c[k]);
+            normal = normal + nk * b[k];
+            tangent = tangent + tk * b[k];
+            bitangent = bitangent + normalize(cross(nk, tk) * vb.tangents[4 * c[k] + 3]) * b[k];
+          }
+          normal = normalize(normal);
+          tangent = normalize(tangent);
+          bitangent = normalize(bitangent);
+          const std::size_t texel = std::size_t(py) * n + px;
+          const auto decoded = [&](const Image& map) {
+            const std::uint8_t* m = &map.rgba[4 * texel];
+            return normalize(tangent * (m[0] / 127.5 - 1) + bitangent * (m[1] / 127.5 - 1) +
+                             normal * (m[2] / 127.5 - 1));
+          };
+          const float* d = &detail->normal[3 * texel];
+          const Vec3 finer{d[0], d[1], d[2]};
+          ++texels;
+          close_to_source += dot(decoded(fine.normal), finer) > std::cos(2.0 * 3.14159265 / 180);
+          close_to_own += dot(decoded(fine.normal), normal) > std::cos(2.0 * 3.14159265 / 180);
+          own_close_to_own += dot(decoded(own.normal), normal) > std::cos(2.0 * 3.14159265 / 180);
+        }
+    }
+    ASSERT_GT(texels, std::size_t(n) * n / 3);
+    EXPECT_GT(close_to_source, 0.99 * texels);   // the map carries the finer rock
+    EXPECT_LT(close_to_own, 0.5 * texels);       // which is not the level itself
+    EXPECT_GT(own_close_to_own, 0.99 * texels);  // as the bake without it is
+  }
+}
+
 }  // namespace
 }  // namespace rock::render
 
@@ -397,7 +472,7 @@ namespace rock::render {
 namespace {
 
 // The generator version the texture hashes below were recorded with (as in golden_test.cpp).
-constexpr int kGoldenTextureVersion = 8;
+constexpr int kGoldenTextureVersion = 9;
 
 // A textured GLB made as rockgen and rockd make it: the one textured pipeline, with this renderer.
 std::string textured_glb(const std::vector<RawParam>& raw, MeshRenderer& renderer) {
@@ -423,9 +498,9 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
     std::uint64_t hash;
   };
   const Case cases[] = {
-      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x64dec0066124d5e2ull},
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x89b22ea0c795f415ull},
-      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0xa1ad4a82d8829293ull},
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x439845d90d73584full},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x25e2c69cef7fd650ull},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x3987359a858aacc4ull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

@@ -152,7 +152,10 @@ std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& 
   PreparedRock rock = prepare_rock(mesh, params);
   if (!rock.atlas) return encode(rock.vb, params.format, rock.info);  // OBJ has no place for maps
   auto vb = std::make_shared<const VertexBuffer>(std::move(rock.vb));
-  auto maps = baker.bake(mesh, vb, *rock.atlas, params);
+  std::shared_ptr<const TexelNormals> detail;
+  if (const std::optional<Params> source = bake_source(params))
+    detail = std::make_shared<const TexelNormals>(transfer_normals(mesh, *rock.atlas, generate(*source)));
+  auto maps = baker.bake(mesh, vb, *rock.atlas, params, std::move(detail));
   if (!maps) return std::nullopt;
   rock.info.textures = std::move(*maps);
   return encode(*vb, params.format, rock.info);

@@ -106,7 +106,7 @@ struct Program {
   GLint model_view_projection = -1, normal_to_view = -1, flat_to_phong = -1, grain = -1, wire = -1,
         light_direction = -1, up_direction = -1, noise_volume = -1, bump_volume = -1, material = -1, base_color = -1,
         roughness = -1, bump = -1, bedding = -1, variant = -1, footprint_centre = -1, footprint_radii = -1,
-        fine_wavelength = -1, fine_amplitude = -1, fine_gain = -1;
+        fine_wavelength = -1, fine_amplitude = -1, fine_gain = -1, detail_normals = -1, has_detail = -1;
 
   explicit Program(GLuint program) : id(program) {
     auto at = [&](const char* name) { return glGetUniformLocation(id, name); };
@@ -130,6 +130,8 @@ struct Program {
     fine_wavelength = at("fine_wavelength");
     fine_amplitude = at("fine_amplitude");
     fine_gain = at("fine_gain");
+    detail_normals = at("detail_normals");
+    has_detail = at("has_detail");
   }
   Program() = default;
 };
@@ -200,14 +202,14 @@ namespace {
 // seed decides. Bedding parallel to the rock's broad faces (a sedimentary stone splits along
 // it): the axis of least spread of the solid, tilted up to about 14° by the seed, which also
 // picks the variant. Only sandstone has beds, so only it pays for the moments.
-// The relief a mesh cannot hold at its own resolution (rock/detail.hpp), for the bump.
-FineRelief fine_relief_of(const Mesh& mesh, double relief, double hurst, double weathering, double size) {
+// The relief a mesh of mean edge `edge` cannot hold (rock/detail.hpp), for the bump.
+FineRelief fine_relief_of(double edge, double relief, double hurst, double weathering, double size) {
   Params rock;
   rock.relief = relief;
   rock.hurst = hurst;
   rock.weathering = weathering;
   rock.size = size;
-  return fine_relief(rock, mean_edge(mesh));
+  return fine_relief(rock, edge);
 }
 
 void set_material(GLuint noise_texture, GLuint bump_texture, const Program& program, const Mesh& mesh,
@@ -389,7 +391,7 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   common(program);
   if (material)
     set_material(g.noise_texture, g.bump_texture, program, mesh, *material, p.seed, p.grain, p.bump,
-                 fine_relief_of(mesh, p.relief, p.hurst, p.weathering, p.size));
+                 fine_relief_of(mean_edge(mesh), p.relief, p.hurst, p.weathering, p.size));
   const auto rock_vertices = static_cast<GLsizei>(mesh.triangles.size() * 3);
   glDrawArrays(GL_TRIANGLES, 0, rock_vertices);
   if (p.ground) {  // blended over what is there, behind the rock: a shadow only
@@ -491,8 +493,23 @@ BakedMaps MeshRenderer::bake(const Mesh& mesh, const VertexBuffer& vb, const std
   glDisable(GL_BLEND);
   const Program& program = g.programs[kBakeProgram];
   glUseProgram(program.id);
-  set_material(g.noise_texture, g.bump_texture, program, mesh, p.material, p.seed, p.grain, p.bump,
-               fine_relief_of(mesh, p.relief, p.hurst, p.weathering, p.rock_size));
+  // With a finer source its normals are the surface's, and the bump continues below its edge.
+  const TexelNormals* detail = p.detail && p.detail->size == n ? p.detail.get() : nullptr;
+  set_material(
+      g.noise_texture, g.bump_texture, program, mesh, p.material, p.seed, p.grain, p.bump,
+      fine_relief_of(detail ? detail->source_edge : mean_edge(mesh), p.relief, p.hurst, p.weathering, p.rock_size));
+  GLuint detail_texture = 0;
+  glUniform1i(program.has_detail, detail ? 1 : 0);
+  glUniform1i(program.detail_normals, 2);  // its own unit even when unused: units 0 and 1 hold 3D textures
+  if (detail) {
+    glActiveTexture(GL_TEXTURE2);
+    glGenTextures(1, &detail_texture);
+    glBindTexture(GL_TEXTURE_2D, detail_texture);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, n, n, 0, GL_RGB, GL_FLOAT, detail->normal.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(vb.indices.size()), GL_UNSIGNED_INT, nullptr);
   glFinish();
   const auto t2 = Clock::now();
@@ -508,6 +525,8 @@ BakedMaps MeshRenderer::bake(const Mesh& mesh, const VertexBuffer& vb, const std
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glDeleteFramebuffers(1, &fbo);
   glDeleteTextures(3, maps);
+  if (detail_texture) glDeleteTextures(1, &detail_texture);
+  glActiveTexture(GL_TEXTURE0);
   glDeleteBuffers(2, buffers);
   glDeleteVertexArrays(1, &vao);  // render() binds its own again
   const std::string errors = take_gl_errors();

@@ -55,8 +55,10 @@ TextureMaps encode_maps(const BakedMaps& maps, BakeTiming* timing) {
 }
 
 std::optional<TextureMaps> RendererBaker::bake(const Mesh& mesh, std::shared_ptr<const VertexBuffer> vb,
-                                               const UvAtlas& atlas, const Params& rock) {
+                                               const UvAtlas& atlas, const Params& rock,
+                                               std::shared_ptr<const TexelNormals> detail) {
   params = bake_params(rock);
+  params.detail = std::move(detail);
   timing = {};
   const BakedMaps baked = renderer_.bake(mesh, *vb, vertex_occlusion(mesh), params, &timing, &error);
   if (!error.empty()) return std::nullopt;

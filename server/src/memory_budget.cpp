@@ -7,9 +7,17 @@
 #include <cstdio>
 #include <cstring>
 
+#include "rock/normal_transfer.hpp"
+
 namespace rockd {
 
-std::size_t texture_work(int pixels) { return std::size_t{48} * static_cast<std::size_t>(pixels) * pixels; }
+std::size_t texture_work(int pixels) { return std::size_t{72} * static_cast<std::size_t>(pixels) * pixels; }
+
+std::uint64_t bake_source_triangles(int pixels, std::uint64_t max_triangles) {
+  const std::uint64_t texels =
+      static_cast<std::uint64_t>(std::max(pixels, 0)) * static_cast<std::uint64_t>(std::max(pixels, 0));
+  return std::max(std::min(texels / 2, rock::kMaxBakeSourceTriangles), max_triangles);
+}
 
 std::size_t preview_pixels_work(int width, int height) {
   return std::size_t{48} * static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
@@ -39,6 +47,9 @@ std::size_t work_estimate(std::uint64_t triangles, Work what) {
     case Work::preview:
       per_triangle = 512;
       break;  // measured 470: llvmpipe bins every triangle
+    case Work::bake_source:
+      per_triangle = 128;
+      break;  // counted 100 while it is made, then 62 held: the mesh, its adjacency, its split normals
   }
   return static_cast<std::size_t>(triangles) * per_triangle + (std::size_t{1} << 20);
 }
@@ -95,7 +106,10 @@ std::optional<MemoryPlan> plan_memory(const MemoryPlanRequest& r, std::string& e
   // The largest single piece of work: an OBJ or a preview of the largest rock allowed.
   memory.largest_work_bytes = std::max(work_estimate(r.max_triangles, Work::obj),
                                        r.renderer ? work_estimate(r.max_triangles, Work::preview) : std::size_t{0});
-  const auto bake = [&](int pixels) { return work_estimate(r.max_triangles, Work::glb) + texture_work(pixels); };
+  const auto bake = [&](int pixels) {
+    return work_estimate(r.max_triangles, Work::glb) + texture_work(pixels) +
+           work_estimate(bake_source_triangles(pixels, r.max_triangles), Work::bake_source);
+  };
   if (r.max_textures)  // asked for: the budget must hold it
     memory.largest_work_bytes = std::max(memory.largest_work_bytes, bake(*r.max_textures));
   const auto shares = share_memory(memory, error);

@@ -10,6 +10,7 @@
 #include "rock/collider.hpp"
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
+#include "rock/normal_transfer.hpp"
 #include "rock/occlusion.hpp"
 #include "rock/physics_json.hpp"
 #include "rock/render/preview_params.hpp"
@@ -112,6 +113,12 @@ void send_body(const httplib::Request& req, httplib::Response& res, RequestScope
                            });
 }
 
+// The finer rock a textured rock's normal map is baked from, as work (none without one).
+std::size_t bake_source_work(const rock::Params& params) {
+  const std::optional<rock::Params> source = rock::bake_source(params);
+  return source ? work_estimate(rock::triangle_count(*source), Work::bake_source) : 0;
+}
+
 // rockd's texture baker: the bake on a render thread of the pool, waiting at most `wait`. The
 // thread may outlive the wait, so it gets the mesh and buffer as shared owners. After a failed
 // bake, `outcome` and `detail` say why.
@@ -121,8 +128,11 @@ class PoolBaker final : public rock::TextureBaker {
             std::shared_ptr<const std::vector<float>> occlusion, std::chrono::milliseconds wait)
       : pool_(pool), mesh_(std::move(mesh)), occlusion_(std::move(occlusion)), wait_(wait) {}
   std::optional<rock::TextureMaps> bake(const rock::Mesh&, std::shared_ptr<const rock::VertexBuffer> vb,
-                                        const rock::UvAtlas&, const rock::Params& params) override {
-    auto baked = pool_.bake(mesh_, std::move(vb), occlusion_, rock::render::bake_params(params), wait_);
+                                        const rock::UvAtlas&, const rock::Params& params,
+                                        std::shared_ptr<const rock::TexelNormals> source_normals) override {
+    rock::render::BakeParams bake = rock::render::bake_params(params);
+    bake.detail = std::move(source_normals);
+    auto baked = pool_.bake(mesh_, std::move(vb), occlusion_, std::move(bake), wait_);
     outcome = baked.outcome;
     detail = baked.detail;
     if (baked.outcome != rock::render::RenderOutcome::ok) return std::nullopt;
@@ -388,11 +398,11 @@ void RockService::handle_rock(const httplib::Request& req, httplib::Response& re
                     : rock.params.format == rock::Format::gltf ? Work::gltf
                                                                : Work::glb;
   auto identity = [&] {
-    return serve_made(
-        scope, cache_, identity_key, rock,
-        // lods=true: levels 1–4 add fewer triangles than level 0 has.
-        work_estimate(rock.params.lods ? 2 * rock.triangles : rock.triangles, work) + texture_work(rock.texture_pixels),
-        [&](const MeshPtr& mesh) { return rock_file(rock, mesh, identity_key); });
+    return serve_made(scope, cache_, identity_key, rock,
+                      // lods=true: levels 1–4 add fewer triangles than level 0 has.
+                      work_estimate(rock.params.lods ? 2 * rock.triangles : rock.triangles, work) +
+                          texture_work(rock.texture_pixels) + bake_source_work(rock.params),
+                      [&](const MeshPtr& mesh) { return rock_file(rock, mesh, identity_key); });
   };
   if (!want_gzip) return answer(req, res, scope, identity());
   answer(req, res, scope, obtain(scope, cache_, identity_key + ".gz", [&]() -> Outcome {
@@ -548,6 +558,21 @@ RockService::Outcome RockService::rock_metadata(const RockRequest& rock, const r
                   {"utilisation", stats.utilisation},           {"density_within_half_to_double", stats.density_within},
                   {"density_spread", stats.density_spread},     {"max_stretch", stats.max_stretch},
                   {"texels_per_metre", atlas.texels_per_metre}, {"padding_texels", atlas.padding_texels}};
+    // The finer rock the normal map is baked from (rock/normal_transfer.hpp); none when it is
+    // this mesh itself. Its preview is what the maps show.
+    if (const std::optional<rock::Params> source = rock::bake_source(params)) {
+      rock::Params shown = *source;
+      shown.textures = rock::TextureSize::none;
+      const std::string sq = canonical_query(shown);
+      j["atlas"]["normal_map_source"] = {
+          {"method", rock::to_string(source->method)},
+          {source->method == rock::Method::chip ? "subdivisions" : "iterations",
+           source->method == rock::Method::chip ? source->subdivisions : source->iterations},
+          {"triangles_at_most", rock::triangle_count(*source)},
+          {"preview", base + "/rock/preview.png?" + sq}};
+    } else {
+      j["atlas"]["normal_map_source"] = nullptr;
+    }
   }
   auto body = std::make_shared<Body>();
   body->bytes = j.dump(2) + "\n";

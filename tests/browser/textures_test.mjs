@@ -75,8 +75,14 @@ try {
     document.body.appendChild(renderer.domElement);
     renderer.render(scene, camera);
 
+    // The reference: rockd's preview of the rock the maps were baked from (/rock.json names it:
+    // the same rock, finer), else of the rock itself.
+    const meta = await (await fetch('/rock.json?' + rock)).json();
+    const source = meta.atlas && meta.atlas.normal_map_source;
+    const reference = source ? new URL(source.preview).search.slice(1)
+                             : rock.replace(/&compress=\w+/, '').replace(/&lods=\w+/, '');
     const preview = new Image();
-    preview.src = `/rock/preview.png?${rock.replace(/&compress=\w+/, '').replace(/&lods=\w+/, '')}&width=${size}&height=${size}`;
+    preview.src = `/rock/preview.png?${reference}&width=${size}&height=${size}`;
     await preview.decode();
     const pixels = (source) => {
       const c = document.createElement('canvas');
@@ -104,7 +110,7 @@ try {
     let triangles = 0;
     gltf.scene.traverse((o) => { if (o.isMesh) triangles += o.geometry.index.count / 3; });
     return { iou: both / either, difference: sum / both, threeLuma: lumaA / both, previewLuma: lumaB / both,
-             three: a.url, preview: b.url, triangles };
+             three: a.url, preview: b.url, triangles, reference };
   }, { rock, size, level });
 
   const save = (name, url) => fs.writeFileSync(`${out}-${name}.png`, Buffer.from(url.split(',')[1], 'base64'));
@@ -130,6 +136,20 @@ try {
     const r = await compare(rock);
     console.log(`${rock}: silhouettes overlap ${(100 * r.iou).toFixed(1)} %, mean |ΔY| inside ${r.difference.toFixed(1)} levels`);
     if (r.iou < 0.95 || r.difference >= 12) fail(`${rock} does not look like its preview`);
+  }
+  // A coarser level served alone carries maps baked from the finer rock (rock/normal_transfer.hpp):
+  // 5,120 triangles that look like the 327,680 of iterations 7.
+  {
+    const rock = 'seed=5&iterations=5&lod=2&textures=1024';
+    const r = await compare(rock);
+    const flat = await compare('seed=5&iterations=5&lod=2');
+    save('lod2-three', r.three);
+    save('lod2-preview', r.preview);
+    console.log(`${rock} (${r.triangles} triangles) beside the preview of ${r.reference}: silhouettes overlap ` +
+                `${(100 * r.iou).toFixed(1)} %, mean |ΔY| inside ${r.difference.toFixed(1)} levels; untextured ` +
+                `${flat.difference.toFixed(1)} levels`);
+    if (!r.reference.includes('iterations=7')) fail(`${rock}: its maps are not baked from iterations 7 (${r.reference})`);
+    if (r.iou < 0.95 || r.difference >= 12) fail(`${rock} does not look like the finer rock's preview`);
   }
   // Levels of detail of a textured rock share its maps: a coarser level drawn with them still
   // looks like the full rock's preview.

@@ -24,8 +24,9 @@ namespace rock {
 // where that packs denser and label votes within 60°, rigid-body sums in two lanes without a
 // division per triangle; 7: the detail stage (relief, facets, cracks, bedding, weathering), pose,
 // presets re-tuned with it; 8: the glTF layout for importers (a root node with the body, the
-// render levels and the collider beneath it; layout=godot3), box colliders as OMI boxes
-inline constexpr int kGeneratorVersion = 8;
+// render levels and the collider beneath it; layout=godot3), box colliders as OMI boxes; 9: the
+// normal map baked high to low, from the rock subdivided finer (rock/normal_transfer.hpp)
+inline constexpr int kGeneratorVersion = 9;
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,

@@ -11,6 +11,7 @@
 
 #include "rock/canonical_key.hpp"
 #include "rock/collider.hpp"
+#include "rock/normal_transfer.hpp"
 #include "rock/params.hpp"
 #include "rock/physics.hpp"
 #include "rock/vertex_buffer.hpp"
@@ -76,16 +77,20 @@ std::string encode_rock(const Mesh& mesh, const Params& params);
 // no GL (render/'s RendererBaker on the caller's thread for rockgen and the tests; rockd's over
 // its render pool). The maps of `vb` (a prepared rock's vertex buffer, with `atlas`'s UVs and
 // tangents), or nullopt when they could not be made: the baker keeps why. `vb` is shared so that
-// a baker may hand it to another thread that outlives the call.
+// a baker may hand it to another thread that outlives the call. `detail`: the finer rock's
+// normals at the atlas's texels (rock/normal_transfer.hpp), which the normal map shows; null when
+// the mesh is its own finest source.
 class TextureBaker {
  public:
   virtual ~TextureBaker() = default;
   virtual std::optional<TextureMaps> bake(const Mesh& mesh, std::shared_ptr<const VertexBuffer> vb,
-                                          const UvAtlas& atlas, const Params& params) = 0;
+                                          const UvAtlas& atlas, const Params& params,
+                                          std::shared_ptr<const TexelNormals> detail) = 0;
 };
 
-// The textured rock's file (params.textures > 0): prepare_rock, the baker's maps, encode. The one
-// textured pipeline; nullopt when the baker failed.
+// The textured rock's file (params.textures > 0): prepare_rock, the finer rock's normals at its
+// atlas's texels (bake_source, transfer_normals), the baker's maps, encode. The one textured
+// pipeline; nullopt when the baker failed.
 std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& params, TextureBaker& baker);
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info);

@@ -19,12 +19,18 @@ namespace rockd {
 // What one piece of work needs in transient memory, per triangle of its rock, rounded up from the
 // peaks measured at iterations 7 (docs/operations.md): generation and GLB, glTF's
 // base64 text, OBJ's text, /rock.json (shape, physics and the LOD chain), a preview (occlusion,
-// Mesa's copies of the vertex buffers, the framebuffer).
-enum class Work { mesh, glb, gltf, obj, json, collider, preview };
+// Mesa's copies of the vertex buffers, the framebuffer), and the finer rock a normal map is
+// baked from (rock/normal_transfer.hpp: its generation, adjacency and corner normals).
+enum class Work { mesh, glb, gltf, obj, json, collider, preview, bake_source };
 std::size_t work_estimate(std::uint64_t triangles, Work what);
 // Baking textures of `pixels` square: three RGBA maps on the GPU (llvmpipe: in memory), read
-// back, the dilation's queue and the PNG files: 48 bytes per texel, rounded up from 43 counted.
+// back, the dilation's queue and the PNG files (43 bytes per texel counted), and the finer
+// rock's normals per texel, here and on the GPU (25 more): 72 bytes per texel. The finer rock
+// itself is work_estimate(its triangles, Work::bake_source).
 std::size_t texture_work(int pixels);
+// The most triangles the finer rock of a bake of `pixels` square can have on a server whose
+// rocks have at most `max_triangles` (a coarser level reads level 0 itself).
+std::uint64_t bake_source_triangles(int pixels, std::uint64_t max_triangles);
 // Rendering a preview of width × height besides its triangles: the 4× multisampled colour and
 // depth buffers (32 bytes a pixel on llvmpipe), the resolved image, its read-back and the PNG:
 // 48 bytes a pixel, rounded up from 44 counted. A 2048² preview is 192 MiB of it.

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "rock/export.hpp"
+#include "rock/normal_transfer.hpp"
 #include "rock/params.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/preview_params.hpp"
@@ -29,6 +30,9 @@ struct BakeParams {
   double grain = PreviewParams{}.grain;  // the preview's defaults, so the GLB looks like the preview
   double bump = PreviewParams{}.bump;
   double relief = 0, hurst = 0.8, weathering = 0, rock_size = 1;  // the finest relief, for the normal map
+  // A finer rock's normals at the atlas's texels (rock/normal_transfer.hpp): the surface the
+  // normal map shows, in place of the drawn mesh's own; null when the mesh is its own source.
+  std::shared_ptr<const TexelNormals> detail;
 };
 
 // A textured rock's bake: its texture size, material and seed, the preview's grain and bump.
@@ -59,7 +63,7 @@ class RendererBaker final : public TextureBaker {
   explicit RendererBaker(MeshRenderer& renderer, bool measure_atlas = false)
       : renderer_(renderer), measure_atlas_(measure_atlas) {}
   std::optional<TextureMaps> bake(const Mesh& mesh, std::shared_ptr<const VertexBuffer> vb, const UvAtlas& atlas,
-                                  const Params& params) override;
+                                  const Params& params, std::shared_ptr<const TexelNormals> detail) override;
 
   std::string error;
   BakeTiming timing;

@@ -1,0 +1,53 @@
+// rock/normal_transfer.hpp — a finer rock's normals at every texel of a coarser one's atlas: the
+// geometry half of a high-to-low bake (the renderer turns them into the tangent-space normal map).
+//
+// Both rocks are star-shaped about the origin (rock/detail.hpp: every operation after the shape
+// only moves a vertex along its own ray), so each is the graph of a radius over the sphere of
+// directions, and a point of one corresponds to the point of the other on the same ray from the
+// origin: central projection, one-to-one between the two surfaces whatever their triangulations
+// (a coarser level of the hierarchy, a simplified level, or the same rock subdivided further). So
+// no texel is missed or counted twice, and no cage or ray distance is needed, as a ray-cast bake
+// (xNormal, Substance) needs them.
+//
+// For every texel centre inside a triangle of the target's atlas (inclusive, so every texel GL
+// draws is among them), the target point is its barycentric place on the triangle; the source
+// triangle whose cone from the origin holds it is found by walking across the source from the
+// last one found (step over the edge whose plane through the origin the ray lies beyond, the
+// farthest), and the source's normal there is its corners' shading normals (split at its creases,
+// as its vertex buffer has them) at the ray's barycentric place. Texels are visited triangle by
+// triangle in the target's order, so consecutive walks are a step or two. Deterministic:
+// additions, multiplications, divisions and sqrt only, in one order.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "rock/mesh.hpp"
+#include "rock/params.hpp"
+#include "rock/uv_atlas.hpp"
+
+namespace rock {
+
+// The finest rock a bake reads is at most iterations 8 of an icosahedron.
+inline constexpr std::uint64_t kMaxBakeSourceTriangles = 1310720;
+
+// The rock a textured rock's normal map is baked from: the same rock at level 0, subdivided
+// further (iterations for inflation, subdivisions for chipping) while the finer rock has at most
+// one triangle per two texels of the map (finer than that a texel could not show it) and at most
+// kMaxBakeSourceTriangles. nullopt when that is the served mesh itself (level 0, no finer step
+// fits): its own normals and the analytic bump are then the whole bake. A function of the
+// parameters alone, so the bytes are the same on every server.
+std::optional<Params> bake_source(const Params& served);
+
+struct TexelNormals {
+  int size = 0;               // texels per side, the atlas's
+  std::vector<float> normal;  // 3 per texel, row v = 0 first; unit, or 0 where no triangle covers the texel
+  double source_edge = 0;     // the source's mean edge: the baked bump continues its relief below it
+  std::size_t missed = 0;     // covered texels whose ray found no source triangle (none expected)
+};
+
+// The source's shading normals at the texels of `atlas` (made for `target`).
+TexelNormals transfer_normals(const Mesh& target, const UvAtlas& atlas, const Mesh& source);
+
+}  // namespace rock
