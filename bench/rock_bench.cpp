@@ -475,6 +475,36 @@ void BM_HighToLow(benchmark::State& state) {
 }
 BENCHMARK(BM_HighToLow)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// The whole textured pipeline as rockgen and rockd run it (encode_textured_rock: atlas, source,
+// transfer, bake, PNG, GLB) for seed=range(0)… at 1024², p50 of 5 warm runs, with the baker's
+// own parts.
+void BM_TexturedRock(benchmark::State& state) {
+  std::string error;
+  auto context = rock::render::GlContext::create(&error);
+  auto renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
+  if (!renderer) {
+    state.SkipWithError(("no GL: " + error).c_str());
+    return;
+  }
+  std::vector<double> total, draw, png;
+  rock::render::RendererBaker baker(*renderer);
+  for (auto _ : state)
+    for (int i = 0; i < 6; ++i) {
+      const std::vector<rock::RawParam> raw{{"seed", std::to_string(200 + i)}, {"textures", "1024"}};
+      const rock::Params p = rock::parse_params(raw).value();
+      const auto t = Clock::now();
+      benchmark::DoNotOptimize(rock::encode_textured_rock(rock::generate(p), p, baker));
+      if (i == 0) continue;  // warms the shaders up
+      total.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+      draw.push_back(baker.timing.upload_ms + baker.timing.draw_ms + baker.timing.readback_ms + baker.timing.dilate_ms);
+      png.push_back(baker.timing.encode_ms);
+    }
+  state.counters["total_ms"] = p50(total);
+  state.counters["bake_ms"] = p50(draw);
+  state.counters["png_ms"] = p50(png);
+}
+BENCHMARK(BM_TexturedRock)->Iterations(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {

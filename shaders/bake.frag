@@ -28,8 +28,8 @@ void main() {
   vec3 n = normalize(v_normal);
   vec3 surface = n;
   if (has_detail) {
-    vec3 d = texelFetch(detail_normals, ivec2(gl_FragCoord.xy), 0).xyz;
-    if (dot(d, d) > 0.5) surface = d;  // 0 where the transfer found none (never expected)
+    vec4 d = texelFetch(detail_normals, ivec2(gl_FragCoord.xy), 0);
+    if (d.w > 0.5) surface = normalize(d.xyz);  // w ≤ 0 where the transfer found none (never expected)
   }
   vec3 g = bump_gradient(coord, v_model_position, s);
   vec3 bumped_normal = normalize(surface - (g - dot(g, surface) * surface));

@@ -85,8 +85,8 @@ void each_texel(const Mesh& mesh, const UvAtlas& atlas, Visit visit) {
 }
 
 Vec3 texel_normal(const TexelNormals& normals, std::size_t texel) {
-  const float* n = &normals.normal[3 * texel];
-  return {n[0], n[1], n[2]};
+  const std::int16_t* n = &normals.normal[4 * texel];
+  return Vec3{n[0] / 32767.0, n[1] / 32767.0, n[2] / 32767.0};
 }
 
 TEST(NormalTransfer, OfARockOntoItselfIsItsOwnShadingNormals) {
@@ -103,7 +103,7 @@ TEST(NormalTransfer, OfARockOntoItselfIsItsOwnShadingNormals) {
     each_texel(mesh, atlas, [&](std::size_t t, std::size_t texel, const double* b) {
       Vec3 own{};
       for (int i = 0; i < 3; ++i) own = own + split.normals[split.corner_vertex[3 * t + i]] * b[i];
-      worst = std::min(worst, dot(normalize(own), texel_normal(normals, texel)));
+      worst = std::min(worst, dot(normalize(own), normalize(texel_normal(normals, texel))));
       ++texels;
     });
     EXPECT_GT(texels, 10000u);
@@ -134,8 +134,8 @@ TEST(NormalTransfer, OfTheFinerRockOntoACoarserLevelCarriesTheDetailItCannotHold
       Vec3 own{};
       for (int i = 0; i < 3; ++i) own = own + split.normals[split.corner_vertex[3 * t + i]] * b[i];
       const Vec3 fine = texel_normal(normals, texel);
-      found += std::abs(length(fine) - 1) < 1e-5;
-      sum += 1 - dot(normalize(own), fine);
+      found += std::abs(length(fine) - 1) < 1e-4;  // a unit normal in 16 bits
+      sum += 1 - dot(normalize(own), normalize(fine));
       ++texels;
     });
     EXPECT_EQ(found, texels);

@@ -450,8 +450,8 @@ TEST_F(Render, NormalMapOfACoarserLevelDecodesToTheFinerRocksNormals) {
             return normalize(tangent * (m[0] / 127.5 - 1) + bitangent * (m[1] / 127.5 - 1) +
                              normal * (m[2] / 127.5 - 1));
           };
-          const float* d = &detail->normal[3 * texel];
-          const Vec3 finer{d[0], d[1], d[2]};
+          const std::int16_t* d = &detail->normal[4 * texel];
+          const Vec3 finer = normalize(Vec3{d[0] / 32767.0, d[1] / 32767.0, d[2] / 32767.0});
           ++texels;
           close_to_source += dot(decoded(fine.normal), finer) > std::cos(2.0 * 3.14159265 / 180);
           close_to_own += dot(decoded(fine.normal), normal) > std::cos(2.0 * 3.14159265 / 180);
@@ -498,9 +498,12 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
     std::uint64_t hash;
   };
   const Case cases[] = {
-      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x439845d90d73584full},
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x3667a6b49cdab6efull},  // baked from iterations 5
       {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x25e2c69cef7fd650ull},
       {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x3987359a858aacc4ull},
+      // Levels baked from level 0: a chipped one and an inflated one with facets and cracks.
+      {{{"preset", "eroded"}, {"seed", "26"}, {"lod", "1"}, {"textures", "256"}}, 0x242eaa8a42e3831full},
+      {{{"preset", "talus"}, {"seed", "27"}, {"lod", "2"}, {"textures", "512"}}, 0x1ef8e485c80236d8ull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

@@ -77,10 +77,11 @@ TexelNormals transfer_normals(const Mesh& target, const UvAtlas& atlas, const Me
   out.size = atlas.texture_size;
   out.source_edge = mean_edge(source);
   const int n = out.size;
-  out.normal.assign(std::size_t(n) * n * 3, 0.f);
+  out.normal.assign(std::size_t(n) * n * 4, 0);
   if (source.triangles.empty() || n <= 0) return out;
   const Source walk(source);
-  std::vector<std::uint8_t> done(std::size_t(n) * n, 0);
+  // A texel is done once some triangle visited it: found (w = 32767) or missed (w = −1).
+  const auto done = [&](std::size_t texel) { return out.normal[4 * texel + 3] != 0; };
   // A walk from anywhere crosses the rock in about √F steps; one from the last texel's triangle, a few.
   const int steps = 64 + 16 * static_cast<int>(std::sqrt(static_cast<double>(source.triangles.size())));
   std::uint32_t at = 0;
@@ -102,26 +103,32 @@ TexelNormals transfer_normals(const Mesh& target, const UvAtlas& atlas, const Me
     for (int py = y0; py <= y1; ++py)
       for (int px = x0; px <= x1; ++px) {
         const std::size_t texel = std::size_t(py) * n + px;
-        if (done[texel]) continue;
+        if (done(texel)) continue;
         const double cx = px + 0.5, cy = py + 0.5;
         const double b1 = ((cx - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (cy - y[0])) / area;
         const double b2 = ((x[1] - x[0]) * (cy - y[0]) - (cx - x[0]) * (y[1] - y[0])) / area;
         const double b0 = 1 - b1 - b2;
         if (b0 < kSlack || b1 < kSlack || b2 < kSlack) continue;
-        done[texel] = 1;
         const Vec3 q = p0 * b0 + p1 * b1 + p2 * b2;
         double w[3];
         std::uint32_t found = at;
+        std::int16_t* o = &out.normal[4 * texel];
         if (!walk.locate(q, found, w, steps)) {
           ++out.missed;
+          o[3] = -1;
           continue;
         }
         at = found;
         const Vec3 normal = walk.normal_at(found, w);
-        float* o = &out.normal[3 * texel];
-        o[0] = static_cast<float>(normal.x);
-        o[1] = static_cast<float>(normal.y);
-        o[2] = static_cast<float>(normal.z);
+        // Rounded to nearest (half away from zero), exactly: ±32767 · x is within the int16 range.
+        const auto snorm = [](double x) {
+          const double s = x * 32767;
+          return static_cast<std::int16_t>(s < 0 ? -std::floor(0.5 - s) : std::floor(s + 0.5));
+        };
+        o[0] = snorm(normal.x);
+        o[1] = snorm(normal.y);
+        o[2] = snorm(normal.z);
+        o[3] = 32767;
       }
   }
   return out;

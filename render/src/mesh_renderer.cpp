@@ -506,7 +506,7 @@ BakedMaps MeshRenderer::bake(const Mesh& mesh, const VertexBuffer& vb, const std
     glGenTextures(1, &detail_texture);
     glBindTexture(GL_TEXTURE_2D, detail_texture);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, n, n, 0, GL_RGB, GL_FLOAT, detail->normal.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16_SNORM, n, n, 0, GL_RGBA, GL_SHORT, detail->normal.data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
