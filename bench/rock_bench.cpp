@@ -179,6 +179,42 @@ void BM_GameReady(benchmark::State& state) {
 }
 BENCHMARK(BM_GameReady)->Arg(4)->Arg(5)->Arg(7)->Iterations(7)->Unit(benchmark::kMillisecond);
 
+// A chipped rock's chain from its hierarchy (subdivisions range(0)) beside a bare
+// meshopt_simplify chain of the same mesh (each level from the one before at ½ of its triangles,
+// no checks, no retries, no creases: the floor of any simplifier chain), p50 of 7.
+void BM_ChipChain(benchmark::State& state) {
+  const std::vector<rock::RawParam> raw{
+      {"preset", "eroded"}, {"seed", "3"}, {"subdivisions", std::to_string(state.range(0))}};
+  const rock::Params p = rock::parse_params(raw).value();
+  const rock::Mesh mesh = rock::generate(p);
+  std::vector<double> hierarchy, simplify;
+  std::size_t bare_last = 0, ours_last = 0;
+  for (auto _ : state) {
+    ours_last = timed(hierarchy, [&] { return rock::rock_lods(mesh, p, rock::kMaxLod); }).back().mesh.triangles.size();
+    bare_last = timed(simplify, [&] {
+      std::vector<float> xyz;
+      for (const rock::Vec3& v : mesh.positions) xyz.insert(xyz.end(), {float(v.x), float(v.y), float(v.z)});
+      std::vector<unsigned> level;
+      for (const rock::Triangle& t : mesh.triangles) level.insert(level.end(), t.begin(), t.end());
+      for (int n = 1; n <= rock::kMaxLod; ++n) {
+        std::vector<unsigned> next(level.size());
+        next.resize(meshopt_simplify(next.data(), level.data(), level.size(), xyz.data(), mesh.positions.size(),
+                                     3 * sizeof(float), level.size() / 6 * 3, 1e-2f, 0, nullptr));
+        level = std::move(next);
+      }
+      return level.size() / 3;
+    });
+  }
+  if (bare_last == 0 || ours_last == 0) state.SkipWithError("a chain made no level 4");
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+  state.counters["hierarchy_ms"] = p50(hierarchy);
+  state.counters["meshopt_ms"] = p50(simplify);
+  state.counters["x_meshopt"] = p50(hierarchy) / p50(simplify);
+  state.counters["lod4_ours"] = static_cast<double>(ours_last);
+  state.counters["lod4_meshopt"] = static_cast<double>(bare_last);
+}
+BENCHMARK(BM_ChipChain)->Arg(2)->Arg(3)->Iterations(7)->Unit(benchmark::kMillisecond);
+
 // The detail stage's cost (rock/detail.hpp): generation + vertex normals of an icosa rock at
 // iterations range(0) without detail, with a boulder's (relief, weathering) and with a talus's
 // (facets, cracks, relief), p50 of each in the same run; x_* is each against the plain rock.

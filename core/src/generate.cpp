@@ -84,7 +84,10 @@ std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int leve
   const bool whole = params.method == Method::inflate
                          ? full.triangles.size() == triangle_count(params)
                          : full.triangles.size() % (std::size_t{1} << (2 * params.subdivisions)) == 0;
-  if (levels_from_hierarchy(params) && whole && levels <= kMaxLod) return hierarchy_chain(full, levels, crease);
+  if (levels_from_hierarchy(params) && whole && levels <= kMaxLod)
+    return hierarchy_chain(
+        full, levels, crease,
+        params.method == Method::inflate ? shared_chain_topology(params.base, params.iterations) : nullptr);
   return lod_chain(full, levels, crease);
 }
 

@@ -1,7 +1,10 @@
 // Levels of detail from a subdivided rock's own hierarchy (rock/lod.hpp: hierarchy_chain).
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 
+#include "rock/inflate.hpp"
 #include "rock/lod.hpp"
 #include "rock/normals.hpp"
 #include "rock/topology.hpp"
@@ -14,9 +17,9 @@ constexpr std::uint32_t kNone = UINT32_MAX;
 // A maximal matching of the triangles across edges: greedy in triangle order, then one round of
 // augmenting paths of three edges (t – u = w – x becomes t = u, w = x), which on these regular
 // meshes leaves a few in a thousand single. partner[t]: the triangle t is paired with, or kNone.
-std::vector<std::uint32_t> pair_triangles(const Mesh& m) {
-  const std::vector<std::uint32_t> next = edge_neighbours(m);
-  const std::size_t F = m.triangles.size();
+std::vector<std::uint32_t> pair_triangles(const std::vector<Triangle>& triangles, std::size_t vertex_count) {
+  const std::vector<std::uint32_t> next = edge_neighbours(triangles, vertex_count);
+  const std::size_t F = triangles.size();
   std::vector<std::uint32_t> partner(F, kNone);
   auto neighbour = [&](std::uint32_t t, int e) { return next[3 * t + e] == kNone ? kNone : next[3 * t + e] / 3; };
   for (std::uint32_t t = 0; t < F; ++t)
@@ -60,13 +63,8 @@ std::vector<Triangle> coarser(const std::vector<Triangle>& fine) {
 // a–b, the corner of t's centre child 4t + 3 on that edge. Each output triangle's own triangle
 // among `coarse` goes to `from`.
 std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, const std::vector<Triangle>& finer,
-                                  std::vector<std::uint32_t>& from) {
-  Mesh shape;
-  shape.triangles = coarse;
-  std::uint32_t vertices = 0;
-  for (const Triangle& t : coarse) vertices = std::max({vertices, t[0] + 1, t[1] + 1, t[2] + 1});
-  shape.positions.resize(vertices);
-  const std::vector<std::uint32_t> partner = pair_triangles(shape);
+                                  std::size_t vertex_count, std::vector<std::uint32_t>& from) {
+  const std::vector<std::uint32_t> partner = pair_triangles(coarse, vertex_count);
   std::vector<Triangle> out;
   out.reserve(2 * coarse.size());
   from.clear();
@@ -94,40 +92,56 @@ std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, const std
   return out;
 }
 
-// The largest detail the step from `coarse` to `finer` added: a new vertex's distance from its
-// edge's midpoint, relative to the extent.
-double step_detail(const Mesh& full, const std::vector<Triangle>& coarse, const std::vector<Triangle>& finer,
-                   double extent) {
-  double most = 0;
+// The step from `coarse` to `finer` as the vertices it made: each edge (a, b) of `coarse` once,
+// with the vertex m the step put on it.
+std::vector<std::array<std::uint32_t, 3>> step_vertices(const std::vector<Triangle>& coarse,
+                                                        const std::vector<Triangle>& finer) {
+  std::vector<std::array<std::uint32_t, 3>> out;
+  out.reserve(coarse.size() * 3 / 2);
   for (std::size_t t = 0; t < coarse.size(); ++t)
     for (int e = 0; e < 3; ++e) {
-      const Vec3 a = full.positions[coarse[t][e]], b = full.positions[coarse[t][(e + 1) % 3]];
-      most = std::max(most, length(full.positions[finer[4 * t + 3][e]] - (a + b) * 0.5));
+      const std::uint32_t a = coarse[t][e], b = coarse[t][(e + 1) % 3];
+      if (a < b) out.push_back({a, b, finer[4 * t + 3][e]});  // the other side has b < a
     }
+  return out;
+}
+
+// The largest detail a step added: a new vertex's distance from its edge's midpoint, relative
+// to the extent.
+double step_detail(const Mesh& full, const std::vector<std::array<std::uint32_t, 3>>& step, double extent) {
+  double most = 0;
+  for (const auto& [a, b, m] : step)
+    most = std::max(most, length(full.positions[m] - (full.positions[a] + full.positions[b]) * 0.5));
   return most / (extent > 0 ? extent : 1);
 }
 
-// The level's own mesh over the vertices it uses. `remap` (full's size, all kNone) is scratch
-// shared by the levels, and left all kNone again.
-Mesh level_of(const Mesh& full, const std::vector<Triangle>& triangles, double crease_degrees,
-              std::vector<std::uint32_t>& remap) {
-  Mesh out;
-  out.triangles.reserve(triangles.size());
-  for (const Triangle& t : triangles) {
-    Triangle r;
-    for (int c = 0; c < 3; ++c) {
-      std::uint32_t& v = remap[t[c]];
-      if (v == kNone) {
-        v = static_cast<std::uint32_t>(out.positions.size());
-        out.positions.push_back(full.positions[t[c]]);
-      }
-      r[c] = v;
-    }
-    out.triangles.push_back(r);
+// Levels 1 … `levels` as triangles over level 0's vertices with their ancestors (hierarchy_levels,
+// without the error), and each dropped step's vertices.
+struct LevelTriangles {
+  std::vector<std::vector<Triangle>> triangles;
+  std::vector<std::vector<std::uint32_t>> origin;
+  std::vector<std::vector<std::array<std::uint32_t, 3>>> steps;  // steps[k − 1]: the step from k to k − 1 up
+};
+LevelTriangles level_triangles(const std::vector<Triangle>& full, std::size_t vertex_count, int levels) {
+  const int deepest = (levels + 1) / 2;  // steps up from `full` to the coarsest level
+  // up[k]: the triangles k steps coarser than full's (up[0], full's own, is not copied).
+  std::vector<std::vector<Triangle>> up(1);
+  for (int k = 1; k <= deepest; ++k) up.push_back(coarser(k == 1 ? full : up.back()));
+  const auto at = [&](int k) -> const std::vector<Triangle>& {
+    return k == 0 ? full : up[static_cast<std::size_t>(k)];
+  };
+  LevelTriangles out;
+  for (int k = 1; k <= deepest; ++k) out.steps.push_back(step_vertices(at(k), at(k - 1)));
+  for (int n = 1; n <= levels; ++n) {
+    const int k = (n + 1) / 2;
+    const std::vector<Triangle>& coarse = at(k);
+    std::vector<std::uint32_t> from(coarse.size());
+    for (std::uint32_t t = 0; t < from.size(); ++t) from[t] = t;
+    out.triangles.push_back(n % 2 == 0 ? coarse : split_pairs(coarse, at(k - 1), vertex_count, from));
+    // A triangle's ancestor j steps up is its index over 4^j (children are made 4t … 4t + 3).
+    for (std::uint32_t& t : from) t >>= 2 * (deepest - k);
+    out.origin.push_back(std::move(from));
   }
-  for (const Triangle& t : triangles)
-    for (std::uint32_t v : t) remap[v] = kNone;
-  out.creases = crease_edges(out, crease_degrees);
   return out;
 }
 
@@ -135,37 +149,79 @@ Mesh level_of(const Mesh& full, const std::vector<Triangle>& triangles, double c
 
 std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, int levels) {
   const double extent = longest_extent(full);
-  const int deepest = (levels + 1) / 2;  // steps up from `full` to the coarsest level
-  // steps[k]: the triangles k steps coarser than full's (steps[0], full's own, is not copied).
-  std::vector<std::vector<Triangle>> steps(1);
-  for (int k = 1; k <= deepest; ++k) steps.push_back(coarser(k == 1 ? full.triangles : steps.back()));
-  const auto at = [&](int k) -> const std::vector<Triangle>& {
-    return k == 0 ? full.triangles : steps[static_cast<std::size_t>(k)];
-  };
+  LevelTriangles made = level_triangles(full.triangles, full.positions.size(), levels);
   std::vector<HierarchyLevel> out;
   double error = 0;
   for (int n = 1; n <= levels; ++n) {
-    const int k = (n + 1) / 2;
-    if (n % 2 == 1) error += step_detail(full, at(k), at(k - 1), extent);  // the step this level drops
-    HierarchyLevel level;
-    level.error = error;
-    const std::vector<Triangle>& coarse = at(k);
-    std::vector<std::uint32_t> from(coarse.size());
-    for (std::uint32_t t = 0; t < from.size(); ++t) from[t] = t;
-    level.triangles = n % 2 == 0 ? coarse : split_pairs(coarse, at(k - 1), from);
-    // A triangle's ancestor j steps up is its index over 4^j (children are made 4t … 4t + 3).
-    for (std::uint32_t& t : from) t >>= 2 * (deepest - k);
-    level.origin = std::move(from);
-    out.push_back(std::move(level));
+    if (n % 2 == 1)
+      error += step_detail(full, made.steps[static_cast<std::size_t>(n / 2)], extent);  // the step it drops
+    const auto i = static_cast<std::size_t>(n - 1);
+    out.push_back({std::move(made.triangles[i]), std::move(made.origin[i]), error});
   }
   return out;
 }
 
-std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees) {
+ChainTopology chain_topology(const std::vector<Triangle>& full, std::size_t vertex_count, bool adjacency) {
+  LevelTriangles made = level_triangles(full, vertex_count, kMaxLod);
+  ChainTopology out;
+  out.steps = std::move(made.steps);
+  std::vector<std::uint32_t> remap(vertex_count, kNone);
+  for (std::vector<Triangle>& triangles : made.triangles) {
+    ChainTopology::Level level;
+    for (Triangle& t : triangles)
+      for (std::uint32_t& c : t) {
+        std::uint32_t& v = remap[c];
+        if (v == kNone) {
+          v = static_cast<std::uint32_t>(level.vertices.size());
+          level.vertices.push_back(c);
+        }
+        c = v;
+      }
+    for (std::uint32_t v : level.vertices) remap[v] = kNone;
+    if (adjacency) level.neighbours = edge_neighbours(triangles, level.vertices.size());
+    level.triangles = std::move(triangles);
+    out.levels.push_back(std::move(level));
+  }
+  return out;
+}
+
+const ChainTopology* shared_chain_topology(Base base, int iterations) {
+  if (iterations < 2 || iterations > kSharedChainIterations) return nullptr;
+  struct Slot {
+    std::once_flag made;
+    std::unique_ptr<const ChainTopology> value;
+  };
+  static Slot slots[4][kSharedChainIterations + 1];
+  Slot& slot = slots[static_cast<int>(base)][iterations];
+  std::call_once(slot.made, [&] {
+    const std::vector<Triangle> triangles = inflation_triangles(base, iterations);
+    // A closed genus-0 triangle mesh: V − E + F = 2 with E = 3F/2.
+    slot.value = std::make_unique<const ChainTopology>(chain_topology(triangles, triangles.size() / 2 + 2, true));
+  });
+  return slot.value.get();
+}
+
+std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees,
+                                      const ChainTopology* topology) {
+  ChainTopology own;
+  if (!topology) {
+    own = chain_topology(full.triangles, full.positions.size(), crease_degrees < 180);
+    topology = &own;
+  }
+  const double extent = longest_extent(full);
   std::vector<LodLevel> chain{{full, 0}};
-  std::vector<std::uint32_t> remap(full.positions.size(), kNone);
-  for (const HierarchyLevel& level : hierarchy_levels(full, levels))
-    chain.push_back({level_of(full, level.triangles, crease_degrees, remap), level.error});
+  double error = 0;
+  for (int n = 1; n <= levels; ++n) {
+    if (n % 2 == 1) error += step_detail(full, topology->steps[static_cast<std::size_t>(n / 2)], extent);
+    const ChainTopology::Level& level = topology->levels[static_cast<std::size_t>(n - 1)];
+    LodLevel out{{}, error};
+    out.mesh.positions.resize(level.vertices.size());
+    for (std::size_t v = 0; v < level.vertices.size(); ++v) out.mesh.positions[v] = full.positions[level.vertices[v]];
+    out.mesh.triangles = level.triangles;
+    out.mesh.creases = level.neighbours.empty() ? crease_edges(out.mesh, crease_degrees)
+                                                : crease_edges(out.mesh, crease_degrees, level.neighbours);
+    chain.push_back(std::move(out));
+  }
   return chain;
 }
 

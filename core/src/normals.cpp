@@ -34,11 +34,15 @@ Vec3 area_normal(const Mesh& m, const Triangle& t) {
 }
 
 std::vector<Edge> crease_edges(const Mesh& mesh, double degrees) {
+  if (degrees >= 180) return {};
+  return crease_edges(mesh, degrees, edge_neighbours(mesh));
+}
+
+std::vector<Edge> crease_edges(const Mesh& mesh, double degrees, const std::vector<std::uint32_t>& next) {
   std::vector<Edge> out;
   if (degrees >= 180) return out;
   const double threshold = cos_degrees(degrees);
   const std::vector<Vec3> n = face_normals(mesh);
-  const std::vector<std::uint32_t> next = edge_neighbours(mesh);
   for (std::uint32_t k = 0; k < next.size(); ++k) {
     if (next[k] == UINT32_MAX || next[k] / 3 < k / 3) continue;  // each edge once
     if (dot(n[k / 3], n[next[k] / 3]) < threshold) {

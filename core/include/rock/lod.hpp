@@ -44,7 +44,32 @@ std::vector<LodLevel> lod_chain(const Mesh& full, int levels, double crease_degr
 // chain costs a few copies. The error: the largest detail each dropped step added (a new vertex's
 // distance from its edge's midpoint), summed over the dropped steps, relative to the longest
 // extent.
-std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees);
+//
+// What the levels are apart from positions is a function of level 0's triangles alone (its
+// ChainTopology: each level's vertices, level 0's in first use, its triangles over them and
+// their adjacency, and each dropped step's new vertices, for the error). `topology`, when given,
+// must be that of full's triangles; without it the chain makes its own, with adjacency only
+// where creases need it.
+struct ChainTopology {
+  struct Level {
+    std::vector<std::uint32_t> vertices;
+    std::vector<Triangle> triangles;
+    std::vector<std::uint32_t> neighbours;  // edge_neighbours (rock/topology.hpp), for the creases; or empty
+  };
+  std::vector<Level> levels;                                     // 1 … kMaxLod
+  std::vector<std::vector<std::array<std::uint32_t, 3>>> steps;  // steps[k]: (a, b, m) of each edge once
+};
+ChainTopology chain_topology(const std::vector<Triangle>& full, std::size_t vertex_count, bool adjacency);
+std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees,
+                                      const ChainTopology* topology = nullptr);
+
+// An inflated rock's chain topology depends on its base and iterations alone (its levels are the
+// same for every seed): made once per process and shared, like its subdivision, up to
+// kSharedChainIterations (about 2.4 MB for an icosahedron at iterations 6, 7 MB for every base
+// and depth, counted from the sizes); nullptr beyond, where the rest of such a rock's work dwarfs
+// making it.
+inline constexpr int kSharedChainIterations = 6;
+const ChainTopology* shared_chain_topology(Base base, int iterations);
 
 // hierarchy_chain()'s levels 1 … `levels` as triangles over `full`'s own vertices, each with its
 // ancestor among the triangles of the coarsest level (⌈levels / 2⌉ steps up): what a textured

@@ -21,6 +21,8 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh);  // one per vertex, unit len
 // Every edge whose two faces' normals differ by more than `degrees` (0 … 180), sorted. Used for
 // inflated rocks, which have no feature edges of their own; 180 gives none.
 std::vector<Edge> crease_edges(const Mesh& mesh, double degrees);
+// The same with the mesh's edge_neighbours() at hand (rock/topology.hpp).
+std::vector<Edge> crease_edges(const Mesh& mesh, double degrees, const std::vector<std::uint32_t>& neighbours);
 
 // The vertices of smooth shading with creases: a mesh vertex is split into one vertex per fan of
 // its triangles between creases, each with the area-weighted normal of its own fan. Without
