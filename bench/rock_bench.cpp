@@ -157,7 +157,7 @@ auto timed(std::vector<double>& into, Work&& work) {
 }
 
 // What a game asks for beside the mesh, at icosa iterations range(0): the whole LOD chain (levels
-// 1 … 4, each checked), the convex hull reduced to 64 vertices, and the rigid body, each as a
+// 1 … 4: coarser_levels, level 0 not copied), the convex hull reduced to 64 vertices, and the rigid body, each as a
 // ratio to generating level 0 in the same run.
 void BM_GameReady(benchmark::State& state) {
   const rock::Params p = icosa(static_cast<int>(state.range(0)));
@@ -165,7 +165,7 @@ void BM_GameReady(benchmark::State& state) {
   std::size_t lod4 = 0;
   for (auto _ : state) {
     const rock::Mesh mesh = timed(gen, [&] { return rock::generate(p); });
-    lod4 = timed(lods, [&] { return rock::rock_lods(mesh, p, rock::kMaxLod); }).back().mesh.triangles.size();
+    lod4 = timed(lods, [&] { return rock::coarser_levels(mesh, p, rock::kMaxLod); }).back().mesh.triangles.size();
     benchmark::DoNotOptimize(
         timed(hull, [&] { return rock::make_collider(mesh, rock::ColliderKind::hull, 64); }).volume);
     benchmark::DoNotOptimize(timed(body, [&] { return rock::rigid_body(mesh, 2700); }).mass);
@@ -190,7 +190,8 @@ void BM_ChipChain(benchmark::State& state) {
   std::vector<double> hierarchy, simplify;
   std::size_t bare_last = 0, ours_last = 0;
   for (auto _ : state) {
-    ours_last = timed(hierarchy, [&] { return rock::rock_lods(mesh, p, rock::kMaxLod); }).back().mesh.triangles.size();
+    ours_last =
+        timed(hierarchy, [&] { return rock::coarser_levels(mesh, p, rock::kMaxLod); }).back().mesh.triangles.size();
     bare_last = timed(simplify, [&] {
       std::vector<float> xyz;
       for (const rock::Vec3& v : mesh.positions) xyz.insert(xyz.end(), {float(v.x), float(v.y), float(v.z)});

@@ -120,10 +120,9 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
     }
   } else if (params.lods) {
     // Level 0 is `mesh` itself; the file carries the coarser ones beside it.
-    const std::vector<LodLevel> chain = rock_lods(mesh, params, kMaxLod - params.lod);
-    for (std::size_t i = 1; i < chain.size(); ++i) {
-      out.info.lods.push_back(make_vertex_buffer(chain[i].mesh, params.normals, params.mix, nullptr, order));
-      out.lod_errors.push_back(chain[i].error);
+    for (const LodLevel& level : coarser_levels(mesh, params, kMaxLod - params.lod)) {
+      out.info.lods.push_back(make_vertex_buffer(level.mesh, params.normals, params.mix, nullptr, order));
+      out.lod_errors.push_back(level.error);
     }
   }
   if (params.collider != ColliderKind::none) {

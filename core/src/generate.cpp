@@ -76,6 +76,12 @@ bool levels_from_hierarchy(const Params& params) {
 }
 
 std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int levels) {
+  std::vector<LodLevel> chain{{full, 0}};
+  for (LodLevel& level : coarser_levels(full, params, levels)) chain.push_back(std::move(level));
+  return chain;
+}
+
+std::vector<LodLevel> coarser_levels(const Mesh& full, const Params& params, int levels) {
   // A chipped rock's feature edges do not survive collapses; its simplified faces meet at 30° or more.
   const double crease = params.normals != Normals::smooth ? 180 : params.method == Method::chip ? 30 : params.crease;
   // A subdivided rock is its own hierarchy (rock/lod.hpp); the simplifier takes the rest. The
@@ -85,17 +91,19 @@ std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int leve
                          ? full.triangles.size() == triangle_count(params)
                          : full.triangles.size() % (std::size_t{1} << (2 * params.subdivisions)) == 0;
   if (levels_from_hierarchy(params) && whole && levels <= kMaxLod)
-    return hierarchy_chain(
+    return hierarchy_levels_of(
         full, levels, crease,
         params.method == Method::inflate ? shared_chain_topology(params.base, params.iterations) : nullptr);
-  return lod_chain(full, levels, crease);
+  std::vector<LodLevel> chain = lod_chain(full, levels, crease);
+  chain.erase(chain.begin());  // level 0, the simplifier's start
+  return chain;
 }
 
 Mesh generate(const Params& params) {
   assert(!validate(params) && "generate() needs valid Params: call parse_params() or validate() first");
   Mesh mesh = full_rock(params);
   if (params.lod == 0) return mesh;
-  return std::move(rock_lods(mesh, params, params.lod)[static_cast<std::size_t>(params.lod)].mesh);
+  return std::move(coarser_levels(mesh, params, params.lod).back().mesh);
 }
 
 }  // namespace rock

@@ -161,8 +161,8 @@ std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, int levels) {
   return out;
 }
 
-ChainTopology chain_topology(const std::vector<Triangle>& full, std::size_t vertex_count, bool adjacency) {
-  LevelTriangles made = level_triangles(full, vertex_count, kMaxLod);
+ChainTopology chain_topology(const std::vector<Triangle>& full, std::size_t vertex_count, bool adjacency, int levels) {
+  LevelTriangles made = level_triangles(full, vertex_count, levels);
   ChainTopology out;
   out.steps = std::move(made.steps);
   std::vector<std::uint32_t> remap(vertex_count, kNone);
@@ -196,20 +196,28 @@ const ChainTopology* shared_chain_topology(Base base, int iterations) {
   std::call_once(slot.made, [&] {
     const std::vector<Triangle> triangles = inflation_triangles(base, iterations);
     // A closed genus-0 triangle mesh: V − E + F = 2 with E = 3F/2.
-    slot.value = std::make_unique<const ChainTopology>(chain_topology(triangles, triangles.size() / 2 + 2, true));
+    slot.value =
+        std::make_unique<const ChainTopology>(chain_topology(triangles, triangles.size() / 2 + 2, true, kMaxLod));
   });
   return slot.value.get();
 }
 
 std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees,
                                       const ChainTopology* topology) {
+  std::vector<LodLevel> chain{{full, 0}};
+  for (LodLevel& level : hierarchy_levels_of(full, levels, crease_degrees, topology)) chain.push_back(std::move(level));
+  return chain;
+}
+
+std::vector<LodLevel> hierarchy_levels_of(const Mesh& full, int levels, double crease_degrees,
+                                          const ChainTopology* topology) {
   ChainTopology own;
   if (!topology) {
-    own = chain_topology(full.triangles, full.positions.size(), crease_degrees < 180);
+    own = chain_topology(full.triangles, full.positions.size(), crease_degrees < 180, levels);
     topology = &own;
   }
   const double extent = longest_extent(full);
-  std::vector<LodLevel> chain{{full, 0}};
+  std::vector<LodLevel> chain;
   double error = 0;
   for (int n = 1; n <= levels; ++n) {
     if (n % 2 == 1) error += step_detail(full, topology->steps[static_cast<std::size_t>(n / 2)], extent);
@@ -217,7 +225,9 @@ std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double creas
     LodLevel out{{}, error};
     out.mesh.positions.resize(level.vertices.size());
     for (std::size_t v = 0; v < level.vertices.size(); ++v) out.mesh.positions[v] = full.positions[level.vertices[v]];
-    out.mesh.triangles = level.triangles;
+    // A topology made here is the level's own: its triangles move instead of being copied.
+    out.mesh.triangles =
+        topology == &own ? std::move(own.levels[static_cast<std::size_t>(n - 1)].triangles) : level.triangles;
     out.mesh.creases = level.neighbours.empty() ? crease_edges(out.mesh, crease_degrees)
                                                 : crease_edges(out.mesh, crease_degrees, level.neighbours);
     chain.push_back(std::move(out));

@@ -15,11 +15,14 @@
 namespace rock {
 
 // Preconditions: validate(params) succeeded (parse_params guarantees it); asserted in debug builds.
-// With lod > 0 it is level `lod` of rock_lods() of the full rock.
+// With lod > 0 it is level `lod` of coarser_levels() of the full rock.
 Mesh generate(const Params& params);
 
-// Levels 0 … `levels` of the rock whose full mesh (lod=0) is `full`, made as generate() makes
-// them: the same bytes as asking for each level on its own.
+// Levels 1 … `levels` of the rock whose full mesh (lod=0) is `full`, made as generate() makes
+// them: the same bytes as asking for each level on its own. Level 0 is `full` itself, not copied.
+std::vector<LodLevel> coarser_levels(const Mesh& full, const Params& params, int levels);
+
+// Levels 0 … `levels`: a copy of `full`, then coarser_levels().
 std::vector<LodLevel> rock_lods(const Mesh& full, const Params& params, int levels);
 
 // Whether rock_lods() takes every level of such a rock from its subdivision hierarchy (inflation

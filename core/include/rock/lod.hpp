@@ -56,12 +56,16 @@ struct ChainTopology {
     std::vector<Triangle> triangles;
     std::vector<std::uint32_t> neighbours;  // edge_neighbours (rock/topology.hpp), for the creases; or empty
   };
-  std::vector<Level> levels;                                     // 1 … kMaxLod
+  std::vector<Level> levels;                                     // 1, 2 …
   std::vector<std::vector<std::array<std::uint32_t, 3>>> steps;  // steps[k]: (a, b, m) of each edge once
 };
-ChainTopology chain_topology(const std::vector<Triangle>& full, std::size_t vertex_count, bool adjacency);
+ChainTopology chain_topology(const std::vector<Triangle>& full, std::size_t vertex_count, bool adjacency,
+                             int levels);  // levels 1 … `levels`
 std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees,
                                       const ChainTopology* topology = nullptr);
+// Its levels 1 … `levels` alone (level 0, `full`, is not copied).
+std::vector<LodLevel> hierarchy_levels_of(const Mesh& full, int levels, double crease_degrees,
+                                          const ChainTopology* topology = nullptr);
 
 // An inflated rock's chain topology depends on its base and iterations alone (its levels are the
 // same for every seed): made once per process and shared, like its subdivision, up to
