@@ -1021,8 +1021,8 @@ components:
                 method: {type: string, enum: [inflate, chip]}
                 iterations: {type: integer, description: method=inflate}
                 subdivisions: {type: integer, description: method=chip}
-                triangles_at_most: {type: integer, description: Exact for inflation; a bound for chipping.}
-                preview: {type: string, format: uri}
+                triangles: {type: integer, description: "Exact, but for a chipped rock's odd level of detail (about)."}
+                preview: {type: string, format: uri, description: "Only where the server draws a rock that large (--max-triangles; a chipped rock's by the bound of its parameters)."}
         links:
           type: object
           description: With textures > 0 there is no obj link (OBJ has no place for the maps).

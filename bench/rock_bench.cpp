@@ -479,7 +479,7 @@ void BM_HighToLow(benchmark::State& state) {
     start = end + 1;
   }
   const rock::Params p = rock::parse_params(raw).value();
-  const rock::Params source_params = rock::bake_source(p).value();
+  const rock::Params source_params = rock::bake_source(p, rock::generate(p).triangles.size())->params;
   rock::Mesh mesh, source;
   std::vector<double> served_ms, source_ms, transfer_ms, bake_ms, analytic_ms;
   for (auto _ : state) {

@@ -34,7 +34,12 @@ Params rock_of(const char* text, std::vector<RawParam> raw) {
 
 TEST(BakeSource, IsTheSameRockAtLevelZeroAsFineAsTheMapCanShow) {
   // At most one triangle per two texels: 1024² → 524,288, so an icosahedron at iterations 7.
-  const auto source = [](std::vector<RawParam> raw) { return bake_source(test::parsed(std::move(raw))); };
+  const auto source = [](std::vector<RawParam> raw) -> std::optional<Params> {
+    const Params p = test::parsed(std::move(raw));
+    const auto s = bake_source(p, generate(p).triangles.size());
+    if (s) EXPECT_LE(s->triangles, bake_source_triangles_at_most(p));
+    return s ? std::optional<Params>(s->params) : std::nullopt;
+  };
   auto s = source({{"iterations", "4"}, {"textures", "1024"}});
   ASSERT_TRUE(s);
   EXPECT_EQ(s->iterations, 7);
@@ -51,10 +56,15 @@ TEST(BakeSource, IsTheSameRockAtLevelZeroAsFineAsTheMapCanShow) {
   ASSERT_TRUE(s);
   EXPECT_EQ(s->iterations, 7);
   EXPECT_EQ(s->lod, 0);
-  s = source({{"preset", "eroded"}, {"textures", "1024"}});  // chipping refines its subdivisions
+  // Chipping refines its subdivisions, counting the rock's own triangles: eroded's 21,440 at
+  // subdivisions 2 are 343,040 at 4 (within 524,288), block's 14,176 are 56,704 at 3 (within
+  // 131,072) and 226,816 at 4 (not).
+  s = source({{"preset", "eroded"}, {"textures", "1024"}});
   ASSERT_TRUE(s);
-  EXPECT_GT(s->subdivisions, 2);
-  EXPECT_LE(triangle_count(*s), 524288u);
+  EXPECT_EQ(s->subdivisions, 4);
+  s = source({{"preset", "block"}, {"textures", "512"}});
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->subdivisions, 3);
   EXPECT_FALSE(source({{"iterations", "4"}}));  // no maps, no bake
 }
 
@@ -119,9 +129,14 @@ TEST(NormalTransfer, OfTheFinerRockOntoACoarserLevelCarriesTheDetailItCannotHold
         "preset=talus iterations=4 seed=7", "preset=eroded lod=1 seed=4", "preset=shard lod=2 seed=9"}) {
     SCOPED_TRACE(rock);
     const Params p = rock_of(rock, {{"textures", "512"}});
-    const auto s = bake_source(p);
+    const Mesh mesh = generate(p);
+    const auto s = bake_source(p, mesh.triangles.size());
     ASSERT_TRUE(s);
-    const Mesh mesh = generate(p), source = generate(*s);
+    const Mesh source = generate(s->params);
+    if (p.method == Method::chip && p.lod % 2 == 1)  // level 0's count from an odd level: about
+      EXPECT_NEAR(double(s->triangles) / double(source.triangles.size()), 1, 0.05);
+    else
+      EXPECT_EQ(source.triangles.size(), s->triangles);
     ASSERT_GT(source.triangles.size(), 3 * mesh.triangles.size() / 2);
     const UvAtlas atlas = *prepare_rock(mesh, p).atlas;
     const TexelNormals normals = transfer_normals(mesh, atlas, source);
@@ -158,10 +173,10 @@ TEST(NormalTransfer, FindsTheSourceAtEveryTexelOfEveryRock) {
   for (const std::string& rock : rocks) {
     SCOPED_TRACE(rock);
     const Params p = rock_of(rock.c_str(), {{"textures", "512"}, {"seed", "11"}});
-    const auto s = bake_source(p);
-    if (!s) continue;
     const Mesh mesh = generate(p);
-    const TexelNormals normals = transfer_normals(mesh, *prepare_rock(mesh, p).atlas, generate(*s));
+    const auto s = bake_source(p, mesh.triangles.size());
+    if (!s) continue;
+    const TexelNormals normals = transfer_normals(mesh, *prepare_rock(mesh, p).atlas, generate(s->params));
     EXPECT_EQ(normals.missed, 0u);
   }
 }

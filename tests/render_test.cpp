@@ -402,7 +402,7 @@ TEST_F(Render, NormalMapOfACoarserLevelDecodesToTheFinerRocksNormals) {
     const std::vector<RawParam> raw = {{"preset", "boulder"}, {"seed", "6"}, {"lod", lod}, {"textures", "512"}};
     const auto p = parse_params(raw);
     ASSERT_TRUE(p) << p.error().detail;
-    const Mesh mesh = generate(p.value()), source = generate(bake_source(p.value()).value());
+    const Mesh mesh = generate(p.value()), source = generate(bake_source(p.value(), mesh.triangles.size())->params);
     const PreparedRock rock = prepare_rock(mesh, p.value());
     auto detail = std::make_shared<const TexelNormals>(transfer_normals(mesh, *rock.atlas, source));
     BakeParams bake = bake_params(p.value());
@@ -499,7 +499,7 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
   };
   const Case cases[] = {
       {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x3667a6b49cdab6efull},  // baked from iterations 5
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x25e2c69cef7fd650ull},
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xac818e13ac03a48cull},
       {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x3987359a858aacc4ull},
       // Levels baked from level 0: a chipped one and an inflated one with facets and cracks.
       {{{"preset", "eroded"}, {"seed", "26"}, {"lod", "1"}, {"textures", "256"}}, 0x242eaa8a42e3831full},

@@ -152,8 +152,8 @@ std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& 
   if (!rock.atlas) return encode(rock.vb, params.format, rock.info);  // OBJ has no place for maps
   auto vb = std::make_shared<const VertexBuffer>(std::move(rock.vb));
   std::shared_ptr<const TexelNormals> detail;
-  if (const std::optional<Params> source = bake_source(params))
-    detail = std::make_shared<const TexelNormals>(transfer_normals(mesh, *rock.atlas, generate(*source)));
+  if (const std::optional<BakeSource> source = bake_source(params, mesh.triangles.size()))
+    detail = std::make_shared<const TexelNormals>(transfer_normals(mesh, *rock.atlas, generate(source->params)));
   auto maps = baker.bake(mesh, vb, *rock.atlas, params, std::move(detail));
   if (!maps) return std::nullopt;
   rock.info.textures = std::move(*maps);

@@ -9,25 +9,51 @@
 
 namespace rock {
 
-std::optional<Params> bake_source(const Params& served) {
-  const int pixels = texture_pixels(served.textures);
-  if (pixels == 0) return std::nullopt;
-  const std::uint64_t most = std::min<std::uint64_t>(std::uint64_t(pixels) * pixels / 2, kMaxBakeSourceTriangles);
+namespace {
+
+// The finer rock's parameters and triangles: level 0 of `served` refined while it has at most
+// `most` triangles, counting from `level0` (level 0's triangles) for chipping, whose count the
+// parameters only bound; inflation's count is exact.
+std::pair<Params, std::uint64_t> refined(const Params& served, std::uint64_t level0, std::uint64_t most) {
   Params source = served;
   source.lod = 0;
   source.lods = false;
-  int& resolution = served.method == Method::chip ? source.subdivisions : source.iterations;
-  const int finest = served.method == Method::chip ? 4 : 8;  // the schema's ranges
-  bool finer = false;
-  while (resolution < finest) {
-    Params next = source;
-    ++(served.method == Method::chip ? next.subdivisions : next.iterations);
-    if (triangle_count(next) > most) break;
-    source = next;
-    finer = true;
+  const bool chip = served.method == Method::chip;
+  int& resolution = chip ? source.subdivisions : source.iterations;
+  const int finest = chip ? 4 : 8;  // the schema's ranges
+  std::uint64_t triangles = chip ? level0 : triangle_count(source);
+  while (resolution < finest && triangles * 4 <= most) {
+    ++resolution;
+    triangles *= 4;
   }
-  if (!finer && served.lod == 0) return std::nullopt;
-  return source;
+  return {source, triangles};
+}
+
+std::uint64_t most_source_triangles(const Params& served) {
+  const auto pixels = static_cast<std::uint64_t>(texture_pixels(served.textures));
+  return std::min<std::uint64_t>(pixels * pixels / 2, kMaxBakeSourceTriangles);
+}
+
+}  // namespace
+
+std::optional<BakeSource> bake_source(const Params& served, std::uint64_t served_triangles) {
+  if (texture_pixels(served.textures) == 0) return std::nullopt;
+  // A level's triangles are about level 0's over 2^lod.
+  const std::uint64_t level0 = served_triangles << std::max(served.lod, 0);
+  const auto [source, triangles] = refined(served, level0, most_source_triangles(served));
+  if (served.lod == 0 && source.iterations == served.iterations && source.subdivisions == served.subdivisions)
+    return std::nullopt;
+  return BakeSource{source, triangles};
+}
+
+std::uint64_t bake_source_triangles_at_most(const Params& served) {
+  if (texture_pixels(served.textures) == 0) return 0;
+  Params level0 = served;
+  level0.lod = 0;
+  if (served.method == Method::inflate)  // exact
+    return refined(served, triangle_count(level0), most_source_triangles(served)).second;
+  // Refined, it has at most `most`; else it is level 0, within the parameters' bound.
+  return std::max(most_source_triangles(served), triangle_count(level0));
 }
 
 namespace {

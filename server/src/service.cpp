@@ -115,8 +115,8 @@ void send_body(const httplib::Request& req, httplib::Response& res, RequestScope
 
 // The finer rock a textured rock's normal map is baked from, as work (none without one).
 std::size_t bake_source_work(const rock::Params& params) {
-  const std::optional<rock::Params> source = rock::bake_source(params);
-  return source ? work_estimate(rock::triangle_count(*source), Work::bake_source) : 0;
+  const std::uint64_t triangles = rock::bake_source_triangles_at_most(params);
+  return triangles > 0 ? work_estimate(triangles, Work::bake_source) : 0;
 }
 
 // rockd's texture baker: the bake on a render thread of the pool, waiting at most `wait`. The
@@ -560,16 +560,18 @@ RockService::Outcome RockService::rock_metadata(const RockRequest& rock, const r
                   {"texels_per_metre", atlas.texels_per_metre}, {"padding_texels", atlas.padding_texels}};
     // The finer rock the normal map is baked from (rock/normal_transfer.hpp); none when it is
     // this mesh itself. Its preview is what the maps show.
-    if (const std::optional<rock::Params> source = rock::bake_source(params)) {
-      rock::Params shown = *source;
+    if (const std::optional<rock::BakeSource> source = rock::bake_source(params, mesh.triangles.size())) {
+      rock::Params shown = source->params;
       shown.textures = rock::TextureSize::none;
       const std::string sq = canonical_query(shown);
+      const bool chip = shown.method == rock::Method::chip;
       j["atlas"]["normal_map_source"] = {
-          {"method", rock::to_string(source->method)},
-          {source->method == rock::Method::chip ? "subdivisions" : "iterations",
-           source->method == rock::Method::chip ? source->subdivisions : source->iterations},
-          {"triangles_at_most", rock::triangle_count(*source)},
-          {"preview", base + "/rock/preview.png?" + sq}};
+          {"method", rock::to_string(shown.method)},
+          {chip ? "subdivisions" : "iterations", chip ? shown.subdivisions : shown.iterations},
+          {"triangles", source->triangles}};
+      // Its preview, where this server draws rocks that large (a chipped rock's by its bound).
+      if (rock::triangle_count(shown) <= config_.max_triangles)
+        j["atlas"]["normal_map_source"]["preview"] = base + "/rock/preview.png?" + sq;
     } else {
       j["atlas"]["normal_map_source"] = nullptr;
     }

@@ -79,6 +79,7 @@ try {
     // the same rock, finer), else of the rock itself.
     const meta = await (await fetch('/rock.json?' + rock)).json();
     const source = meta.atlas && meta.atlas.normal_map_source;
+    if (source && !source.preview) throw new Error(rock + ': the rock its maps are baked from has no preview here');
     const reference = source ? new URL(source.preview).search.slice(1)
                              : rock.replace(/&compress=\w+/, '').replace(/&lods=\w+/, '');
     const preview = new Image();
@@ -115,8 +116,11 @@ try {
 
   const save = (name, url) => fs.writeFileSync(`${out}-${name}.png`, Buffer.from(url.split(',')[1], 'base64'));
   const lines = [];
-  for (const rock of ['seed=5&iterations=5&normals=mix&mix=1', 'preset=block&seed=3&normals=mix&mix=1&material=sandstone']) {
-    const textured = await compare(rock + '&textures=1024');
+  // The block at 512²: its maps then come from subdivisions 3, whose preview the server draws
+  // (at 1024² they come from subdivisions 4, which the parameters' bound puts over --max-triangles).
+  for (const [rock, pixels] of [['seed=5&iterations=5&normals=mix&mix=1', 1024],
+                                ['preset=block&seed=3&normals=mix&mix=1&material=sandstone', 512]]) {
+    const textured = await compare(rock + '&textures=' + pixels);
     const flat = await compare(rock);
     const name = rock.split('&')[0].replace('=', '-');
     save(`${name}-three`, textured.three);

@@ -36,9 +36,19 @@ inline constexpr std::uint64_t kMaxBakeSourceTriangles = 1310720;
 // further (iterations for inflation, subdivisions for chipping) while the finer rock has at most
 // one triangle per two texels of the map (finer than that a texel could not show it) and at most
 // kMaxBakeSourceTriangles. nullopt when that is the served mesh itself (level 0, no finer step
-// fits): its own normals and the analytic bump are then the whole bake. A function of the
-// parameters alone, so the bytes are the same on every server.
-std::optional<Params> bake_source(const Params& served);
+// fits): its own normals and the analytic bump are then the whole bake. `served_triangles`, the
+// served mesh's, counts a chipped rock (whose triangles the parameters only bound: level 0 has
+// about served_triangles · 2^lod); inflation's counts are exact. A function of the parameters
+// alone (the served mesh is), so the bytes are the same on every server.
+struct BakeSource {
+  Params params;
+  std::uint64_t triangles = 0;  // exact, but for a chipped rock's odd level (about)
+};
+std::optional<BakeSource> bake_source(const Params& served, std::uint64_t served_triangles);
+
+// At most how many triangles bake_source's rock has, from the parameters alone (for budgets,
+// before the served mesh exists); 0 without textures.
+std::uint64_t bake_source_triangles_at_most(const Params& served);
 
 struct TexelNormals {
   int size = 0;  // texels per side, the atlas's
