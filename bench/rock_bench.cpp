@@ -416,17 +416,25 @@ void BM_Atlas(benchmark::State& state) {
 }
 BENCHMARK(BM_Atlas)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// A GL context and renderer for a benchmark, or the benchmark skipped with GL's reason.
+struct BenchGl {
+  std::unique_ptr<rock::render::GlContext> context;
+  std::unique_ptr<rock::render::MeshRenderer> renderer;
+  explicit BenchGl(benchmark::State& state) {
+    std::string error;
+    context = rock::render::GlContext::create(&error);
+    if (context) renderer = rock::render::MeshRenderer::create(&error);
+    if (!renderer) state.SkipWithError(("no GL: " + error).c_str());
+  }
+};
+
 // Baking all three maps (texture_bake.hpp) at range(1)² for the rock of BM_Atlas range(0), on
 // whatever GL the machine has: p50 over 5 bakes of the draw, readback and dilation (the bake),
 // and of the PNG encoding of the three maps, after one bake that warms the shader up.
 void BM_Bake(benchmark::State& state) {
-  std::string error;
-  auto context = rock::render::GlContext::create(&error);
-  auto renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
-  if (!renderer) {
-    state.SkipWithError(("no GL: " + error).c_str());
-    return;
-  }
+  const BenchGl gl(state);
+  if (!gl.renderer) return;
+  rock::render::MeshRenderer* renderer = gl.renderer.get();
   const int size = static_cast<int>(state.range(1));
   const rock::Params p = textured_rock(state.range(0), size);
   const rock::Mesh mesh = rock::generate(p);
@@ -463,13 +471,9 @@ BENCHMARK(BM_Bake)->ArgsProduct({{0, 1}, {1024, 2048}})->Iterations(1)->Unit(ben
 // self at iterations 7); 1: preset=boulder lod=2 (level 2 from level 0, subdivided twice more);
 // 2: preset=talus iterations=4.
 void BM_HighToLow(benchmark::State& state) {
-  std::string error;
-  auto context = rock::render::GlContext::create(&error);
-  auto renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
-  if (!renderer) {
-    state.SkipWithError(("no GL: " + error).c_str());
-    return;
-  }
+  const BenchGl gl(state);
+  if (!gl.renderer) return;
+  rock::render::MeshRenderer* renderer = gl.renderer.get();
   const char* cases[] = {"seed=104 iterations=4", "preset=boulder lod=2", "preset=talus iterations=4"};
   std::vector<rock::RawParam> raw{{"textures", "1024"}};
   std::string text = cases[state.range(0)];
@@ -516,13 +520,9 @@ BENCHMARK(BM_HighToLow)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMilli
 // transfer, bake, PNG, GLB) for seed=range(0)… at 1024², p50 of 5 warm runs, with the baker's
 // own parts.
 void BM_TexturedRock(benchmark::State& state) {
-  std::string error;
-  auto context = rock::render::GlContext::create(&error);
-  auto renderer = context ? rock::render::MeshRenderer::create(&error) : nullptr;
-  if (!renderer) {
-    state.SkipWithError(("no GL: " + error).c_str());
-    return;
-  }
+  const BenchGl gl(state);
+  if (!gl.renderer) return;
+  rock::render::MeshRenderer* renderer = gl.renderer.get();
   std::vector<double> total, draw, png;
   rock::render::RendererBaker baker(*renderer);
   for (auto _ : state)
