@@ -157,6 +157,34 @@ TEST(Lod, TexturedLevelsShareLevelZerosAtlasAndNeverCrossASeam) {
   EXPECT_LE(folded * 100, triangles);  // at most 1 % drawn with a mirrored texture
 }
 
+// An inflated rock one step deeper than the shared topologies takes its levels from theirs:
+// the same levels, bit for bit, as the chain made from its own triangles, for every base, with
+// and without creases, and for fewer levels.
+TEST(Lod, ADeepRocksLevelsFromTheSharedTopologiesAreItsOwn) {
+  for (const char* base : {"tetra", "octa", "icosa", "cube"})
+    for (const char* crease : {"180", "40"}) {
+      SCOPED_TRACE(testing::Message() << base << " crease " << crease);
+      const Params p = test::parsed({{"base", base},
+                                     {"iterations", std::to_string(kSharedChainIterations + 1)},
+                                     {"crease", crease},
+                                     {"relief", "0.02"},
+                                     {"seed", "3"}});
+      const Mesh full = generate(p);
+      const double degrees = std::stod(crease);
+      for (int levels : {kMaxLod, 1, 3}) {
+        const auto shared = deep_inflation_levels(full, p.base, levels, degrees);
+        const auto own = hierarchy_levels_of(full, levels, degrees);
+        ASSERT_EQ(shared.size(), own.size());
+        for (std::size_t n = 0; n < own.size(); ++n) {
+          EXPECT_EQ(shared[n].mesh.positions, own[n].mesh.positions) << "level " << n + 1;
+          EXPECT_EQ(shared[n].mesh.triangles, own[n].mesh.triangles) << "level " << n + 1;
+          EXPECT_EQ(shared[n].mesh.creases, own[n].mesh.creases) << "level " << n + 1;
+          EXPECT_EQ(shared[n].error, own[n].error) << "level " << n + 1;
+        }
+      }
+    }
+}
+
 // lod=n asks for level n alone: the same mesh as the chain's, in the key, in any format.
 TEST(Lod, TheLodParameterIsTheChainsLevel) {
   const Params full = test::parsed({{"seed", "4"}});

@@ -63,8 +63,7 @@ std::vector<Triangle> coarser(const std::vector<Triangle>& fine) {
 // a–b, the corner of t's centre child 4t + 3 on that edge. Each output triangle's own triangle
 // among `coarse` goes to `from`.
 std::vector<Triangle> split_pairs(const std::vector<Triangle>& coarse, const std::vector<Triangle>& finer,
-                                  std::size_t vertex_count, std::vector<std::uint32_t>& from) {
-  const std::vector<std::uint32_t> partner = pair_triangles(coarse, vertex_count);
+                                  const std::vector<std::uint32_t>& partner, std::vector<std::uint32_t>& from) {
   std::vector<Triangle> out;
   out.reserve(2 * coarse.size());
   from.clear();
@@ -137,7 +136,8 @@ LevelTriangles level_triangles(const std::vector<Triangle>& full, std::size_t ve
     const std::vector<Triangle>& coarse = at(k);
     std::vector<std::uint32_t> from(coarse.size());
     for (std::uint32_t t = 0; t < from.size(); ++t) from[t] = t;
-    out.triangles.push_back(n % 2 == 0 ? coarse : split_pairs(coarse, at(k - 1), vertex_count, from));
+    out.triangles.push_back(n % 2 == 0 ? coarse
+                                       : split_pairs(coarse, at(k - 1), pair_triangles(coarse, vertex_count), from));
     // A triangle's ancestor j steps up is its index over 4^j (children are made 4t … 4t + 3).
     for (std::uint32_t& t : from) t >>= 2 * (deepest - k);
     out.origin.push_back(std::move(from));
@@ -161,27 +161,83 @@ std::vector<HierarchyLevel> hierarchy_levels(const Mesh& full, int levels) {
   return out;
 }
 
+namespace {
+
+// A level over the vertices it uses, in first use: `remap` (level 0's size, all kNone) is
+// scratch, left all kNone again.
+ChainTopology::Level compact_level(std::vector<Triangle> triangles, bool adjacency, std::vector<std::uint32_t>& remap) {
+  ChainTopology::Level level;
+  for (Triangle& t : triangles)
+    for (std::uint32_t& c : t) {
+      std::uint32_t& v = remap[c];
+      if (v == kNone) {
+        v = static_cast<std::uint32_t>(level.vertices.size());
+        level.vertices.push_back(c);
+      }
+      c = v;
+    }
+  for (std::uint32_t v : level.vertices) remap[v] = kNone;
+  if (adjacency) level.neighbours = edge_neighbours(triangles, level.vertices.size());
+  level.triangles = std::move(triangles);
+  return level;
+}
+
+// Level `level` of `full` as a mesh: its positions gathered, its triangles (moved from a level
+// made for this rock alone), its creases.
+LodLevel level_mesh(const Mesh& full, const ChainTopology::Level& level, std::vector<Triangle> triangles,
+                    double crease_degrees, double error) {
+  LodLevel out{{}, error};
+  out.mesh.positions.resize(level.vertices.size());
+  for (std::size_t v = 0; v < level.vertices.size(); ++v) out.mesh.positions[v] = full.positions[level.vertices[v]];
+  out.mesh.triangles = std::move(triangles);
+  out.mesh.creases = level.neighbours.empty() ? crease_edges(out.mesh, crease_degrees)
+                                              : crease_edges(out.mesh, crease_degrees, level.neighbours);
+  return out;
+}
+LodLevel level_mesh(const Mesh& full, const ChainTopology::Level& shared, double crease_degrees, double error) {
+  return level_mesh(full, shared, shared.triangles, crease_degrees, error);
+}
+LodLevel level_mesh(const Mesh& full, ChainTopology::Level&& own, double crease_degrees, double error) {
+  std::vector<Triangle> triangles = std::move(own.triangles);
+  return level_mesh(full, own, std::move(triangles), crease_degrees, error);
+}
+
+// The subdivision of `base` at `iterations` (≤ kSharedChainIterations) as a level of a rock one
+// step deeper, with its triangles' matching: what that rock's levels 1 and 2 share with every
+// rock of its base and depth.
+struct SharedStep {
+  ChainTopology::Level level;
+  std::vector<Triangle> triangles;  // as the subdivision numbers its vertices
+  std::vector<std::uint32_t> partner;
+};
+const SharedStep& shared_step(Base base, int iterations) {
+  struct Slot {
+    std::once_flag made;
+    std::unique_ptr<const SharedStep> value;
+  };
+  static Slot slots[4][kSharedChainIterations + 1];
+  Slot& slot = slots[static_cast<int>(base)][iterations];
+  std::call_once(slot.made, [&] {
+    auto step = std::make_unique<SharedStep>();
+    step->triangles = inflation_triangles(base, iterations);
+    const std::size_t vertices = step->triangles.size() / 2 + 2;  // genus 0: V − E + F = 2, E = 3F/2
+    std::vector<std::uint32_t> remap(vertices, kNone);
+    step->level = compact_level(step->triangles, true, remap);
+    step->partner = pair_triangles(step->triangles, vertices);
+    slot.value = std::move(step);
+  });
+  return *slot.value;
+}
+
+}  // namespace
+
 ChainTopology chain_topology(const std::vector<Triangle>& full, std::size_t vertex_count, bool adjacency, int levels) {
   LevelTriangles made = level_triangles(full, vertex_count, levels);
   ChainTopology out;
   out.steps = std::move(made.steps);
   std::vector<std::uint32_t> remap(vertex_count, kNone);
-  for (std::vector<Triangle>& triangles : made.triangles) {
-    ChainTopology::Level level;
-    for (Triangle& t : triangles)
-      for (std::uint32_t& c : t) {
-        std::uint32_t& v = remap[c];
-        if (v == kNone) {
-          v = static_cast<std::uint32_t>(level.vertices.size());
-          level.vertices.push_back(c);
-        }
-        c = v;
-      }
-    for (std::uint32_t v : level.vertices) remap[v] = kNone;
-    if (adjacency) level.neighbours = edge_neighbours(triangles, level.vertices.size());
-    level.triangles = std::move(triangles);
-    out.levels.push_back(std::move(level));
-  }
+  for (std::vector<Triangle>& triangles : made.triangles)
+    out.levels.push_back(compact_level(std::move(triangles), adjacency, remap));
   return out;
 }
 
@@ -221,17 +277,33 @@ std::vector<LodLevel> hierarchy_levels_of(const Mesh& full, int levels, double c
   double error = 0;
   for (int n = 1; n <= levels; ++n) {
     if (n % 2 == 1) error += step_detail(full, topology->steps[static_cast<std::size_t>(n / 2)], extent);
-    const ChainTopology::Level& level = topology->levels[static_cast<std::size_t>(n - 1)];
-    LodLevel out{{}, error};
-    out.mesh.positions.resize(level.vertices.size());
-    for (std::size_t v = 0; v < level.vertices.size(); ++v) out.mesh.positions[v] = full.positions[level.vertices[v]];
     // A topology made here is the level's own: its triangles move instead of being copied.
-    out.mesh.triangles =
-        topology == &own ? std::move(own.levels[static_cast<std::size_t>(n - 1)].triangles) : level.triangles;
-    out.mesh.creases = level.neighbours.empty() ? crease_edges(out.mesh, crease_degrees)
-                                                : crease_edges(out.mesh, crease_degrees, level.neighbours);
-    chain.push_back(std::move(out));
+    const auto i = static_cast<std::size_t>(n - 1);
+    chain.push_back(topology == &own ? level_mesh(full, std::move(own.levels[i]), crease_degrees, error)
+                                     : level_mesh(full, topology->levels[i], crease_degrees, error));
   }
+  return chain;
+}
+
+std::vector<LodLevel> deep_inflation_levels(const Mesh& full, Base base, int levels, double crease_degrees) {
+  // One step deeper than the shared topologies: level 1 is the shared step one coarser with its
+  // pairs split at this rock's own midpoints, level 2 that step itself, levels 3 and 4 the
+  // shared chain's 1 and 2 (the same vertices: a subdivision numbers the coarser ones first).
+  if (levels <= 0) return {};
+  const int iterations = kSharedChainIterations + 1;
+  const SharedStep& step = shared_step(base, iterations - 1);
+  const ChainTopology& coarser_chain = *shared_chain_topology(base, iterations - 1);
+  const double extent = longest_extent(full);
+  std::vector<LodLevel> chain;
+  double error = step_detail(full, step_vertices(step.triangles, full.triangles), extent);
+  std::vector<std::uint32_t> from, remap(full.positions.size(), kNone);
+  ChainTopology::Level first =
+      compact_level(split_pairs(step.triangles, full.triangles, step.partner, from), crease_degrees < 180, remap);
+  chain.push_back(level_mesh(full, std::move(first), crease_degrees, error));
+  if (levels >= 2) chain.push_back(level_mesh(full, step.level, crease_degrees, error));
+  if (levels >= 3) error += step_detail(full, coarser_chain.steps[0], extent);
+  for (int n = 3; n <= levels; ++n)
+    chain.push_back(level_mesh(full, coarser_chain.levels[static_cast<std::size_t>(n - 3)], crease_degrees, error));
   return chain;
 }
 
