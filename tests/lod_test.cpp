@@ -172,7 +172,7 @@ TEST(Lod, ADeepRocksLevelsFromTheSharedTopologiesAreItsOwn) {
       const Mesh full = generate(p);
       const double degrees = std::stod(crease);
       for (int levels : {kMaxLod, 1, 3}) {
-        const auto shared = deep_inflation_levels(full, p.base, levels, degrees);
+        const auto shared = inflated_levels(full, p.base, p.iterations, levels, degrees);
         const auto own = hierarchy_levels_of(full, levels, degrees);
         ASSERT_EQ(shared.size(), own.size());
         for (std::size_t n = 0; n < own.size(); ++n) {

@@ -90,13 +90,9 @@ std::vector<LodLevel> coarser_levels(const Mesh& full, const Params& params, int
   const bool whole = params.method == Method::inflate
                          ? full.triangles.size() == triangle_count(params)
                          : full.triangles.size() % (std::size_t{1} << (2 * params.subdivisions)) == 0;
-  if (levels_from_hierarchy(params) && whole && levels <= kMaxLod && params.method == Method::inflate &&
-      params.iterations == kSharedChainIterations + 1)
-    return deep_inflation_levels(full, params.base, levels, crease);
   if (levels_from_hierarchy(params) && whole && levels <= kMaxLod)
-    return hierarchy_levels_of(
-        full, levels, crease,
-        params.method == Method::inflate ? shared_chain_topology(params.base, params.iterations) : nullptr);
+    return params.method == Method::inflate ? inflated_levels(full, params.base, params.iterations, levels, crease)
+                                            : hierarchy_levels_of(full, levels, crease);
   std::vector<LodLevel> chain = lod_chain(full, levels, crease);
   chain.erase(chain.begin());  // level 0, the simplifier's start
   return chain;

@@ -202,6 +202,20 @@ LodLevel level_mesh(const Mesh& full, ChainTopology::Level&& own, double crease_
   return level_mesh(full, own, std::move(triangles), crease_degrees, error);
 }
 
+// What depends on a base solid and a depth alone, made on first use (thread-safe) and kept for
+// the process, like the shared subdivision (rock/inflate.hpp).
+template <class T, class Make>
+const T& shared_per_base(Base base, int iterations, Make make) {
+  struct Slot {
+    std::once_flag made;
+    std::unique_ptr<const T> value;
+  };
+  static Slot slots[4][kSharedChainIterations + 1];
+  Slot& slot = slots[static_cast<int>(base)][iterations];
+  std::call_once(slot.made, [&] { slot.value = std::make_unique<const T>(make()); });
+  return *slot.value;
+}
+
 // The subdivision of `base` at `iterations` (≤ kSharedChainIterations) as a level of a rock one
 // step deeper, with its triangles' matching: what that rock's levels 1 and 2 share with every
 // rock of its base and depth.
@@ -211,22 +225,15 @@ struct SharedStep {
   std::vector<std::uint32_t> partner;
 };
 const SharedStep& shared_step(Base base, int iterations) {
-  struct Slot {
-    std::once_flag made;
-    std::unique_ptr<const SharedStep> value;
-  };
-  static Slot slots[4][kSharedChainIterations + 1];
-  Slot& slot = slots[static_cast<int>(base)][iterations];
-  std::call_once(slot.made, [&] {
-    auto step = std::make_unique<SharedStep>();
-    step->triangles = inflation_triangles(base, iterations);
-    const std::size_t vertices = step->triangles.size() / 2 + 2;  // genus 0: V − E + F = 2, E = 3F/2
+  return shared_per_base<SharedStep>(base, iterations, [&] {
+    SharedStep step;
+    step.triangles = inflation_triangles(base, iterations);
+    const std::size_t vertices = step.triangles.size() / 2 + 2;  // genus 0: V − E + F = 2, E = 3F/2
     std::vector<std::uint32_t> remap(vertices, kNone);
-    step->level = compact_level(step->triangles, true, remap);
-    step->partner = pair_triangles(step->triangles, vertices);
-    slot.value = std::move(step);
+    step.level = compact_level(step.triangles, true, remap);
+    step.partner = pair_triangles(step.triangles, vertices);
+    return step;
   });
-  return *slot.value;
 }
 
 }  // namespace
@@ -243,19 +250,11 @@ ChainTopology chain_topology(const std::vector<Triangle>& full, std::size_t vert
 
 const ChainTopology* shared_chain_topology(Base base, int iterations) {
   if (iterations < 2 || iterations > kSharedChainIterations) return nullptr;
-  struct Slot {
-    std::once_flag made;
-    std::unique_ptr<const ChainTopology> value;
-  };
-  static Slot slots[4][kSharedChainIterations + 1];
-  Slot& slot = slots[static_cast<int>(base)][iterations];
-  std::call_once(slot.made, [&] {
+  return &shared_per_base<ChainTopology>(base, iterations, [&] {
     const std::vector<Triangle> triangles = inflation_triangles(base, iterations);
     // A closed genus-0 triangle mesh: V − E + F = 2 with E = 3F/2.
-    slot.value =
-        std::make_unique<const ChainTopology>(chain_topology(triangles, triangles.size() / 2 + 2, true, kMaxLod));
+    return chain_topology(triangles, triangles.size() / 2 + 2, true, kMaxLod);
   });
-  return slot.value.get();
 }
 
 std::vector<LodLevel> hierarchy_chain(const Mesh& full, int levels, double crease_degrees,
@@ -285,6 +284,8 @@ std::vector<LodLevel> hierarchy_levels_of(const Mesh& full, int levels, double c
   return chain;
 }
 
+namespace {
+
 std::vector<LodLevel> deep_inflation_levels(const Mesh& full, Base base, int levels, double crease_degrees) {
   // One step deeper than the shared topologies: level 1 is the shared step one coarser with its
   // pairs split at this rock's own midpoints, level 2 that step itself, levels 3 and 4 the
@@ -305,6 +306,13 @@ std::vector<LodLevel> deep_inflation_levels(const Mesh& full, Base base, int lev
   for (int n = 3; n <= levels; ++n)
     chain.push_back(level_mesh(full, coarser_chain.levels[static_cast<std::size_t>(n - 3)], crease_degrees, error));
   return chain;
+}
+
+}  // namespace
+
+std::vector<LodLevel> inflated_levels(const Mesh& full, Base base, int iterations, int levels, double crease_degrees) {
+  if (iterations == kSharedChainIterations + 1) return deep_inflation_levels(full, base, levels, crease_degrees);
+  return hierarchy_levels_of(full, levels, crease_degrees, shared_chain_topology(base, iterations));
 }
 
 }  // namespace rock

@@ -29,12 +29,14 @@ std::pair<Params, std::uint64_t> refined(const Params& served, std::uint64_t lev
   return {source, triangles};
 }
 
-std::uint64_t most_source_triangles(const Params& served) {
-  const auto pixels = static_cast<std::uint64_t>(texture_pixels(served.textures));
-  return std::min<std::uint64_t>(pixels * pixels / 2, kMaxBakeSourceTriangles);
-}
+std::uint64_t most_source_triangles(const Params& served) { return bake_source_limit(texture_pixels(served.textures)); }
 
 }  // namespace
+
+std::uint64_t bake_source_limit(int pixels) {
+  const auto side = static_cast<std::uint64_t>(std::max(pixels, 0));
+  return std::min<std::uint64_t>(side * side / 2, kMaxBakeSourceTriangles);
+}
 
 std::optional<BakeSource> bake_source(const Params& served, std::uint64_t served_triangles) {
   if (texture_pixels(served.textures) == 0) return std::nullopt;

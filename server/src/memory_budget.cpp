@@ -14,9 +14,7 @@ namespace rockd {
 std::size_t texture_work(int pixels) { return std::size_t{72} * static_cast<std::size_t>(pixels) * pixels; }
 
 std::uint64_t bake_source_triangles(int pixels, std::uint64_t max_triangles) {
-  const std::uint64_t texels =
-      static_cast<std::uint64_t>(std::max(pixels, 0)) * static_cast<std::uint64_t>(std::max(pixels, 0));
-  return std::max(std::min(texels / 2, rock::kMaxBakeSourceTriangles), max_triangles);
+  return std::max(rock::bake_source_limit(pixels), max_triangles);
 }
 
 std::size_t preview_pixels_work(int width, int height) {

@@ -75,12 +75,13 @@ std::vector<LodLevel> hierarchy_levels_of(const Mesh& full, int levels, double c
 inline constexpr int kSharedChainIterations = 6;
 const ChainTopology* shared_chain_topology(Base base, int iterations);
 
-// hierarchy_levels_of() for an inflated rock at iterations kSharedChainIterations + 1, from the
-// shared topologies one step coarser (its levels 2 … 4 are theirs, and level 1 splits the
-// shared matching of the step one coarser at its own midpoints): the same levels, bit for bit.
-// The shared step costs about 3.5 MB more for an icosahedron (7.7 MB for every base), made when
-// such a rock first asks for levels.
-std::vector<LodLevel> deep_inflation_levels(const Mesh& full, Base base, int levels, double crease_degrees);
+// hierarchy_levels_of() for the whole inflated rock of `base` and `iterations`, from what its
+// base and depth share: the shared chain topology up to kSharedChainIterations; one step deeper,
+// that depth's (the rock's levels 2 … 4 are its levels, over the same vertex ids, and level 1
+// splits the shared matching of the step one coarser at the rock's own midpoints: about 3.5 MB
+// more for an icosahedron, 7.7 MB for every base); deeper still, its own. The same levels, bit
+// for bit, as hierarchy_levels_of() makes from the rock's own triangles.
+std::vector<LodLevel> inflated_levels(const Mesh& full, Base base, int iterations, int levels, double crease_degrees);
 
 // hierarchy_chain()'s levels 1 … `levels` as triangles over `full`'s own vertices, each with its
 // ancestor among the triangles of the coarsest level (⌈levels / 2⌉ steps up): what a textured

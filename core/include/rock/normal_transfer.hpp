@@ -46,6 +46,10 @@ struct BakeSource {
 };
 std::optional<BakeSource> bake_source(const Params& served, std::uint64_t served_triangles);
 
+// The most triangles a finer rock is refined to for maps of `pixels` square: one per two
+// texels, at most kMaxBakeSourceTriangles (a coarser level's own level 0 may be larger).
+std::uint64_t bake_source_limit(int pixels);
+
 // At most how many triangles bake_source's rock has, from the parameters alone (for budgets,
 // before the served mesh exists); 0 without textures.
 std::uint64_t bake_source_triangles_at_most(const Params& served);
