@@ -135,7 +135,12 @@ int main(int argc, char** argv) {
   if (!preview_output.empty()) {
     if (!have_renderer("render a preview")) return 1;
     std::string gl_error;
-    const rock::render::Image image = renderer->render(mesh, preview.value(), nullptr, &gl_error);
+    // A textured rock's preview shows its file's maps (rock/render/preview_params.hpp: draws_maps).
+    const rock::render::Image image =
+        preview.value().draws_maps()
+            ? renderer->render_textured(mesh, *rock::textured_surface(mesh, params), rock::vertex_occlusion(mesh),
+                                        rock::render::bake_params(params), preview.value(), nullptr, &gl_error)
+            : renderer->render(mesh, preview.value(), nullptr, &gl_error);
     if (!gl_error.empty()) {
       std::fprintf(stderr, "rockgen: the preview could not be rendered: %s\n", gl_error.c_str());
       return 1;

@@ -3,7 +3,8 @@
 include(${PROJECT_SOURCE_DIR}/cmake/embed.cmake)
 set(shader_dir ${PROJECT_SOURCE_DIR}/shaders)
 set(embedded_sources)
-foreach(shader rock.vert lighting.glsl materials.glsl material.frag green.frag normals.frag ground.frag bake.vert bake.frag)
+foreach(shader rock.vert lighting.glsl materials.glsl material.frag green.frag normals.frag ground.frag bake.vert bake.frag
+    textured.vert textured.frag)
   string(REPLACE "." "_" symbol ${shader})
   embed_file(${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp ${shader_dir}/${shader} rock::render::embedded::${symbol})
   list(APPEND embedded_sources ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp)

@@ -37,7 +37,9 @@ TEST(BakeSource, IsTheSameRockAtLevelZeroAsFineAsTheMapCanShow) {
   const auto source = [](std::vector<RawParam> raw) -> std::optional<Params> {
     const Params p = test::parsed(std::move(raw));
     const auto s = bake_source(p, generate(p).triangles.size());
-    if (s) EXPECT_LE(s->triangles, bake_source_triangles_at_most(p));
+    if (s) {
+      EXPECT_LE(s->triangles, bake_source_triangles_at_most(p));
+    }
     return s ? std::optional<Params>(s->params) : std::nullopt;
   };
   auto s = source({{"iterations", "4"}, {"textures", "1024"}});

@@ -192,6 +192,25 @@ TEST(Textures, ATexturedRockIsBakedOnceAndServedFromTheCache) {
   EXPECT_FALSE(info["links"].contains("obj"));
 }
 
+// A textured rock's preview draws its file's maps (shaders/textured.frag), so it is another image
+// than the bare rock's; the green and normals views draw the mesh itself, maps or not.
+TEST(Textures, APreviewOfATexturedRockDrawsItsMaps) {
+  RunningServer s({}, pool());
+  auto c = s.client();
+  const std::string view = "/rock/preview.png?seed=5&iterations=4&width=160&height=160";
+  auto mapped = c.Get(view + "&textures=256");
+  ASSERT_TRUE(mapped);
+  ASSERT_EQ(mapped->status, 200) << mapped->body;
+  ASSERT_TRUE(is_png(mapped->body));
+  EXPECT_EQ(be32(mapped->body, 16), 160u);
+  auto bare = c.Get(view);
+  ASSERT_EQ(bare->status, 200);
+  EXPECT_NE(mapped->body, bare->body);
+  EXPECT_NE(mapped->get_header_value("ETag"), bare->get_header_value("ETag"));
+  EXPECT_EQ(c.Get(view + "&textures=256")->get_header_value("X-Cache"), "HIT");
+  EXPECT_EQ(c.Get(view + "&textures=256&shader=green")->body, c.Get(view + "&shader=green")->body);
+}
+
 // With lods=true a textured file carries levels simplified over its own textured buffer (they
 // share its atlas), so /rock.json lists those: each node of the file with the triangles the
 // file's own accessors hold, not the full rock's chain that lod=n links to.

@@ -465,6 +465,71 @@ TEST_F(Render, NormalMapOfACoarserLevelDecodesToTheFinerRocksNormals) {
   }
 }
 
+// Mean |ΔY| (Rec. 709 luminance, 0 … 255) of 8×8-pixel blocks where both images show only rock:
+// the shading of the relief, with a granite's speckle (whose exact phase a texel blurs) averaged
+// out.
+double mean_luminance_difference(const Image& a, const Image& b, int block = 8) {
+  const auto rock_at = [](const Image& im, std::size_t i) {
+    return std::abs(im.rgba[i] - im.rgba[0]) + std::abs(im.rgba[i + 1] - im.rgba[1]) +
+               std::abs(im.rgba[i + 2] - im.rgba[2]) >
+           12;
+  };
+  const auto y = [](const Image& im, std::size_t i) {
+    return 0.2126 * im.rgba[i] + 0.7152 * im.rgba[i + 1] + 0.0722 * im.rgba[i + 2];
+  };
+  double sum = 0;
+  std::size_t n = 0;
+  for (int by = 0; by + block <= a.height; by += block)
+    for (int bx = 0; bx + block <= a.width; bx += block) {
+      double ya = 0, yb = 0;
+      bool inside = true;
+      for (int py = by; py < by + block && inside; ++py)
+        for (int px = bx; px < bx + block; ++px) {
+          const std::size_t i = (std::size_t(py) * a.width + px) * 4;
+          inside = inside && rock_at(a, i) && rock_at(b, i);
+          ya += y(a, i);
+          yb += y(b, i);
+        }
+      if (!inside) continue;
+      sum += std::abs(ya - yb) / (block * block);
+      ++n;
+    }
+  return n ? sum / n : 1e9;
+}
+
+// A textured rock's preview shows its file's maps: a coarse level whose normal map was baked from
+// a finer rock looks like that finer rock's own preview, much more than the level drawn bare does.
+TEST_F(Render, ATexturedRocksPreviewShowsTheFinerRockItsMapsComeFrom) {
+  const Params level =
+      parse_params(std::vector<RawParam>{{"preset", "boulder"}, {"seed", "5"}, {"lod", "2"}, {"textures", "512"}})
+          .value();
+  const Mesh mesh = generate(level);
+  const std::optional<BakeSource> source = bake_source(level, mesh.triangles.size());
+  ASSERT_TRUE(source);
+  PreviewParams view = parse_preview_params({}, level).value();
+  view.width = view.height = 320;
+  ASSERT_TRUE(view.draws_maps());
+  std::string gl_error;
+  const Image mapped = renderer_->render_textured(mesh, *textured_surface(mesh, level), vertex_occlusion(mesh),
+                                                  bake_params(level), view, nullptr, &gl_error);
+  EXPECT_EQ(gl_error, "");
+  const Image bare = renderer_->render(mesh, view);
+  Params finer = source->params;
+  finer.textures = TextureSize::none;
+  PreviewParams finer_view = parse_preview_params({}, finer).value();
+  finer_view.width = finer_view.height = view.width;
+  EXPECT_FALSE(finer_view.draws_maps());
+  const Image truth = renderer_->render(generate(finer), finer_view);
+  const double with_maps = mean_luminance_difference(mapped, truth), without = mean_luminance_difference(bare, truth);
+  // Measured 5.5 against 7.5 levels; drawn without the maps it would be the bare image again.
+  EXPECT_LT(with_maps, 0.85 * without) << "with the maps " << with_maps << ", without " << without;
+  // Everything a preview draws around the rock is the same: the rock covers the same pixels.
+  EXPECT_NEAR(coverage(mapped), coverage(bare), 0.002);
+  // Another material or view draws the mesh itself.
+  view.shader = Shader::basalt;
+  EXPECT_FALSE(view.draws_maps());
+}
+
 }  // namespace
 }  // namespace rock::render
 

@@ -15,6 +15,9 @@
 namespace rock {
 namespace {
 
+// compress=meshopt packs best in strip order; every other file keeps the vertex cache's.
+GpuOrder gpu_order(const Params& p) { return p.compress == Compress::meshopt ? GpuOrder::compact : GpuOrder::cache; }
+
 // A textured inflated rock's atlas is made on the rock this many steps coarser and refined.
 constexpr int kAtlasSteps = 2;
 
@@ -100,7 +103,7 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
   out.info = export_info(params);
   const bool gltf = params.format != Format::obj;  // OBJ carries neither physics, levels nor colliders
   if (gltf && texture_pixels(params.textures) > 0) out.atlas = atlas_for(mesh, params);
-  const GpuOrder order = params.compress == Compress::meshopt ? GpuOrder::compact : GpuOrder::cache;
+  const GpuOrder order = gpu_order(params);
   out.vb = make_vertex_buffer(mesh, params.normals, params.mix, out.atlas ? &*out.atlas : nullptr, order);
   if (!gltf) return out;
   out.info.body = rigid_body(mesh, params.density);
@@ -147,17 +150,33 @@ std::string encode_rock(const Mesh& mesh, const Params& params) {
   return encode(rock.vb, params.format, rock.info);
 }
 
+namespace {
+// The finer rock's normals at the atlas's texels; null when the mesh is its own finest source.
+std::shared_ptr<const TexelNormals> finer_normals(const Mesh& mesh, const Params& params, const UvAtlas& atlas) {
+  const std::optional<BakeSource> source = bake_source(params, mesh.triangles.size());
+  if (!source) return nullptr;
+  return std::make_shared<const TexelNormals>(transfer_normals(mesh, atlas, generate(source->params)));
+}
+}  // namespace
+
 std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& params, TextureBaker& baker) {
   PreparedRock rock = prepare_rock(mesh, params);
   if (!rock.atlas) return encode(rock.vb, params.format, rock.info);  // OBJ has no place for maps
   auto vb = std::make_shared<const VertexBuffer>(std::move(rock.vb));
-  std::shared_ptr<const TexelNormals> detail;
-  if (const std::optional<BakeSource> source = bake_source(params, mesh.triangles.size()))
-    detail = std::make_shared<const TexelNormals>(transfer_normals(mesh, *rock.atlas, generate(source->params)));
-  auto maps = baker.bake(mesh, vb, *rock.atlas, params, std::move(detail));
+  auto maps = baker.bake(mesh, vb, *rock.atlas, params, finer_normals(mesh, params, *rock.atlas));
   if (!maps) return std::nullopt;
   rock.info.textures = std::move(*maps);
   return encode(*vb, params.format, rock.info);
+}
+
+std::optional<TexturedSurface> textured_surface(const Mesh& mesh, const Params& params) {
+  if (texture_pixels(params.textures) == 0) return std::nullopt;
+  // The file's own vertex buffer: the same atlas, normals and order, so the same maps.
+  TexturedSurface out{nullptr, atlas_for(mesh, params), nullptr};
+  out.vb = std::make_shared<const VertexBuffer>(
+      make_vertex_buffer(mesh, params.normals, params.mix, &out.atlas, gpu_order(params)));
+  out.detail = finer_normals(mesh, params, out.atlas);
+  return out;
 }
 
 }  // namespace rock

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -106,7 +107,8 @@ struct Program {
   GLint model_view_projection = -1, normal_to_view = -1, flat_to_phong = -1, grain = -1, wire = -1,
         light_direction = -1, up_direction = -1, noise_volume = -1, bump_volume = -1, material = -1, base_color = -1,
         roughness = -1, bump = -1, bedding = -1, variant = -1, footprint_centre = -1, footprint_radii = -1,
-        fine_wavelength = -1, fine_amplitude = -1, fine_gain = -1, detail_normals = -1, has_detail = -1;
+        fine_wavelength = -1, fine_amplitude = -1, fine_gain = -1, detail_normals = -1, has_detail = -1,
+        base_color_map = -1, normal_map = -1, orm_map = -1;
 
   explicit Program(GLuint program) : id(program) {
     auto at = [&](const char* name) { return glGetUniformLocation(id, name); };
@@ -132,24 +134,51 @@ struct Program {
     fine_gain = at("fine_gain");
     detail_normals = at("detail_normals");
     has_detail = at("has_detail");
+    base_color_map = at("base_color_map");
+    normal_map = at("normal_map");
+    orm_map = at("orm_map");
   }
   Program() = default;
 };
 
 // The programs, by what they draw.
-enum ProgramKind { kMaterialProgram, kGreenProgram, kNormalsProgram, kGroundProgram, kBakeProgram, kProgramCount };
+enum ProgramKind {
+  kMaterialProgram,
+  kGreenProgram,
+  kNormalsProgram,
+  kGroundProgram,
+  kBakeProgram,
+  kTexturedProgram,
+  kProgramCount
+};
 
 // Framebuffers up to this many pixels stay with their render thread for the next preview.
 constexpr std::size_t kKeptFramebufferPixels = 1024 * 1024;
 // Floats per vertex: position, face normal, vertex normal, barycentric, occlusion.
 constexpr int kVertexFloats = 13;
+// Floats per vertex of a textured preview: position, normal, tangent (4), uv, barycentric.
+constexpr int kTexturedFloats = 15;
+
+// Points the enabled attributes of the bound vertex array at the bound buffer, packed in order.
+void set_attributes(std::initializer_list<int> sizes) {
+  int stride = 0;
+  for (int n : sizes) stride += n;
+  GLuint a = 0;
+  std::size_t offset = 0;
+  for (int n : sizes) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a++, n, GL_FLOAT, GL_FALSE, stride * static_cast<GLsizei>(sizeof(float)),
+                          reinterpret_cast<void*>(offset * sizeof(float)));
+    offset += static_cast<std::size_t>(n);
+  }
+}
 
 }  // namespace
 
 struct MeshRenderer::Gl {
   Program programs[kProgramCount];
   GLuint noise_texture = 0, bump_texture = 0;
-  GLuint vao = 0, vbo = 0;
+  GLuint vao = 0, vbo = 0, ground_vao = 0, ground_vbo = 0, textured_vao = 0, textured_vbo = 0;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
   int fbo_width = 0, fbo_height = 0;
 
@@ -181,8 +210,9 @@ struct MeshRenderer::Gl {
       if (p.id) glDeleteProgram(p.id);
     glDeleteTextures(1, &noise_texture);
     glDeleteTextures(1, &bump_texture);
-    glDeleteBuffers(1, &vbo);
-    glDeleteVertexArrays(1, &vao);
+    const GLuint buffers[3] = {vbo, ground_vbo, textured_vbo}, arrays[3] = {vao, ground_vao, textured_vao};
+    glDeleteBuffers(3, buffers);
+    glDeleteVertexArrays(3, arrays);
     release_framebuffers();
   }
 
@@ -244,12 +274,14 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
   r->gl_ = std::make_unique<Gl>();
   Gl& g = *r->gl_;
   const std::string_view fragments[kProgramCount] = {embedded::material_frag, embedded::green_frag,
-                                                     embedded::normals_frag, embedded::ground_frag,
-                                                     embedded::bake_frag};
+                                                     embedded::normals_frag,  embedded::ground_frag,
+                                                     embedded::bake_frag,     embedded::textured_frag};
   for (int i = 0; i < kProgramCount; ++i) {
-    const bool bake = i == kBakeProgram;
-    const GLuint program =
-        link(bake ? embedded::bake_vert : embedded::rock_vert, fragments[i], bake || i == kMaterialProgram, error);
+    const bool bake = i == kBakeProgram, textured = i == kTexturedProgram;
+    const std::string_view vertex = bake       ? embedded::bake_vert
+                                    : textured ? embedded::textured_vert
+                                               : embedded::rock_vert;
+    const GLuint program = link(vertex, fragments[i], bake || i == kMaterialProgram, error);
     if (!program) return nullptr;
     g.programs[i] = Program(program);
   }
@@ -277,14 +309,17 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
   upload(&g.noise_texture, noise_size, GL_RGBA8, GL_UNSIGNED_BYTE, volume.data());
   upload(&g.bump_texture, bump_size, GL_RGBA16F, GL_FLOAT, bump.data());
 
-  glGenVertexArrays(1, &g.vao);
-  glGenBuffers(1, &g.vbo);
-  glBindVertexArray(g.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  for (GLuint a = 0; a < 5; ++a) {
-    glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, a < 4 ? 3 : 1, GL_FLOAT, GL_FALSE, kVertexFloats * sizeof(float),
-                          reinterpret_cast<void*>(a * 3 * sizeof(float)));
+  const std::pair<GLuint*, GLuint*> arrays[3] = {
+      {&g.vao, &g.vbo}, {&g.ground_vao, &g.ground_vbo}, {&g.textured_vao, &g.textured_vbo}};
+  for (const auto& [vao, vbo] : arrays) {
+    glGenVertexArrays(1, vao);
+    glGenBuffers(1, vbo);
+    glBindVertexArray(*vao);
+    glBindBuffer(GL_ARRAY_BUFFER, *vbo);
+    if (vao == &g.textured_vao)
+      set_attributes({3, 3, 4, 2, 3});
+    else
+      set_attributes({3, 3, 3, 3, 1});
   }
   if (const std::string e = take_gl_errors(); !e.empty()) {
     if (error) *error = "OpenGL error while setting up the renderer: " + e;
@@ -295,15 +330,43 @@ std::unique_ptr<MeshRenderer> MeshRenderer::create(std::string* error, int noise
 
 MeshRenderer::~MeshRenderer() = default;
 
+// How a preview sees the rock: its bounding sphere about the box centre fits the narrower side
+// of the frame with a margin, at any aspect ratio, seen from yaw/pitch through a 30° field of view.
+struct MeshRenderer::Frame {
+  MeshStats stats;
+  Vec3 centre;
+  double radius = 1e-6;  // of the bounding sphere about the box centre: tighter than the box's
+  glm::mat4 mvp;
+  glm::mat3 normal_to_view;
+  glm::vec3 world_up;
+
+  Frame(const Mesh& mesh, const PreviewParams& p) : stats(mesh_stats(mesh)), centre((stats.min + stats.max) * 0.5) {
+    for (const Vec3& v : mesh.positions) radius = std::max(radius, length(v - centre));
+    const double deg = std::numbers::pi / 180, fov = 30 * deg;
+    const double aspect = static_cast<double>(p.width) / p.height;
+    const double fovy = aspect >= 1 ? fov : 2 * std::atan(std::tan(fov / 2) / aspect);
+    const double distance = radius / std::sin(fov / 2) * 1.08;
+    const double yaw = p.yaw * deg, pitch = p.pitch * deg;
+    const glm::dvec3 c(centre.x, centre.y, centre.z);
+    const glm::dvec3 eye =
+        c + glm::dvec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw)) * distance;
+    const glm::dvec3 up = std::abs(p.pitch) > 89.9 ? glm::dvec3(0, 0, p.pitch > 0 ? -1.0 : 1.0) : glm::dvec3(0, 1, 0);
+    const glm::dmat4 view = glm::lookAt(eye, c, up);
+    const double reach = p.ground ? 3.6 * radius : 1.1 * radius;  // the ground reaches farther than the rock
+    const glm::dmat4 projection =
+        glm::perspective(fovy, aspect, std::max(distance - reach, 1e-3 * distance), distance + reach);
+    mvp = glm::mat4(projection * view);
+    normal_to_view = glm::mat3(view);  // a rotation: its own inverse transpose
+    world_up = normal_to_view * glm::vec3(0, 1, 0);
+  }
+};
+
 Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTiming* timing, std::string* gl_error,
                            const std::vector<float>* cached_occlusion) {
   Gl& g = *gl_;
   take_gl_errors();  // what an earlier frame left is not this frame's failure
   const auto t0 = Clock::now();
-  const MeshStats s = mesh_stats(mesh);
-  const Vec3 centre = (s.min + s.max) * 0.5;
-  double radius = 1e-6;  // of the bounding sphere about the box centre: tighter than the box's
-  for (const Vec3& v : mesh.positions) radius = std::max(radius, length(v - centre));
+  const Frame frame(mesh, p);
 
   // Each triangle gets its own vertices: position, face normal, vertex normal (the export's,
   // split along the mesh's creases, as a viewer shows the GLB), barycentric, occlusion.
@@ -314,7 +377,7 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
                                       : lit  ? vertex_occlusion(mesh)
                                              : std::vector<float>(mesh.positions.size(), 1.f);
   const std::vector<float>& occlusion = cached ? *cached_occlusion : computed;
-  std::vector<float> data((mesh.triangles.size() * 3 + (p.ground ? 6 : 0)) * kVertexFloats);
+  std::vector<float> data(mesh.triangles.size() * 3 * kVertexFloats);
   float* out = data.data();
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const Triangle& t = mesh.triangles[f];
@@ -330,40 +393,88 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
       out += kVertexFloats;
     }
   }
-  if (p.ground) {  // a square twice the bounding sphere wide, just under the rock
-    const float y = static_cast<float>(s.min.y - 1e-3 * radius), r = static_cast<float>(2.5 * radius);
-    const float cx = static_cast<float>(centre.x), cz = static_cast<float>(centre.z);
-    const float corners[6][2] = {{-r, -r}, {-r, r}, {r, r}, {-r, -r}, {r, r}, {r, -r}};
-    for (const auto& q : corners) {
-      const float values[kVertexFloats] = {cx + q[0], y, cz + q[1], 0, 1, 0, 0, 1, 0, 0, 0, 0, 1};
-      std::copy(values, values + kVertexFloats, out);
-      out += kVertexFloats;
-    }
-  }
   glBindVertexArray(g.vao);
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STREAM_DRAW);
+  const double upload_ms = ms_since(t0);
+
+  const std::optional<Material> material = p.drawn_material();
+  const int kind = material ? kMaterialProgram : p.shader == Shader::green ? kGreenProgram : kNormalsProgram;
+  const Program& program = g.programs[kind];
+  return draw_frame(frame, p, upload_ms, timing, gl_error, kind, [&] {
+    if (material)
+      set_material(g.noise_texture, g.bump_texture, program, mesh, *material, p.seed, p.grain, p.bump,
+                   fine_relief_of(mean_edge(mesh), p.relief, p.hurst, p.weathering, p.size));
+    glBindVertexArray(g.vao);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(mesh.triangles.size() * 3));
+  });
+}
+
+Image MeshRenderer::render_textured(const Mesh& mesh, const TexturedSurface& surface,
+                                    const std::vector<float>& occlusion, const BakeParams& bake_with,
+                                    const PreviewParams& p, RenderTiming* timing, std::string* gl_error) {
+  Gl& g = *gl_;
+  const auto t0 = Clock::now();
+  BakeParams with_detail = bake_with;
+  with_detail.detail = surface.detail;
+  std::string bake_error;
+  const BakedMaps maps = bake(mesh, *surface.vb, occlusion, with_detail, nullptr, &bake_error);
+  take_gl_errors();
+  const Frame frame(mesh, p);
+
+  // The file's vertices, each triangle with its own three for the wire's barycentrics.
+  const VertexBuffer& vb = *surface.vb;
+  std::vector<float> data(vb.indices.size() * kTexturedFloats);
+  float* out = data.data();
+  for (std::size_t i = 0; i < vb.indices.size(); ++i) {
+    const std::size_t v = vb.indices[i];
+    out = std::copy_n(&vb.positions[3 * v], 3, out);
+    out = std::copy_n(&vb.normals[3 * v], 3, out);
+    out = std::copy_n(&vb.tangents[4 * v], 4, out);
+    out = std::copy_n(&vb.uvs[2 * v], 2, out);
+    for (std::size_t c = 0; c < 3; ++c) *out++ = i % 3 == c ? 1.f : 0.f;
+  }
+  glBindVertexArray(g.textured_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.textured_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STREAM_DRAW);
+  // The maps as a viewer samples them: mip-mapped, trilinear, base colour decoded from sRGB.
+  GLuint textures[3] = {0, 0, 0};
+  glGenTextures(3, textures);
+  const Image* images[3] = {&maps.base_color, &maps.normal, &maps.orm};
+  for (int i = 0; i < 3; ++i) {
+    glActiveTexture(GL_TEXTURE0 + i);
+    glBindTexture(GL_TEXTURE_2D, textures[i]);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, i == 0 ? GL_SRGB8_ALPHA8 : GL_RGBA8, images[i]->width, images[i]->height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, images[i]->rgba.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+  const double upload_ms = ms_since(t0);
+
+  const Program& program = g.programs[kTexturedProgram];
+  Image image = draw_frame(frame, p, upload_ms, timing, gl_error, kTexturedProgram, [&] {
+    glUniform1i(program.base_color_map, 0);
+    glUniform1i(program.normal_map, 1);
+    glUniform1i(program.orm_map, 2);
+    glUniform1f(program.roughness, static_cast<float>(material_look(bake_with.material).roughness));
+    glBindVertexArray(g.textured_vao);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vb.indices.size()));
+  });
+  glDeleteTextures(3, textures);
+  glActiveTexture(GL_TEXTURE0);
+  if (gl_error && !bake_error.empty()) *gl_error = bake_error + (gl_error->empty() ? "" : ", " + *gl_error);
+  return image;
+}
+
+Image MeshRenderer::draw_frame(const Frame& frame, const PreviewParams& p, double upload_ms, RenderTiming* timing,
+                               std::string* gl_error, int program_kind, const std::function<void()>& draw_rock) {
+  Gl& g = *gl_;
+  const Program& program = g.programs[program_kind];
   const auto t1 = Clock::now();
-
-  // Camera: the bounding sphere fits the narrower side of the frame with a margin, at any aspect
-  // ratio, seen from yaw/pitch through a 30° field of view.
-  const double deg = std::numbers::pi / 180, fov = 30 * deg;
-  const double aspect = static_cast<double>(p.width) / p.height;
-  const double fovy = aspect >= 1 ? fov : 2 * std::atan(std::tan(fov / 2) / aspect);
-  const double distance = radius / std::sin(fov / 2) * 1.08;
-  const double yaw = p.yaw * deg, pitch = p.pitch * deg;
-  const glm::dvec3 c(centre.x, centre.y, centre.z);
-  const glm::dvec3 eye =
-      c + glm::dvec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw)) * distance;
-  const glm::dvec3 up = std::abs(p.pitch) > 89.9 ? glm::dvec3(0, 0, p.pitch > 0 ? -1.0 : 1.0) : glm::dvec3(0, 1, 0);
-  const glm::dmat4 view = glm::lookAt(eye, c, up);
-  const double reach = p.ground ? 3.6 * radius : 1.1 * radius;  // the ground reaches farther than the rock
-  const glm::dmat4 projection =
-      glm::perspective(fovy, aspect, std::max(distance - reach, 1e-3 * distance), distance + reach);
-  const glm::mat4 mvp(projection * view);
-  const glm::mat3 normal_to_view(view);  // a rotation: its own inverse transpose
-  const glm::vec3 world_up = normal_to_view * glm::vec3(0, 1, 0);
-
   g.resize(p.width, p.height);
   glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
   glViewport(0, 0, p.width, p.height);
@@ -374,37 +485,39 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   glCullFace(GL_BACK);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
-  const std::optional<Material> material = p.drawn_material();
-  const Program& program = g.programs[material                    ? kMaterialProgram
-                                      : p.shader == Shader::green ? kGreenProgram
-                                                                  : kNormalsProgram];
   const Vec3 light = normalize({-0.45, 0.7, 0.55});
   auto common = [&](const Program& pr) {
     glUseProgram(pr.id);
-    glUniformMatrix4fv(pr.model_view_projection, 1, GL_FALSE, glm::value_ptr(mvp));
-    glUniformMatrix3fv(pr.normal_to_view, 1, GL_FALSE, glm::value_ptr(normal_to_view));
+    glUniformMatrix4fv(pr.model_view_projection, 1, GL_FALSE, glm::value_ptr(frame.mvp));
+    glUniformMatrix3fv(pr.normal_to_view, 1, GL_FALSE, glm::value_ptr(frame.normal_to_view));
     glUniform1f(pr.flat_to_phong, static_cast<float>(p.mix));
     glUniform1i(pr.wire, p.wire ? 1 : 0);
     glUniform3f(pr.light_direction, float(light.x), float(light.y), float(light.z));
-    glUniform3f(pr.up_direction, world_up.x, world_up.y, world_up.z);
+    glUniform3f(pr.up_direction, frame.world_up.x, frame.world_up.y, frame.world_up.z);
   };
   common(program);
-  if (material)
-    set_material(g.noise_texture, g.bump_texture, program, mesh, *material, p.seed, p.grain, p.bump,
-                 fine_relief_of(mean_edge(mesh), p.relief, p.hurst, p.weathering, p.size));
-  const auto rock_vertices = static_cast<GLsizei>(mesh.triangles.size() * 3);
-  glDrawArrays(GL_TRIANGLES, 0, rock_vertices);
-  if (p.ground) {  // blended over what is there, behind the rock: a shadow only
+  draw_rock();
+  if (p.ground) {  // a square twice the bounding sphere wide, just under the rock, blended over
+                   // what is there, behind the rock: a shadow only
+    const MeshStats& s = frame.stats;
+    const float y = static_cast<float>(s.min.y - 1e-3 * frame.radius), r = static_cast<float>(2.5 * frame.radius);
+    const float cx = static_cast<float>(frame.centre.x), cz = static_cast<float>(frame.centre.z);
+    const float corners[6][2] = {{-r, -r}, {-r, r}, {r, r}, {-r, -r}, {r, r}, {r, -r}};
+    std::vector<float> data;
+    for (const auto& q : corners) data.insert(data.end(), {cx + q[0], y, cz + q[1], 0, 1, 0, 0, 1, 0, 0, 0, 0, 1});
+    glBindVertexArray(g.ground_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.ground_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STREAM_DRAW);
     const Program& ground = g.programs[kGroundProgram];
     common(ground);
-    glUniform2f(ground.footprint_centre, float(centre.x), float(centre.z));
+    glUniform2f(ground.footprint_centre, float(frame.centre.x), float(frame.centre.z));
     glUniform2f(ground.footprint_radii, float(std::max(0.5 * (s.max.x - s.min.x), 1e-6)),
                 float(std::max(0.5 * (s.max.z - s.min.z), 1e-6)));
     glDisable(GL_CULL_FACE);
     glDepthMask(GL_FALSE);
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDrawArrays(GL_TRIANGLES, rock_vertices, 6);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
   }
@@ -433,9 +546,7 @@ Image MeshRenderer::render(const Mesh& mesh, const PreviewParams& p, RenderTimin
   if (static_cast<std::size_t>(p.width) * p.height > kKeptFramebufferPixels) g.release_framebuffers();
   const std::string errors = take_gl_errors();
   if (gl_error) *gl_error = errors;
-  if (timing)
-    *timing = {std::chrono::duration<double, std::milli>(t1 - t0).count(),
-               std::chrono::duration<double, std::milli>(t2 - t1).count(), ms_since(t2)};
+  if (timing) *timing = {upload_ms, std::chrono::duration<double, std::milli>(t2 - t1).count(), ms_since(t2)};
   return image;
 }
 
@@ -467,12 +578,7 @@ BakedMaps MeshRenderer::bake(const Mesh& mesh, const VertexBuffer& vb, const std
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[1]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(vb.indices.size() * sizeof(std::uint32_t)),
                vb.indices.data(), GL_STREAM_DRAW);
-  const int sizes[5] = {3, 3, 4, 2, 1}, offsets[5] = {0, 3, 6, 10, 12};
-  for (GLuint a = 0; a < 5; ++a) {
-    glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, kFloats * sizeof(float),
-                          reinterpret_cast<void*>(offsets[a] * sizeof(float)));
-  }
+  set_attributes({3, 3, 4, 2, 1});
   glGenFramebuffers(1, &fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glGenTextures(3, maps);

@@ -18,10 +18,15 @@ constexpr std::array kFields = {
     number<&V::yaw>("yaw", -360, 360, "camera angle around the vertical axis, degrees"),
     number<&V::pitch>("pitch", -90, 90, "camera elevation, degrees"),
     enumeration<&V::shader>("shader", kShaders,
-                            "the rock's own material, a material by name, the thesis's green modelling view, or "
-                            "normals as colours"),
-    number<&V::grain>("grain", 0.5, 64, "material texture scale: repeats per metre, so a bigger rock has more grains"),
-    number<&V::bump>("bump", 0, 1, "bump mapping strength from the noise's analytic gradient (5.1.2); 0 = off"),
+                            "the rock's own material (a textured rock's drawn with its file's maps), a material "
+                            "by name, the thesis's green modelling view, or normals as colours"),
+    number<&V::grain>("grain", 0.5, 64,
+                      "material texture scale: repeats per metre, so a bigger rock has more grains (a "
+                      "textured rock's maps keep their own)"),
+    number<&V::bump>(
+        "bump", 0, 1,
+        "bump mapping strength from the noise's analytic gradient (5.1.2); 0 = off (a textured rock's maps "
+        "keep their own)"),
     boolean<&V::wire>("wire", "overlay the triangle edges"),
     boolean<&V::ground>("ground", "a ground plane under the rock with a soft contact shadow"),
     color<&V::background>("background", "background colour as hex (a leading '#' is allowed) or transparent"),
@@ -46,6 +51,7 @@ Expected<PreviewParams> parse_preview_params(std::span<const RawParam> raw, cons
   p.hurst = rock.hurst;
   p.weathering = rock.weathering;
   p.size = rock.size;
+  p.textures = texture_pixels(rock.textures);
   for (std::size_t i = 0; i < raw.size(); ++i) {
     const auto& [name, text] = raw[i];
     for (std::size_t j = 0; j < i; ++j)

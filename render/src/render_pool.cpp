@@ -2,6 +2,7 @@
 
 #include <future>
 
+#include "rock/occlusion.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/png.hpp"
 
@@ -103,15 +104,20 @@ RenderPool::Wait RenderPool::submit(std::function<void(MeshRenderer&)> work, std
 
 RenderPool::Result RenderPool::render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params,
                                       std::chrono::milliseconds deadline,
-                                      std::shared_ptr<const std::vector<float>> occlusion) {
+                                      std::shared_ptr<const std::vector<float>> occlusion,
+                                      std::shared_ptr<const TexturedSurface> textured, const BakeParams& bake) {
   if (!ready()) return {{}, RenderOutcome::unavailable, "the preview renderer is unavailable: " + failure_, {}, 0};
   // Shared with the job: a job that outlives its waiter's deadline still has somewhere to write.
   auto result = std::make_shared<Result>();
   const Wait wait = submit(
-      [result, mesh = std::move(mesh), occlusion = std::move(occlusion), params](MeshRenderer& renderer) {
+      [result, mesh = std::move(mesh), occlusion = std::move(occlusion), textured = std::move(textured), params,
+       bake](MeshRenderer& renderer) {
         try {
           std::string gl_error;
-          const Image image = renderer.render(*mesh, params, &result->timing, &gl_error, occlusion.get());
+          const Image image =
+              textured ? renderer.render_textured(*mesh, *textured, occlusion ? *occlusion : vertex_occlusion(*mesh),
+                                                  bake, params, &result->timing, &gl_error)
+                       : renderer.render(*mesh, params, &result->timing, &gl_error, occlusion.get());
           if (!gl_error.empty()) {
             *result = {{}, RenderOutcome::failed, "the preview could not be rendered: " + gl_error, {}, 0};
             return;

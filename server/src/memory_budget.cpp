@@ -13,6 +13,8 @@ namespace rockd {
 
 std::size_t texture_work(int pixels) { return std::size_t{72} * static_cast<std::size_t>(pixels) * pixels; }
 
+std::size_t maps_work(int pixels) { return std::size_t{32} * static_cast<std::size_t>(pixels) * pixels; }
+
 std::uint64_t bake_source_triangles(int pixels, std::uint64_t max_triangles) {
   return std::max(rock::bake_source_limit(pixels), max_triangles);
 }

@@ -735,7 +735,13 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
     return;
   }
   if (!renderer_ready(res, "previews")) return;
-  const std::size_t work = work_estimate(rock.triangles, Work::preview) + preview_pixels_work(view.width, view.height);
+  std::size_t work = work_estimate(rock.triangles, Work::preview) + preview_pixels_work(view.width, view.height);
+  // A textured rock's preview bakes its file's maps first: the file's work, or the drawing with
+  // the maps held (3 images and their mip-mapped textures), whichever is more at its peak.
+  if (view.draws_maps())
+    work = std::max(
+        work_estimate(rock.triangles, Work::glb) + texture_work(rock.texture_pixels) + bake_source_work(rock.params),
+        work + maps_work(rock.texture_pixels));
   answer(req, res, scope, serve_made(scope, previews_, cache_key, rock, work, [&](const MeshPtr& mesh) {
            return preview_image(rock, mesh, view, cache_key);
          }));
@@ -743,8 +749,12 @@ void RockService::handle_preview(const httplib::Request& req, httplib::Response&
 
 RockService::Outcome RockService::preview_image(const RockRequest& rock, const MeshPtr& mesh,
                                                 const rock::render::PreviewParams& view, const std::string& cache_key) {
+  std::shared_ptr<const rock::TexturedSurface> textured;
+  if (view.draws_maps())  // the file's surface, made here; its bake and drawing on a render thread
+    textured = std::make_shared<const rock::TexturedSurface>(*rock::textured_surface(*mesh, rock.params));
   auto result = renderer_->render(mesh, view, config_.render_wait,
-                                  view.drawn_material() ? occlusion_for(*mesh, rock.key.hex()) : nullptr);
+                                  view.drawn_material() ? occlusion_for(*mesh, rock.key.hex()) : nullptr,
+                                  std::move(textured), rock::render::bake_params(rock.params));
   if (result.outcome != rock::render::RenderOutcome::ok)
     return render_trouble(result.outcome, result.detail, "preview " + cache_key);
   auto body = std::make_shared<Body>();

@@ -88,10 +88,23 @@ class TextureBaker {
                                           std::shared_ptr<const TexelNormals> detail) = 0;
 };
 
-// The textured rock's file (params.textures > 0): prepare_rock, the finer rock's normals at its
-// atlas's texels (bake_source, transfer_normals), the baker's maps, encode. The one textured
-// pipeline; nullopt when the baker failed.
+// What a textured rock's maps are baked over: its vertex buffer (with the atlas's UVs and
+// tangents), the atlas, and the finer rock's normals at the atlas's texels (bake_source,
+// transfer_normals; null when the mesh is its own finest source).
+struct TexturedSurface {
+  std::shared_ptr<const VertexBuffer> vb;
+  UvAtlas atlas;
+  std::shared_ptr<const TexelNormals> detail;
+};
+
+// The textured rock's file (params.textures > 0): prepare_rock, its textured surface, the
+// baker's maps, encode. The one textured pipeline; nullopt when the baker failed.
 std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& params, TextureBaker& baker);
+
+// The surface of the file encode_textured_rock makes, without the file's levels, body or collider:
+// what a preview of a textured rock bakes and draws (render/), so that it shows the file's maps.
+// nullopt when params.textures is 0.
+std::optional<TexturedSurface> textured_surface(const Mesh& mesh, const Params& params);
 
 std::string encode_glb(const VertexBuffer& vb, const ExportInfo& info);
 std::string encode_gltf(const VertexBuffer& vb, const ExportInfo& info);

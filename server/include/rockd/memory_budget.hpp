@@ -28,6 +28,10 @@ std::size_t work_estimate(std::uint64_t triangles, Work what);
 // rock's normals per texel, here and on the GPU (25 more): 72 bytes per texel. The finer rock
 // itself is work_estimate(its triangles, Work::bake_source).
 std::size_t texture_work(int pixels);
+// Drawing a textured rock's preview with its maps (MeshRenderer::render_textured), besides the
+// preview itself: the three baked images (12 bytes per texel) and their mip-mapped textures
+// (16 more): 32 bytes per texel, counted 28.
+std::size_t maps_work(int pixels);
 // The most triangles the finer rock of a bake of `pixels` square can have on a server whose
 // rocks have at most `max_triangles` (a coarser level reads level 0 itself).
 std::uint64_t bake_source_triangles(int pixels, std::uint64_t max_triangles);

@@ -6,10 +6,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "rock/export.hpp"
 #include "rock/mesh.hpp"
 #include "rock/render/preview_params.hpp"
 #include "rock/vertex_buffer.hpp"
@@ -49,6 +51,14 @@ class MeshRenderer {
   Image render(const Mesh& mesh, const PreviewParams& params, RenderTiming* timing = nullptr,
                std::string* gl_error = nullptr, const std::vector<float>* occlusion = nullptr);
 
+  // The preview of a textured rock as its file shows it: `surface` (rock/export.hpp:
+  // textured_surface) baked with `bake` (bake_params of the rock: the file's maps, byte for byte),
+  // then its vertex buffer drawn with those maps as a glTF viewer samples them
+  // (shaders/textured.frag). `mesh` frames the view and places the ground, as in render().
+  Image render_textured(const Mesh& mesh, const TexturedSurface& surface, const std::vector<float>& occlusion,
+                        const BakeParams& bake, const PreviewParams& params, RenderTiming* timing = nullptr,
+                        std::string* gl_error = nullptr);
+
   // The material baked into the atlas of a textured vertex buffer (rock/render/texture_bake.hpp),
   // dilated. `occlusion` holds one value per mesh vertex (vb.source indexes it).
   BakedMaps bake(const Mesh& mesh, const VertexBuffer& vb, const std::vector<float>& occlusion,
@@ -60,6 +70,11 @@ class MeshRenderer {
  private:
   MeshRenderer() = default;
   struct Gl;
+  struct Frame;
+  // Clears, draws the rock with program `program_kind` (its common uniforms set, then
+  // `draw_rock`), the ground, and reads the image back.
+  Image draw_frame(const Frame& frame, const PreviewParams& params, double upload_ms, RenderTiming* timing,
+                   std::string* gl_error, int program_kind, const std::function<void()>& draw_rock);
   std::unique_ptr<Gl> gl_;
   double noise_ms_ = 0;
   int noise_size_ = 0;

@@ -1,9 +1,10 @@
 // rock/render/preview_params.hpp — the parameters of a PNG preview, described like the rock's own.
 //
 // A preview request carries every mesh parameter plus the rows of preview_fields();
-// split_preview_params() separates them. Three mesh parameters are read by the preview too: `mix`
+// split_preview_params() separates them. Some mesh parameters are read by the preview too: `mix`
 // (its flat↔phong shading, thesis 3.4.2, follows the rock's), `material` (what shader=material
-// draws) and `seed` (a sandstone's bedding plane).
+// draws), `seed` (a sandstone's bedding plane) and `textures` (a textured rock's preview shows
+// its file's maps).
 #pragma once
 
 #include <optional>
@@ -36,6 +37,12 @@ struct PreviewParams {
   Material material = Material::granite;
   std::uint64_t seed = 0;
   double relief = 0, hurst = 0.8, weathering = 0, size = 1;  // the finest relief, for the bump
+  int textures = 0;  // the rock's textures, in pixels a side: 0 when its file has no maps
+
+  // Whether the preview draws the file's baked maps (MeshRenderer::render_textured) rather than
+  // the material itself: a textured rock in its own material, so the preview shows what the
+  // file shows. Another material or the green and normals views draw the mesh as ever.
+  bool draws_maps() const { return textures > 0 && shader == Shader::material; }
 
   // The material drawn: the rock's own, or the one `shader` names; nullopt for green/normals.
   std::optional<Material> drawn_material() const;

@@ -61,8 +61,11 @@ class RenderPool {
   std::size_t threads() const { return ready_threads_; }
 
   // `occlusion`: the mesh's per-vertex ambient occlusion if the caller caches it with the mesh.
+  // With `textured`, the preview of a textured rock (MeshRenderer::render_textured): its maps
+  // baked with `bake`, then drawn, on the render thread.
   Result render(std::shared_ptr<const Mesh> mesh, const PreviewParams& params, std::chrono::milliseconds deadline,
-                std::shared_ptr<const std::vector<float>> occlusion = nullptr);
+                std::shared_ptr<const std::vector<float>> occlusion = nullptr,
+                std::shared_ptr<const TexturedSurface> textured = nullptr, const BakeParams& bake = {});
 
   struct BakeResult {
     BakedMaps maps;  // empty unless outcome == ok
