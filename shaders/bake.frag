@@ -3,7 +3,8 @@
 // TANGENT and NORMAL (the inverse of its TBN matrix, so it decodes to the same direction even
 // where the interpolated frame is not orthogonal); occlusion, roughness and metallic in R, G, B.
 // With `has_detail` the surface is a finer rock's (rock/normal_transfer.hpp: its object-space
-// normal at this texel), seen through this mesh's frame: a high-to-low bake.
+// normal at this texel, and the occlusion that normal sees), seen through this mesh's frame: a
+// high-to-low bake.
 uniform sampler2D detail_normals;
 uniform bool has_detail;
 
@@ -27,9 +28,13 @@ void main() {
   Surface s = surface_at(coord);
   vec3 n = normalize(v_normal);
   vec3 surface = n;
+  float occlusion = v_occlusion;
   if (has_detail) {
     vec4 d = texelFetch(detail_normals, ivec2(gl_FragCoord.xy), 0);
-    if (d.w > 0.5) surface = normalize(d.xyz);  // w ≤ 0 where the transfer found none (never expected)
+    if (d.w > 0.25) {  // w ≤ 0 where the transfer found none (never expected), else ½ + ½ occlusion
+      surface = normalize(d.xyz);
+      occlusion = d.w * 2.0 - 1.0;
+    }
   }
   vec3 g = bump_gradient(coord, v_model_position, s);
   vec3 bumped_normal = normalize(surface - (g - dot(g, surface) * surface));
@@ -38,5 +43,5 @@ void main() {
   base_color_out = vec4(linear_to_srgb(s.albedo), 1.0);
   normal_out = vec4(t * 0.5 + 0.5, 1.0);
   // Glints (mica, a gem's facets) are where the preview adds specular: smoother there.
-  orm_out = vec4(v_occlusion, roughness * (1.0 - 0.5 * s.specular), 0.0, 1.0);
+  orm_out = vec4(occlusion, roughness * (1.0 - 0.5 * s.specular), 0.0, 1.0);
 }

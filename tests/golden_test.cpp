@@ -14,35 +14,35 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 9;
+constexpr int kGoldenGeneratorVersion = 10;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0x2674d951b250aa63ull},
+    {{{"seed", "42"}}, 0xfbc8743a0177484eull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0x74008c5de52e4450ull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x61a23a1df5f1a82aull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x9eb717f0e440a05cull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xddae83844bc8ab67ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x5362227ac2347c2dull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xa18332ee2e9609b7ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0x73020558bba42736ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x25da9db24edcabf3ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x5e2e2667cefa1cfull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x5b0f424cde450545ull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xb8b98ccbe8683d20ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xd1e387f560f49192ull},
+     0xb9e4e8bb7f287b17ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x9a9eb04a52d3fcc1ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0x3e4288300fc0fae6ull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0xe62af99009ec0585ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x49ce2d8a0ab91205ull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xe5595c70efd33464ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0xedf5a81794e630a7ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x63add626df22613aull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xc408481d556c5ed6ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x6c80f59578ef6523ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xf8a5cb2a4d34ad70ull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x6aae4f6788e23216ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x1bdd5acf30f339ccull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0xc3a72f77c2245823ull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x69012aa1520a6cb6ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x4c182c6abfede96eull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0x494cad1fe15cc3f1ull},  // levels sharing one atlas
+     0x3463cdfa255282cull},  // levels sharing one atlas
     // The importers' layouts: an OMI box, and Godot 3's drawn -convcolonly mesh.
-    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0x3156aa9aebd5e2e4ull},
-    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x6323b433ed15aac3ull},
+    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0xa5f77444a1cccb9dull},
+    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x38084e0ec885e6a3ull},
 };
 
 std::string hex(std::uint64_t h) {

@@ -12,6 +12,7 @@
 #include "rock/export.hpp"
 #include "rock/generate.hpp"
 #include "rock/normals.hpp"
+#include "rock/occlusion.hpp"
 
 namespace rock {
 namespace {
@@ -121,6 +122,28 @@ TEST(NormalTransfer, OfARockOntoItselfIsItsOwnShadingNormals) {
     EXPECT_GT(texels, 10000u);
     EXPECT_GT(worst, 0.99999);  // float rounding only
   }
+}
+
+// Each texel carries the source's occlusion there (w = ½ + ½ · occlusion): transferred onto
+// itself, a rock's own vertex occlusion, interpolated.
+TEST(NormalTransfer, OfARockOntoItselfCarriesItsOwnOcclusion) {
+  const Params p = rock_of("preset=talus iterations=4 seed=5", {{"textures", "256"}});
+  const Mesh mesh = generate(p);
+  const UvAtlas atlas = *prepare_rock(mesh, p).atlas;
+  const TexelNormals normals = transfer_normals(mesh, atlas, mesh);
+  const std::vector<float> own = vertex_occlusion(mesh);
+  double worst = 0, enclosed = 0;
+  std::size_t texels = 0;
+  each_texel(mesh, atlas, [&](std::size_t t, std::size_t texel, const double* b) {
+    double expected = 0;
+    for (int i = 0; i < 3; ++i) expected += own[mesh.triangles[t][i]] * b[i];
+    worst = std::max(worst, std::abs(normals.normal[4 * texel + 3] / 32767.0 * 2 - 1 - expected));
+    enclosed += 1 - expected;
+    ++texels;
+  });
+  ASSERT_GT(texels, 10000u);
+  EXPECT_GT(enclosed / texels, 0.005);  // the talus has crevices: there is occlusion to carry
+  EXPECT_LT(worst, 1e-3);               // 16-bit rounding and float occlusion only
 }
 
 // A coarser level (or the same rock at fewer steps) gets the finer rock's normals at every texel:

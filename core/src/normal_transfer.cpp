@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rock/normals.hpp"
+#include "rock/occlusion.hpp"
 #include "rock/topology.hpp"
 
 namespace rock {
@@ -60,14 +61,16 @@ std::uint64_t bake_source_triangles_at_most(const Params& served) {
 
 namespace {
 
-// The source as the walk reads it: positions, triangles, the triangle over each edge and the
-// shading normal of each corner.
+// The source as the walk reads it: positions, triangles, the triangle over each edge, the
+// shading normal of each corner and the ambient occlusion of each vertex.
 struct Source {
   const Mesh& mesh;
   std::vector<std::uint32_t> over;  // per corner k of triangle t: the triangle across edge k → k+1
   CreasedVertices shading;          // the corners' normals, split at the creases
+  std::vector<float> occlusion;     // rock/occlusion.hpp, of the source's own vertices
 
-  explicit Source(const Mesh& m) : mesh(m), over(edge_neighbours(m)), shading(split_at_creases(m)) {
+  explicit Source(const Mesh& m)
+      : mesh(m), over(edge_neighbours(m)), shading(split_at_creases(m)), occlusion(vertex_occlusion(m)) {
     for (std::uint32_t& k : over) k = k == UINT32_MAX ? UINT32_MAX : k / 3;
   }
 
@@ -96,6 +99,14 @@ struct Source {
     const std::vector<Vec3>& n = shading.normals;
     return normalize(n[c[0]] * w[0] + n[c[1]] * w[1] + n[c[2]] * w[2]);
   }
+
+  // The weights are those of the ray's point in the triangle's plane, up to their sum.
+  double occlusion_at(std::uint32_t t, const double w[3]) const {
+    const Triangle& tri = mesh.triangles[t];
+    const double sum = w[0] + w[1] + w[2];
+    if (!(sum > 0)) return occlusion[tri[0]];
+    return (occlusion[tri[0]] * w[0] + occlusion[tri[1]] * w[1] + occlusion[tri[2]] * w[2]) / sum;
+  }
 };
 
 }  // namespace
@@ -108,7 +119,7 @@ TexelNormals transfer_normals(const Mesh& target, const UvAtlas& atlas, const Me
   out.normal.assign(std::size_t(n) * n * 4, 0);
   if (source.triangles.empty() || n <= 0) return out;
   const Source walk(source);
-  // A texel is done once some triangle visited it: found (w = 32767) or missed (w = −1).
+  // A texel is done once some triangle visited it: found (w > 0) or missed (w = −1).
   const auto done = [&](std::size_t texel) { return out.normal[4 * texel + 3] != 0; };
   // A walk from anywhere crosses the rock in about √F steps; one from the last texel's triangle, a few.
   const int steps = 64 + 16 * static_cast<int>(std::sqrt(static_cast<double>(source.triangles.size())));
@@ -156,7 +167,7 @@ TexelNormals transfer_normals(const Mesh& target, const UvAtlas& atlas, const Me
         o[0] = snorm(normal.x);
         o[1] = snorm(normal.y);
         o[2] = snorm(normal.z);
-        o[3] = 32767;
+        o[3] = snorm(0.5 + 0.5 * std::clamp(walk.occlusion_at(found, w), 0.0, 1.0));
       }
   }
   return out;

@@ -27,7 +27,11 @@ std::vector<float> vertex_occlusion(const Mesh& mesh) {
   const MeshStats bounds = mesh_stats(mesh);
   const double reach =
       0.2 * std::max({bounds.max.x - bounds.min.x, bounds.max.y - bounds.min.y, bounds.max.z - bounds.min.z, 1e-12});
-  auto cell_of = [&](double x, double lo) { return static_cast<int>((x - lo) / reach); };
+  // Cells a third of the reach wide: the cells that can hold a point within reach of one are about
+  // a ball around it, fewer occluders to test than in the 3³ cells of the reach around it.
+  constexpr int kSplit = 3;
+  const double cell_size = reach / kSplit;
+  auto cell_of = [&](double x, double lo) { return static_cast<int>((x - lo) / cell_size); };
   const int nx = cell_of(bounds.max.x, bounds.min.x) + 1, ny = cell_of(bounds.max.y, bounds.min.y) + 1,
             nz = cell_of(bounds.max.z, bounds.min.z) + 1;
   auto cell_index = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * ny + y) * nx + x; };
@@ -43,30 +47,56 @@ std::vector<float> vertex_occlusion(const Mesh& mesh) {
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   for (std::size_t v = 0; v < V; v += stride) items[fill[cell_of_vertex(v)]++] = static_cast<std::uint32_t>(v);
 
+  // Receivers cell by cell, each cell's candidates (the occluders of the cells around it that can
+  // lie within reach, in one fixed order) gathered once into one array that stays in cache.
+  struct Occluder {
+    Vec3 position, normal;
+    double area;
+    std::uint32_t vertex;
+  };
   const double weight = static_cast<double>(stride);
-  for (std::size_t r = 0; r < V; ++r) {
-    const Vec3 p = mesh.positions[r], n = normal[r];
-    const int cx = cell_of(p.x, bounds.min.x), cy = cell_of(p.y, bounds.min.y), cz = cell_of(p.z, bounds.min.z);
-    double occlusion = 0;
-    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
-      for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y)
-        for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, nx - 1); ++x) {
-          const std::size_t c = cell_index(x, y, z);
-          for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
-            const std::uint32_t e = items[i];
-            if (e == r) continue;
-            const Vec3 d = mesh.positions[e] - p;
+  std::vector<std::uint32_t> receivers_start(start.size(), 0), receivers(V);
+  for (std::size_t r = 0; r < V; ++r) ++receivers_start[cell_of_vertex(r) + 1];
+  for (std::size_t c = 1; c < receivers_start.size(); ++c) receivers_start[c] += receivers_start[c - 1];
+  std::vector<std::uint32_t> placed(receivers_start.begin(), receivers_start.end() - 1);
+  for (std::size_t r = 0; r < V; ++r) receivers[placed[cell_of_vertex(r)]++] = static_cast<std::uint32_t>(r);
+  std::vector<Occluder> near;
+  for (int cz = 0; cz < nz; ++cz)
+    for (int cy = 0; cy < ny; ++cy)
+      for (int cx = 0; cx < nx; ++cx) {
+        const std::size_t cell = cell_index(cx, cy, cz);
+        if (receivers_start[cell] == receivers_start[cell + 1]) continue;
+        near.clear();
+        for (int z = std::max(cz - kSplit, 0); z <= std::min(cz + kSplit, nz - 1); ++z)
+          for (int y = std::max(cy - kSplit, 0); y <= std::min(cy + kSplit, ny - 1); ++y)
+            for (int x = std::max(cx - kSplit, 0); x <= std::min(cx + kSplit, nx - 1); ++x) {
+              // The least distance between points of the two cells, in cells: beyond the reach, skip.
+              const auto gap = [](int k) { return std::max(std::abs(k) - 1, 0); };
+              if (gap(x - cx) * gap(x - cx) + gap(y - cy) * gap(y - cy) + gap(z - cz) * gap(z - cz) > kSplit * kSplit)
+                continue;
+              const std::size_t c = cell_index(x, y, z);
+              for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+                const std::uint32_t e = items[i];
+                near.push_back({mesh.positions[e], normal[e], area[e] * weight, e});
+              }
+            }
+        for (std::uint32_t i = receivers_start[cell]; i < receivers_start[cell + 1]; ++i) {
+          const std::uint32_t r = receivers[i];
+          const Vec3 p = mesh.positions[r], n = normal[r];
+          double occlusion = 0;
+          for (const Occluder& o : near) {
+            if (o.vertex == r) continue;
+            const Vec3 d = o.position - p;
             const double d2 = dot(d, d);
             if (d2 <= 0 || d2 > reach * reach) continue;
             const Vec3 v = d * (1 / std::sqrt(d2));
-            const double facing = std::max(0.0, dot(n, v)) * std::max(0.0, -dot(normal[e], v));
+            const double facing = std::max(0.0, dot(n, v)) * std::max(0.0, -dot(o.normal, v));
             if (facing <= 0) continue;
-            const double a = area[e] * weight;
-            occlusion += a / (std::numbers::pi * d2 + a) * facing;
+            occlusion += o.area / (std::numbers::pi * d2 + o.area) * facing;
           }
+          out[r] = static_cast<float>(std::clamp(1.0 - occlusion, 0.0, 1.0));
         }
-    out[r] = static_cast<float>(std::clamp(1.0 - occlusion, 0.0, 1.0));
-  }
+      }
   return out;
 }
 

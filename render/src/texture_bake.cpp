@@ -1,6 +1,7 @@
 #include "rock/render/texture_bake.hpp"
 
 #include <chrono>
+#include <future>
 
 #include "rock/occlusion.hpp"
 #include "rock/render/png.hpp"
@@ -46,9 +47,11 @@ TextureMaps encode_maps(const BakedMaps& maps, BakeTiming* timing) {
   const auto start = std::chrono::steady_clock::now();
   TextureMaps out;
   out.size = maps.base_color.width;
-  out.base_color = encode_png(maps.base_color);
+  // Three independent files: the base colour on a second thread meanwhile, the same bytes.
+  auto base_color = std::async(std::launch::async, [&] { return encode_png(maps.base_color); });
   out.normal = encode_png(maps.normal);
   out.orm = encode_png(maps.orm);
+  out.base_color = base_color.get();
   if (timing)
     timing->encode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -25,8 +25,9 @@ namespace rock {
 // division per triangle; 7: the detail stage (relief, facets, cracks, bedding, weathering), pose,
 // presets re-tuned with it; 8: the glTF layout for importers (a root node with the body, the
 // render levels and the collider beneath it; layout=godot3), box colliders as OMI boxes; 9: the
-// normal map baked high to low, from the rock subdivided finer (rock/normal_transfer.hpp)
-inline constexpr int kGeneratorVersion = 9;
+// normal map baked high to low, from the rock subdivided finer (rock/normal_transfer.hpp); 10:
+// the occlusion map from that finer rock too
+inline constexpr int kGeneratorVersion = 10;
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,

@@ -57,14 +57,16 @@ std::uint64_t bake_source_triangles_at_most(const Params& served);
 struct TexelNormals {
   int size = 0;  // texels per side, the atlas's
   // 4 per texel, row v = 0 first, as 16-bit signed normalized integers (x · 32767): the unit
-  // normal and 32767, or 0, 0, 0, 0 where no triangle covers the texel (or its ray found none).
+  // normal and ½ + ½ · the source's ambient occlusion there (rock/occlusion.hpp, of its vertices,
+  // interpolated; so w > 0: 1 open, ½ enclosed), or 0, 0, 0, 0 where no triangle covers the
+  // texel (w = −1: its ray found none).
   // Four, as GL keeps them, so the upload is a copy; 16 bits, 50 times finer than the map's 8.
   std::vector<std::int16_t> normal;
   double source_edge = 0;  // the source's mean edge: the baked bump continues its relief below it
   std::size_t missed = 0;  // covered texels whose ray found no source triangle (none expected)
 };
 
-// The source's shading normals at the texels of `atlas` (made for `target`).
+// The source's shading normals and ambient occlusion at the texels of `atlas` (made for `target`).
 TexelNormals transfer_normals(const Mesh& target, const UvAtlas& atlas, const Mesh& source);
 
 }  // namespace rock
