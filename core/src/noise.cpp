@@ -48,8 +48,9 @@ double GradientNoise::eval(double x, double y, double z, int period, double* gra
       const int i = static_cast<int>(static_cast<long long>(f) & 255);
       return {i, (i + 1) & 255};
     }
-    const int i = wrap(f);
-    return {i & 255, (i + 1) % period & 255};
+    // Within the first period (every texel of a tiling volume) the wrap is the cell itself.
+    const int i = f >= 0 && f < period ? static_cast<int>(f) : wrap(f);
+    return {i & 255, (i + 1 == period ? 0 : i + 1) & 255};
   };
   const std::array<int, 2> cx = cells(fx), cy = cells(fy), cz = cells(fz);
   const int px[2] = {perm_[cx[0]], perm_[cx[1]]};
