@@ -5,7 +5,10 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "rock/export.hpp"
+#include "rock/generate.hpp"
 #include "rock/render/render_pool.hpp"
+#include "rock/uv_atlas.hpp"
 #include "server_fixture.hpp"
 
 namespace rockd {
@@ -190,6 +193,14 @@ TEST(Textures, ATexturedRockIsBakedOnceAndServedFromTheCache) {
   EXPECT_GT(info["atlas"]["utilisation"].get<double>(), 0.5);
   EXPECT_LE(info["atlas"]["max_stretch"].get<double>(), 2.0 + 1e-9);
   EXPECT_FALSE(info["links"].contains("obj"));
+  // A whole inflated rock's file takes its coarse level's charts, refined: /rock.json describes
+  // that atlas, the one in the GLB, not the one the mesh alone would get.
+  const rock::Params deep =
+      rock::parse_params(std::vector<rock::RawParam>{{"seed", "3"}, {"iterations", "5"}, {"textures", "256"}}).value();
+  const rock::Mesh mesh = rock::generate(deep);
+  const auto deep_info = nlohmann::json::parse(c.Get("/rock.json?seed=3&iterations=5&textures=256")->body);
+  EXPECT_EQ(deep_info["atlas"]["charts"], rock::atlas_stats(mesh, rock::file_atlas(mesh, deep)).charts);
+  EXPECT_NE(rock::file_atlas(mesh, deep).chart, rock::make_uv_atlas(mesh, 256).chart);
 }
 
 // A textured rock's preview draws its file's maps (shaders/textured.frag), so it is another image

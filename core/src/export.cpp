@@ -28,17 +28,6 @@ bool whole_inflated(const Mesh& mesh, const Params& p) {
   return p.method == Method::inflate && p.iterations >= kAtlasSteps + 2 && mesh.triangles.size() == triangle_count(p);
 }
 
-// The atlas of the whole inflated rock: charts of its smooth coarse level, refined to every
-// triangle (rock/uv_atlas.hpp: refine_atlas); any other mesh's own.
-UvAtlas atlas_for(const Mesh& mesh, const Params& p) {
-  const int size = texture_pixels(p.textures);
-  if (!whole_inflated(mesh, p)) return make_uv_atlas(mesh, size);
-  Mesh coarse;
-  coarse.positions = mesh.positions;  // the coarse level's vertices come first
-  coarse.triangles = inflation_triangles(p.base, p.iterations - kAtlasSteps);
-  return refine_atlas(make_uv_atlas(coarse, size), kAtlasSteps);
-}
-
 // The levels of a textured whole inflated rock from its hierarchy, over level 0's textured
 // vertices: each level triangle takes, at each corner, level 0's vertex of that mesh vertex in
 // the chart of the triangle's coarse ancestor (every level refines the atlas's coarse level, so
@@ -77,6 +66,16 @@ std::vector<BufferLod> hierarchy_buffer_lods(const VertexBuffer& vb, const UvAtl
 
 }  // namespace
 
+UvAtlas file_atlas(const Mesh& mesh, const Params& p) {
+  const int size = texture_pixels(p.textures);
+  if (!whole_inflated(mesh, p)) return make_uv_atlas(mesh, size);
+  // Charts of the smooth coarse level, refined to every triangle (rock/uv_atlas.hpp: refine_atlas).
+  Mesh coarse;
+  coarse.positions = mesh.positions;  // the coarse level's vertices come first
+  coarse.triangles = inflation_triangles(p.base, p.iterations - kAtlasSteps);
+  return refine_atlas(make_uv_atlas(coarse, size), kAtlasSteps);
+}
+
 ExportInfo export_info(const Params& params) {
   ExportInfo info;
   info.key = canonical_key(params);
@@ -102,7 +101,7 @@ PreparedRock prepare_rock(const Mesh& mesh, const Params& params) {
   PreparedRock out;
   out.info = export_info(params);
   const bool gltf = params.format != Format::obj;  // OBJ carries neither physics, levels nor colliders
-  if (gltf && texture_pixels(params.textures) > 0) out.atlas = atlas_for(mesh, params);
+  if (gltf && texture_pixels(params.textures) > 0) out.atlas = file_atlas(mesh, params);
   const GpuOrder order = gpu_order(params);
   out.vb = make_vertex_buffer(mesh, params.normals, params.mix, out.atlas ? &*out.atlas : nullptr, order);
   if (!gltf) return out;
@@ -172,7 +171,7 @@ std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& 
 std::optional<TexturedSurface> textured_surface(const Mesh& mesh, const Params& params) {
   if (texture_pixels(params.textures) == 0) return std::nullopt;
   // The file's own vertex buffer: the same atlas, normals and order, so the same maps.
-  TexturedSurface out{nullptr, atlas_for(mesh, params), nullptr};
+  TexturedSurface out{nullptr, file_atlas(mesh, params), nullptr};
   out.vb = std::make_shared<const VertexBuffer>(
       make_vertex_buffer(mesh, params.normals, params.mix, &out.atlas, gpu_order(params)));
   out.detail = finer_normals(mesh, params, out.atlas);

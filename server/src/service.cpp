@@ -554,8 +554,8 @@ RockService::Outcome RockService::rock_metadata(const RockRequest& rock, const r
         {"preview", base + "/rock/preview.png?" + q}}},
   };
   if (rock.texture_pixels > 0) {
-    j["links"].erase("obj");  // OBJ has no place for the maps
-    const rock::UvAtlas atlas = rock::make_uv_atlas(mesh, rock.texture_pixels);
+    j["links"].erase("obj");                                     // OBJ has no place for the maps
+    const rock::UvAtlas atlas = rock::file_atlas(mesh, params);  // the file's own, as the GLB carries it
     const rock::AtlasStats stats = rock::atlas_stats(mesh, atlas);
     j["atlas"] = {{"texture_size", rock.texture_pixels},        {"charts", stats.charts},
                   {"utilisation", stats.utilisation},           {"density_within_half_to_double", stats.density_within},

@@ -88,6 +88,11 @@ class TextureBaker {
                                           std::shared_ptr<const TexelNormals> detail) = 0;
 };
 
+// The UV atlas of a textured rock's file (params.textures > 0): a whole inflated rock deep enough
+// takes the charts of its smooth level two steps coarser, refined to every triangle, so that its
+// levels of detail share them; any other mesh gets its own (rock/uv_atlas.hpp).
+UvAtlas file_atlas(const Mesh& mesh, const Params& params);
+
 // What a textured rock's maps are baked over: its vertex buffer (with the atlas's UVs and
 // tangents), the atlas, and the finer rock's normals at the atlas's texels (bake_source,
 // transfer_normals; null when the mesh is its own finest source).
