@@ -278,14 +278,22 @@ TEST(Server, RockJsonHasMetadataAndLinks) {
   auto lod2_params = rock::parse_params(
       std::vector<rock::RawParam>{{"seed", "3"}, {"base", "octa"}, {"iterations", "2"}, {"lod", "2"}});
   EXPECT_EQ(lod2_body->body, rock::encode_rock(rock::generate(lod2_params.value()), lod2_params.value()));
-  // Simplified levels of detail only up to --max-lod-triangles (81,920): beyond, a 400 naming the
-  // parameter and an empty list, before any work. An inflated rock's come from its hierarchy and
-  // have no cap below --max-triangles.
-  auto big = c.Get("/rock?method=chip&unit=0.03&subdivisions=1&lods=true");
+  // Levels for every rock the server makes: by default simplified ones (a chipped rock below
+  // subdivisions 2) up to --max-triangles too. With a lower --max-lod-triangles, beyond it a 400
+  // naming the parameter and an empty list, before any work; an inflated rock's come from its
+  // hierarchy and have no cap below --max-triangles.
+  EXPECT_EQ(nlohmann::json::parse(c.Get("/rock.json?method=chip&unit=0.03&subdivisions=1")->body)["lods"].size(), 5u);
+  EXPECT_EQ(c.Get("/rock?method=chip&unit=0.03&subdivisions=1&lod=1")->status, 200);
+  ServiceConfig capped;
+  capped.max_lod_triangles = 81'920;
+  RunningServer small_cap(capped);
+  auto sc = small_cap.client();
+  auto big = sc.Get("/rock?method=chip&unit=0.03&subdivisions=1&lods=true");
   EXPECT_EQ(big->status, 400);
   EXPECT_EQ(nlohmann::json::parse(big->body)["param"], "lods");
-  EXPECT_EQ(nlohmann::json::parse(c.Get("/rock?method=chip&unit=0.03&subdivisions=1&lod=1")->body)["param"], "lod");
-  EXPECT_EQ(nlohmann::json::parse(c.Get("/rock.json?method=chip&unit=0.03&subdivisions=1")->body)["lods"].size(), 0u);
+  EXPECT_EQ(nlohmann::json::parse(sc.Get("/rock?method=chip&unit=0.03&subdivisions=1&lod=1")->body)["param"], "lod");
+  EXPECT_EQ(nlohmann::json::parse(sc.Get("/rock.json?method=chip&unit=0.03&subdivisions=1")->body)["lods"].size(), 0u);
+  EXPECT_EQ(sc.Get("/rock?seed=3&iterations=7&lod=1")->status, 200);
   const auto big_inflated = nlohmann::json::parse(c.Get("/rock.json?seed=3&iterations=7")->body)["lods"];
   ASSERT_EQ(big_inflated.size(), 5u);
   for (int n = 0; n <= 4; ++n)

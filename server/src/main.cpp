@@ -95,12 +95,11 @@ void add_capacity_flags(CLI::App& app, Flags& f) {
       ->envname(env("MAX_TEXTURES"))
       ->check(CLI::IsMember({0, 256, 512, 1024, 2048}));
   app.add_option("--max-lod-triangles", f.config.max_lod_triangles,
-                 "largest rock whose levels of detail are simplified (lod, lods, /rock.json lods: method=chip, and "
-                 "inflation below iterations 3), in triangles of level 0; inflated rocks take theirs from the "
-                 "hierarchy at any size")
+                 "largest rock whose levels of detail are simplified (lod, lods, /rock.json lods: method=chip below "
+                 "subdivisions 2, and inflation below iterations 3), in triangles of level 0 (the parameters' "
+                 "bound); a subdivided rock takes its own from the hierarchy at any size. Default: --max-triangles")
       ->envname(env("MAX_LOD_TRIANGLES"))
-      ->check(CLI::Range(0, 1 << 30))
-      ->capture_default_str();
+      ->check(CLI::Range(0, 1 << 30));
   f.config.max_inflight = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("--max-inflight", f.config.max_inflight, "generations running at once")
       ->envname(env("MAX_INFLIGHT"))
@@ -257,6 +256,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  // Levels for every rock the server makes, unless asked otherwise.
+  if (app.count("--max-lod-triangles") == 0) f.config.max_lod_triangles = f.config.max_triangles;
   if (f.print_params) {
     std::fputs((rockd::params_schema_json().dump(2) + "\n").c_str(), stdout);
     return 0;

@@ -322,7 +322,8 @@ std::optional<RockService::RockRequest> RockService::accept_rock(std::span<const
     send_problem(res, 400,
                  std::string(params.lod > 0 ? "lod" : "lods") + " is for simplified rocks of at most " +
                      std::to_string(config_.max_lod_triangles) + " triangles on this server (--max-lod-triangles); " +
-                     "this one has " + std::to_string(tris),
+                     (params.method == rock::Method::chip ? "this one's parameters allow up to " : "this one has ") +
+                     std::to_string(tris),
                  params.lod > 0 ? "lod" : "lods");
     return std::nullopt;
   }

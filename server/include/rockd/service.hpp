@@ -42,10 +42,11 @@ struct ServiceConfig {
   std::uint64_t max_triangles = 400'000;
   // Largest textures= baked (0: none); main() lowers the default to what the work reserve holds.
   int max_texture_pixels = 2048;
-  // Levels of detail (lod > 0, lods=true, /rock.json "lods"): simplified ones (chipped rocks)
-  // cost about 200× generation and fail more often on big meshes, an inflated rock's hierarchy
-  // 3.4–5.1×; all only for rocks up to this many triangles (icosa iterations 6).
-  std::uint64_t max_lod_triangles = 81'920;
+  // Simplified levels of detail (lod > 0, lods=true, /rock.json "lods" of a chipped rock below
+  // subdivisions 2, or inflation below iterations 3) only for rocks up to this many triangles
+  // (by their parameters' bound); a subdivided rock's come from its hierarchy at any size. By
+  // default --max-triangles: levels for every rock the server makes (main.cpp).
+  std::uint64_t max_lod_triangles = 400'000;
   std::size_t max_inflight = 2;                  // generations at once
   std::size_t queue = 64;                        // requests waiting for a generation slot before 503
   std::chrono::milliseconds queue_wait{5000};    // longest wait for a slot
