@@ -279,11 +279,6 @@ int main(int argc, char** argv) {
   rockd::MemoryRequest memory;
   const auto pool = start_renderer(f, memory);
   if (!apply_memory_plan(app, f, memory, pool != nullptr)) return 2;
-  // Nor trimmed on every free: a textured cold miss frees about 150 MB, which glibc would hand
-  // back at once and fault in again for the next one (35 ms of a 380 ms miss). The housekeeping
-  // trim keeps the heap within caches, renderer and work reserve instead.
-  mallopt(M_TRIM_THRESHOLD, static_cast<int>(std::min<std::size_t>(
-                                std::max(f.config.memory.work, std::size_t{64} << 20), std::size_t{1} << 30)));
 
   rockd::ServiceConfig& config = f.config;
   if (config.three_dir.empty()) config.three_dir = find_three_dir();

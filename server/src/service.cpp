@@ -186,13 +186,10 @@ std::size_t RockService::cached_bytes() const {
 }
 
 bool RockService::keep_memory_in_budget() {
-  // The heap holds the caches, the renderer's state and whatever work is in flight, which the
-  // budget's work reserve bounds; beyond those three it holds freed buffers the allocator kept, and
-  // malloc_trim returns them (a few milliseconds, at most four times a second). Within the reserve
-  // they stay: the budget has set that memory aside for work, and the next piece of work reuses
-  // it without faulting every page in afresh (a textured cold miss touches about 150 MB).
-  const bool trimmed = trim_if_above(cached_bytes() + config_.memory.renderer_anonymous,
-                                     std::max(config_.memory.work, std::size_t{16} << 20));
+  // The heap holds the caches, the renderer's state and whatever work is in flight; more than
+  // 16 MiB beyond the first two is either work or freed buffers the allocator kept, and
+  // malloc_trim returns the latter (a few milliseconds, at most four times a second).
+  const bool trimmed = trim_if_above(cached_bytes() + config_.memory.renderer_anonymous, std::size_t{16} << 20);
   if (trimmed) metrics_.count_trim();
   return trimmed;
 }
