@@ -3,7 +3,7 @@
 // TANGENT and NORMAL (the inverse of its TBN matrix, so it decodes to the same direction even
 // where the interpolated frame is not orthogonal); occlusion, roughness and metallic in R, G, B.
 // With `has_detail` the surface is a finer rock's (rock/normal_transfer.hpp: its object-space
-// normal at this texel, and the occlusion that normal sees), seen through this mesh's frame: a
+// normal at this texel, and its ambient occlusion there), seen through this mesh's frame: a
 // high-to-low bake.
 uniform sampler2D detail_normals;
 uniform bool has_detail;

@@ -60,6 +60,8 @@ std::vector<float> vertex_occlusion(const Mesh& mesh) {
   for (std::size_t c = 1; c < receivers_start.size(); ++c) receivers_start[c] += receivers_start[c - 1];
   std::vector<std::uint32_t> placed(receivers_start.begin(), receivers_start.end() - 1);
   for (std::size_t r = 0; r < V; ++r) receivers[placed[cell_of_vertex(r)]++] = static_cast<std::uint32_t>(r);
+  // The least distance between points of two cells k cells apart on an axis, in cells.
+  const auto gap = [](int k) { return std::max(std::abs(k) - 1, 0); };
   std::vector<Occluder> near;
   for (int cz = 0; cz < nz; ++cz)
     for (int cy = 0; cy < ny; ++cy)
@@ -70,8 +72,7 @@ std::vector<float> vertex_occlusion(const Mesh& mesh) {
         for (int z = std::max(cz - kSplit, 0); z <= std::min(cz + kSplit, nz - 1); ++z)
           for (int y = std::max(cy - kSplit, 0); y <= std::min(cy + kSplit, ny - 1); ++y)
             for (int x = std::max(cx - kSplit, 0); x <= std::min(cx + kSplit, nx - 1); ++x) {
-              // The least distance between points of the two cells, in cells: beyond the reach, skip.
-              const auto gap = [](int k) { return std::max(std::abs(k) - 1, 0); };
+              // No point of that cell within reach of this one's: skip it.
               if (gap(x - cx) * gap(x - cx) + gap(y - cy) * gap(y - cy) + gap(z - cz) * gap(z - cz) > kSplit * kSplit)
                 continue;
               const std::size_t c = cell_index(x, y, z);

@@ -102,8 +102,9 @@ struct TexturedSurface {
   std::shared_ptr<const TexelNormals> detail;
 };
 
-// The textured rock's file (params.textures > 0): prepare_rock, its textured surface, the
-// baker's maps, encode. The one textured pipeline; nullopt when the baker failed.
+// The textured rock's file (params.textures > 0): prepare_rock, the finer rock's normals at its
+// atlas's texels (as textured_surface makes them), the baker's maps, encode. The one textured
+// pipeline; nullopt when the baker failed.
 std::optional<std::string> encode_textured_rock(const Mesh& mesh, const Params& params, TextureBaker& baker);
 
 // The surface of the file encode_textured_rock makes, without the file's levels, body or collider:
