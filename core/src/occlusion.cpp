@@ -55,6 +55,10 @@ std::vector<float> vertex_occlusion(const Mesh& mesh) {
     std::uint32_t vertex;
   };
   const double weight = static_cast<double>(stride);
+  // dot(n, d) and dot(n, d/|d|) each round by under 3 ulp of |n|·|d| (a candidate beyond reach is
+  // skipped anyway, so |d| ≤ reach, |n| = 1): a margin of 1e-14·reach, about 45 ulp, puts a
+  // culled candidate's dot products on the same side of 0 in both.
+  const double cull = 1e-14 * reach;
   std::vector<std::uint32_t> receivers_start(start.size(), 0), receivers(V);
   for (std::size_t r = 0; r < V; ++r) ++receivers_start[cell_of_vertex(r) + 1];
   for (std::size_t c = 1; c < receivers_start.size(); ++c) receivers_start[c] += receivers_start[c - 1];
@@ -88,6 +92,11 @@ std::vector<float> vertex_occlusion(const Mesh& mesh) {
           for (const Occluder& o : near) {
             if (o.vertex == r) continue;
             const Vec3 d = o.position - p;
+            // Below the receiver's tangent plane, or the disc's back turned to it, by more than
+            // any rounding of the normalised dot products below could undo: no occlusion, and no
+            // square root to take (most candidates on a rock). The floats stay those of the full
+            // test, which would find `facing` ≤ 0 here.
+            if (dot(n, d) < -cull || dot(o.normal, d) > cull) continue;
             const double d2 = dot(d, d);
             if (d2 <= 0 || d2 > reach * reach) continue;
             const Vec3 v = d * (1 / std::sqrt(d2));

@@ -186,10 +186,18 @@ std::size_t RockService::cached_bytes() const {
 }
 
 bool RockService::keep_memory_in_budget() {
-  // The heap holds the caches, the renderer's state and whatever work is in flight; more than
-  // 16 MiB beyond the first two is either work or freed buffers the allocator kept, and
-  // malloc_trim returns the latter (a few milliseconds, at most four times a second).
-  const bool trimmed = trim_if_above(cached_bytes() + config_.memory.renderer_anonymous, std::size_t{16} << 20);
+  // The heap holds the caches, the renderer's state and whatever work is in flight; beyond the
+  // first two it is either work or freed buffers the allocator kept, and malloc_trim returns the
+  // latter (a few milliseconds, at most four times a second). While nobody waits for a slot, the
+  // heap keeps freed buffers up to the part of the work reserve no running work claims: the next
+  // piece of work reuses them (one arena, main.cpp) instead of faulting them in afresh, which on
+  // these VMs cost a textured miss about 150 ms of its 450. The work that can start before the
+  // next check fits the unclaimed reserve, so it fits in those pages. When work queues (a flood),
+  // the heap keeps 16 MiB, as the budget's bound needs no reuse then.
+  const std::size_t claimed = admission_.claimed_bytes(), reserve = config_.memory.work;
+  const std::size_t unclaimed = admission_.queued() == 0 && claimed < reserve ? reserve - claimed : 0;
+  const bool trimmed =
+      trim_if_above(cached_bytes() + config_.memory.renderer_anonymous, unclaimed + (std::size_t{16} << 20));
   if (trimmed) metrics_.count_trim();
   return trimmed;
 }

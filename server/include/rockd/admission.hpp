@@ -91,6 +91,11 @@ class Admission {
     std::lock_guard lock(mutex_);
     return queued_;
   }
+  // The memory the work in flight claimed (the sum of its estimates).
+  std::size_t claimed_bytes() const {
+    std::lock_guard lock(mutex_);
+    return bytes_in_use_;
+  }
 
  private:
   void release(std::size_t bytes) {
