@@ -1,9 +1,13 @@
 // The detail stage (rock/detail.hpp) and the hierarchy it keeps: every rock it makes is still a
 // closed, outward genus-0 manifold without self-intersections; relief has the roughness
-// exponent it is given; levels of detail are the rock's own coarser levels.
+// exponent it is given; levels of detail are the rock's own coarser levels. The relief's noise
+// gives the same bits on every instruction set.
 #include "rock/detail.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
 
 #include "mesh_check.hpp"
 #include "parsed.hpp"
@@ -12,6 +16,8 @@
 #include "rock/generate.hpp"
 #include "rock/inflate.hpp"
 #include "rock/lod.hpp"
+#include "rock/octave_noise.hpp"
+#include "rock/random.hpp"
 #include "rock/relief.hpp"
 
 namespace rock {
@@ -131,6 +137,57 @@ TEST(Detail, LevelsOfDetailAreTheRocksOwnCoarserLevels) {
     EXPECT_GE(half, 2 * expected.size() * 95 / 100);
     EXPECT_LE(half, 2 * expected.size());
   }
+}
+
+// The relief's octaves over arrays of points: every batch width this CPU runs (16, 8 and 4
+// lanes) gives each point the bits of the one-point reference, whatever its place in a batch
+// (1,013 points: the last batch is partial).
+TEST(OctaveNoise, EveryInstructionSetGivesTheReferencesBits) {
+  std::vector<NoiseOctave> octaves;
+  Rng rng(5, 1);
+  for (int o = 0; o < 5; ++o) {
+    NoiseOctave q{};
+    for (auto& row : q.m)
+      for (float& m : row) m = static_cast<float>(rng.uniform(-1, 1) * (4 << o));
+    for (float& s : q.shift) s = static_cast<float>(rng.uniform(-20, 20));
+    q.amplitude = static_cast<float>(1.0 / (1 << o));
+    octaves.push_back(q);
+  }
+  const OctaveNoise noise(77, octaves);
+  std::vector<Vec3> points;
+  for (int i = 0; i < 1013; ++i) points.push_back({rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)});
+  for (const OctaveNoise::Simd simd :
+       {OctaveNoise::Simd::best, OctaveNoise::Simd::avx2, OctaveNoise::Simd::sse41, OctaveNoise::Simd::sse2}) {
+    const std::vector<float> sums = noise.sum(points, simd);
+    ASSERT_EQ(sums.size(), points.size());
+    int differ = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const float one = noise.sum_at(points[i]);
+      differ += std::memcmp(&sums[i], &one, sizeof one) != 0;
+    }
+    EXPECT_EQ(differ, 0) << "instruction set " << static_cast<int>(simd);
+  }
+}
+
+// Gradient noise: 0 at the lattice, continuous, zero-mean, with the RMS the relief divides by.
+TEST(OctaveNoise, IsZeroAtTheLatticeContinuousAndHasItsRms) {
+  EXPECT_EQ(OctaveNoise::noise(3, 4, -5, 6), 0.0f);
+  EXPECT_EQ(OctaveNoise::noise(3, -300, 0, 17), 0.0f);
+  Rng rng(11, 2);
+  double sum = 0, squares = 0, worst_step = 0;
+  constexpr int kPoints = 200000;
+  for (int i = 0; i < kPoints; ++i) {
+    const auto x = static_cast<float>(rng.uniform(-60, 60)), y = static_cast<float>(rng.uniform(-60, 60)),
+               z = static_cast<float>(rng.uniform(-60, 60));
+    const double n = OctaveNoise::noise(9, x, y, z);
+    sum += n;
+    squares += n * n;
+    worst_step = std::max(worst_step, std::abs(n - OctaveNoise::noise(9, x + 1e-3f, y, z)));
+  }
+  EXPECT_LT(std::abs(sum / kPoints), 0.01);
+  EXPECT_NEAR(std::sqrt(squares / kPoints), OctaveNoise::kRms, 0.01);
+  EXPECT_LT(worst_step, 0.01);  // a thousandth of a cell moves it by less than 1 %
+  EXPECT_NE(OctaveNoise::noise(9, 0.5f, 0.25f, 0.75f), OctaveNoise::noise(10, 0.5f, 0.25f, 0.75f));
 }
 
 }  // namespace

@@ -14,35 +14,35 @@ namespace rock {
 namespace {
 
 // The generator version the hashes below were recorded with.
-constexpr int kGoldenGeneratorVersion = 10;
+constexpr int kGoldenGeneratorVersion = 11;
 
 struct Golden {
   std::vector<RawParam> raw;
   std::uint64_t hash;  // XXH3-64 of the whole body
 };
 const Golden kGolden[] = {
-    {{{"seed", "42"}}, 0xfbc8743a0177484eull},
+    {{{"seed", "42"}}, 0x25ddfaa022fbc589ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
-     0xb9e4e8bb7f287b17ull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x9a9eb04a52d3fcc1ull},
-    {{{"preset", "eroded"}, {"seed", "77"}}, 0x3e4288300fc0fae6ull},
-    {{{"preset", "block"}, {"seed", "3"}}, 0xe62af99009ec0585ull},
-    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0x49ce2d8a0ab91205ull},
-    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xe5595c70efd33464ull},
-    {{{"preset", "menhir"}, {"seed", "11"}}, 0xedf5a81794e630a7ull},
-    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0x63add626df22613aull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0xc408481d556c5ed6ull},
-    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0x6c80f59578ef6523ull},
-    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0xf8a5cb2a4d34ad70ull},
-    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0x6aae4f6788e23216ull},
+     0xff8894930c58b5bfull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xd4437cfd49bede92ull},
+    {{{"preset", "eroded"}, {"seed", "77"}}, 0xe1e97b63ca1f362aull},
+    {{{"preset", "block"}, {"seed", "3"}}, 0x5622f21bf2be70c7ull},
+    {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xf3d7e156d555618dull},
+    {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xde004de5c20061b3ull},
+    {{{"preset", "menhir"}, {"seed", "11"}}, 0x35aeb5370d023b89ull},
+    {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xe912c583b3e64f4ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x9845248b5283e939ull},
+    {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xdffe7c203defbf3ull},
+    {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x97d66ef27433cebcull},
+    {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa16918ad499a5366ull},
     // UVs and tangents (the maps themselves are rendered; their golden hashes are in render_test).
-    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0x69012aa1520a6cb6ull},
-    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x4c182c6abfede96eull},
+    {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xc18693ae981f8c37ull},
+    {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x7100891842e1d7b6ull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0x3463cdfa255282cull},  // levels sharing one atlas
+     0xd329ac23cd65e932ull},  // levels sharing one atlas
     // The importers' layouts: an OMI box, and Godot 3's drawn -convcolonly mesh.
-    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0xa5f77444a1cccb9dull},
-    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x38084e0ec885e6a3ull},
+    {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0x3aee6f7474ee579bull},
+    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x3bbb84295fdf0f86ull},
 };
 
 std::string hex(std::uint64_t h) {

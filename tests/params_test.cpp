@@ -182,7 +182,7 @@ TEST(CanonicalKey, DifferentMeaningGivesADifferentKey) {
 TEST(CanonicalKey, TextIsVersionedFixedOrderShortestNumbers) {
   const auto key = canonical_key(parse({{"seed", "42"}, {"k", "0.1"}}).value());
   EXPECT_EQ(key.text,
-            "rock/10?method=inflate&shape=any&base=icosa&iterations=4&phase1=4&movement=edge&k=0.1&smoothing=true"
+            "rock/11?method=inflate&shape=any&base=icosa&iterations=4&phase1=4&movement=edge&k=0.1&smoothing=true"
             "&growth=0.5,1&squash_y=0.333,0.667&squash_z=0.5,1&roughness=0&relief=0&facets=0&cracks=0&bedding=0"
             "&weathering=0&pose=lying&size=1&normals=smooth&crease=180&material=granite&lod=0&lods=false"
             "&collider=none&compress=none&layout=gltf&textures=0&density=2700&seed=42");

@@ -537,7 +537,7 @@ namespace rock::render {
 namespace {
 
 // The generator version the texture hashes below were recorded with (as in golden_test.cpp).
-constexpr int kGoldenTextureVersion = 10;
+constexpr int kGoldenTextureVersion = 11;
 
 // A textured GLB made as rockgen and rockd make it: the one textured pipeline, with this renderer.
 std::string textured_glb(const std::vector<RawParam>& raw, MeshRenderer& renderer) {
@@ -563,12 +563,12 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
     std::uint64_t hash;
   };
   const Case cases[] = {
-      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0x6509fc3a595bc02ull},  // baked from iterations 5
-      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0xfd6a8c95863f906dull},
-      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0xb89e766efd78e11bull},
+      {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xe23d7913a2b612f8ull},  // baked from iterations 5
+      {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x21c791c628e3e96aull},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x1f6c6bc9221c6febull},
       // Levels baked from level 0: a chipped one and an inflated one with facets and cracks.
-      {{{"preset", "eroded"}, {"seed", "26"}, {"lod", "1"}, {"textures", "256"}}, 0x1a51e8f0dd768c3eull},
-      {{{"preset", "talus"}, {"seed", "27"}, {"lod", "2"}, {"textures", "512"}}, 0xb5ea34037438db7dull},
+      {{{"preset", "eroded"}, {"seed", "26"}, {"lod", "1"}, {"textures", "256"}}, 0xdf710cd708614995ull},
+      {{{"preset", "talus"}, {"seed", "27"}, {"lod", "2"}, {"textures", "512"}}, 0x2349d2e2b23de54cull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "rock/noise.hpp"
+#include "rock/octave_noise.hpp"
 #include "rock/random.hpp"
 
 namespace rock {
@@ -15,6 +16,9 @@ namespace {
 enum Stream : std::uint64_t { kSites = 0x64657461, kCrackNoise, kBedding, kLayer, kRelief, kImpact };
 
 constexpr int kFacetPlanes = 24;
+// The vertices a facet plane's support is found among on an inflated rock: an icosahedron's
+// after 4 subdivisions (about 4° apart), and the first of any finer inflated rock.
+constexpr std::size_t kSupportSample = 2562;
 constexpr double kMaxCut = 0.15;        // the deepest facet cut, a fraction of the extent
 constexpr double kCrackDepth = 0.035;   // the deepest crevice, a fraction of the extent
 constexpr double kCrackWidth = 0.06;    // of Worley's F2 − F1 on the sphere of directions
@@ -30,19 +34,17 @@ constexpr double kConchRim = 0.06;
 // The relief's first octave: a wavelength (two lattice cells of the noise) of half the extent.
 constexpr double kFirstWavelength = 0.5;
 constexpr int kMaxOctaves = 12;
-// The RMS of GradientNoise::at over space (measured over 10^6 points: 0.227), so that relief is
-// about the RMS of the whole field.
-constexpr double kNoiseRms = 0.227;
+// The RMS of GradientNoise::at over space (measured over 10^6 points: 0.227): the scale the
+// crevices' and the bedding's noise were tuned at before they moved to rock/octave_noise.hpp
+// (0.270), kept so that they vary as much; the bump (materials.glsl) still reads an octave's
+// amplitude as a factor of that noise, so it keeps its look.
+constexpr double kGradientNoiseRms = 0.227;
+constexpr double kRescale = kGradientNoiseRms / OctaveNoise::kRms;
 
 // A fixed rotation (the quaternion (1, 2, 3, 4)/√30, exact in rationals) between octaves, so
-// that their lattices do not line up.
+// that their lattices do not line up: octave o is turned by its o-th power.
 constexpr double kTurn[3][3] = {
     {-20 / 30.0, 4 / 30.0, 22 / 30.0}, {20 / 30.0, -10 / 30.0, 20 / 30.0}, {10 / 30.0, 28 / 30.0, 4 / 30.0}};
-Vec3 turn(Vec3 p) {
-  return {kTurn[0][0] * p.x + kTurn[0][1] * p.y + kTurn[0][2] * p.z,
-          kTurn[1][0] * p.x + kTurn[1][1] * p.y + kTurn[1][2] * p.z,
-          kTurn[2][0] * p.x + kTurn[2][1] * p.y + kTurn[2][2] * p.z};
-}
 
 double smoothstep(double t) {
   t = std::clamp(t, 0.0, 1.0);
@@ -57,22 +59,29 @@ double smooth_min(double a, double b, double k) {
   return std::min(a, b) - h * h * k * 0.25;
 }
 
-// The smooth minimum of values, folded in ascending order of those within k of the least.
-double smooth_min_of(std::vector<double>& values, double k) {
-  std::sort(values.begin(), values.end());
-  double m = values.front();
-  for (std::size_t i = 1; i < values.size() && values[i] < values.front() + k; ++i) m = smooth_min(m, values[i], k);
+// The smooth minimum of values[0, n), folded in ascending order of those within k of the least
+// (only they are sorted: usually one or two). Reorders the values.
+double smooth_min_of(double* values, std::size_t n, double k) {
+  const double least = *std::min_element(values, values + n);
+  if (!(k > 0)) return least;  // the fold of exact minima
+  std::size_t near = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (values[i] < least + k) values[near++] = values[i];
+  std::sort(values, values + near);
+  double m = values[0];
+  for (std::size_t i = 1; i < near; ++i) m = smooth_min(m, values[i], k);
   return m;
 }
 
-// Relief octave o: its wavelength and amplitude over `extent`, worn by weathering.
+// Relief octave o: its wavelength and RMS amplitude over `extent`, worn by weathering.
 struct Octave {
   double wavelength, amplitude;
 };
 Octave relief_octave(const Params& p, double extent, int o) {
   const double gain = octave_gain(p.hurst);
-  // Normalised over every octave there could be, so relief means the same at any resolution.
-  double amplitude = p.relief * extent * std::sqrt(1 - gain * gain) / kNoiseRms, wavelength = kFirstWavelength * extent;
+  // Normalised over every octave there could be, so relief (the RMS of the whole field) means
+  // the same at any resolution.
+  double amplitude = p.relief * extent * std::sqrt(1 - gain * gain), wavelength = kFirstWavelength * extent;
   for (int i = 0; i < o; ++i) {
     amplitude *= gain;
     wavelength *= 0.5;
@@ -88,6 +97,11 @@ int first_fine_octave(const Params& p, double extent, double edge) {
   return o;
 }
 
+// A vertex's values of the noise fields (0 where a field is off).
+struct VertexNoise {
+  double relief = 0, crack = 0, bedding = 0;
+};
+
 // What every vertex's operations read: the rock's measures and the seeded features.
 struct DetailPlan {
   const Params& p;
@@ -99,29 +113,36 @@ struct DetailPlan {
   std::vector<Plane> facet_planes;
   Vec3 bedding_normal;
   double layer = 1;
-  std::vector<double> octave_amplitude;  // relief · extent · gain^o · wear / norm
-  GradientNoise crack_noise, bedding_noise, relief_noise;
+  OctaveNoise relief_noise;   // the octaves the mesh can hold
+  OctaveNoise crack_noise;    // along the crevices: 2 · noise at 3 cells an extent
+  OctaveNoise bedding_noise;  // the beds' waviness: 0.35 · noise at 2 cells an extent
 
   DetailPlan(const Mesh& mesh, const Params& params, const std::vector<Plane>& planes)
       : p(params),
         extent(longest_extent(mesh)),
-        edge(mean_edge(mesh)),
+        edge(params.relief > 0 ? mean_edge(mesh) : 0),  // only the relief's band limit reads it
         chip_planes(planes),
-        crack_noise(splitmix64(params.seed ^ kCrackNoise)),
-        bedding_noise(splitmix64(params.seed ^ kBedding)),
-        relief_noise(splitmix64(params.seed ^ kRelief)) {
+        relief_noise(splitmix64(params.seed ^ kRelief), relief_octaves()),
+        crack_noise(splitmix64(params.seed ^ kCrackNoise), one_octave(p.cracks > 0, 3 / extent, 2)),
+        bedding_noise(splitmix64(params.seed ^ kBedding), one_octave(p.bedding > 0, 2 / extent, 0.35)) {
     Rng rng(params.seed, kSites);
     for (Vec3& s : sites) s = random_direction(rng);
+    // An inflated rock is sampled at its first vertices: a coarse level, evenly spread (each
+    // step appends its midpoints), so every finer level finds the same. A chipped rock's first
+    // vertices are its polytope's corners and its large faces' midpoints, which would miss a
+    // face's support: all of them.
+    const std::size_t sample =
+        p.method == Method::inflate ? std::min(mesh.positions.size(), kSupportSample) : mesh.positions.size();
     std::vector<double> radius;
     if (p.facets > 0)
-      for (const Vec3& q : mesh.positions) radius.push_back(length(q));
+      for (std::size_t v = 0; v < sample; ++v) radius.push_back(length(mesh.positions[v]));
     if (p.facets > 0)
       for (const Vec3& s : sites) {
         const Vec3 n = normalize(s + random_direction(rng) * 0.3);
         // Below the surface where the plane's normal meets it (the vertex nearest that ray), not
         // below its farthest point: a cut then takes a broad face off a lumpy rock, not a bump's tip.
         double nearest = -2, at = 0;
-        for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+        for (std::size_t v = 0; v < sample; ++v) {
           const double r = radius[v], c = r > 0 ? dot(mesh.positions[v], n) / r : -2;
           if (c > nearest) {
             nearest = c;
@@ -144,25 +165,61 @@ struct DetailPlan {
     Rng layers(params.seed, kBedding);
     bedding_normal = normalize(Vec3{0, 1, 0} + random_direction(layers) * 0.3);
     layer = extent * layers.uniform(0.08, 0.14);
-    plan_relief();
   }
 
-  void plan_relief() {
-    if (!(p.relief > 0) || !(edge > 0)) return;
-    for (int o = 0, n = first_fine_octave(p, extent, edge); o < n; ++o)
-      octave_amplitude.push_back(relief_octave(p, extent, o).amplitude);
+  // A single octave, noise(f·p) · amplitude, when `on`; none otherwise.
+  static std::vector<NoiseOctave> one_octave(bool on, double f, double amplitude) {
+    if (!on) return {};
+    NoiseOctave q{};
+    for (int i = 0; i < 3; ++i) q.m[i][i] = static_cast<float>(f);
+    q.amplitude = static_cast<float>(amplitude * kRescale);
+    return {q};
+  }
+
+  // Octave o at the point T^o·p·f_o + shift_o: T the fixed turn, f_o two lattice cells a
+  // wavelength, the shifts apart so that no two octaves' lattices meet at the origin.
+  std::vector<NoiseOctave> relief_octaves() const {
+    std::vector<NoiseOctave> octaves;
+    if (!(p.relief > 0) || !(edge > 0)) return octaves;
+    double turned[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  // T^o
+    for (int o = 0, n = first_fine_octave(p, extent, edge); o < n; ++o) {
+      const Octave octave = relief_octave(p, extent, o);
+      const double f = 2 / octave.wavelength, shift = 7.3 * (o + 1);
+      NoiseOctave q{};
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) q.m[i][j] = static_cast<float>(turned[i][j] * f);
+        q.shift[i] = static_cast<float>((i + 1) * shift);
+      }
+      q.amplitude = static_cast<float>(octave.amplitude / OctaveNoise::kRms);
+      octaves.push_back(q);
+      double next[3][3];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          next[i][j] = kTurn[i][0] * turned[0][j] + kTurn[i][1] * turned[1][j] + kTurn[i][2] * turned[2][j];
+      std::copy(&next[0][0], &next[0][0] + 9, &turned[0][0]);
+    }
+    return octaves;
   }
 
   double rounding() const { return p.weathering * kRoundWidth * extent; }
 
   // The radius along u of the smooth minimum of `r` and the planes (those facing u).
-  double cut_by(const std::vector<Plane>& planes, Vec3 u, double r, double k, std::vector<double>& scratch) const {
-    scratch.assign(1, r);
+  // The facet planes are kFacetPlanes at most.
+  double cut_by(const std::vector<Plane>& planes, Vec3 u, double r, double k) const {
+    // Which planes cut the ray follows no pattern a branch predictor learns: gathered without
+    // branches, the divisions only for those.
+    std::array<double, kFacetPlanes + 1> d, c;
+    std::size_t n = 0;
     for (const Plane& q : planes) {
-      const double c = dot(u, q.n);
-      if (c > 1e-9 && q.d < (r + k) * c) scratch.push_back(q.d / c);
+      c[n] = dot(u, q.n);
+      d[n] = q.d;
+      n += (c[n] > 1e-9) & (q.d < (r + k) * c[n]);
     }
-    return scratch.size() == 1 ? r : smooth_min_of(scratch, k);
+    if (n == 0) return r;
+    std::array<double, kFacetPlanes + 1> t;
+    t[0] = r;
+    for (std::size_t i = 0; i < n; ++i) t[i + 1] = d[i] / c[i];
+    return smooth_min_of(t.data(), n + 1, k);
   }
 
   double chip_rounding(Vec3 u, double r, std::vector<double>& scratch) const {
@@ -175,7 +232,7 @@ struct DetailPlan {
     }
     if (scratch.empty()) return r;
     const double exact = *std::min_element(scratch.begin(), scratch.end());
-    return r + (smooth_min_of(scratch, rounding()) - exact);
+    return r + (smooth_min_of(scratch.data(), scratch.size(), rounding()) - exact);
   }
 
   // Conchoidal fracture along ray u at radius r: the face the ray leaves the polytope through (the
@@ -215,28 +272,33 @@ struct DetailPlan {
     return r - depth * rim / c;
   }
 
-  double crevice(Vec3 u, Vec3 q) const {
+  double crevice(Vec3 u, double noise) const {
     if (!(p.cracks > 0)) return 0;
-    double d1 = -2, d2 = -2;
-    for (const Vec3& s : sites) {
-      const double d = dot(u, s);
-      if (d > d1) {
-        d2 = d1;
-        d1 = d;
-      } else if (d > d2) {
-        d2 = d;
+    // The two largest of the sites' dot products (d1 ≥ d2), without branches, over four
+    // quarters of the sites at once, merged: the same two values in any order.
+    constexpr std::size_t kChains = 4;
+    static_assert(kFacetPlanes % kChains == 0);
+    double a1[kChains], a2[kChains];
+    for (std::size_t c = 0; c < kChains; ++c) a1[c] = a2[c] = -2;
+    for (std::size_t i = 0; i < sites.size(); i += kChains)
+      for (std::size_t c = 0; c < kChains; ++c) {
+        const double d = dot(u, sites[i + c]);
+        a2[c] = std::max(a2[c], std::min(a1[c], d));
+        a1[c] = std::max(a1[c], d);
       }
+    double d1 = a1[0], d2 = a2[0];
+    for (std::size_t c = 1; c < kChains; ++c) {
+      d2 = std::max(std::min(d1, a1[c]), std::max(d2, a2[c]));
+      d1 = std::max(d1, a1[c]);
     }
     const double t = std::min((d1 - d2) / kCrackWidth, 1.0);
-    const double f = 3 / extent;
-    const double along = std::clamp(0.45 + 2 * crack_noise.at(q.x * f, q.y * f, q.z * f), 0.0, 1.0);
+    const double along = std::clamp(0.45 + noise, 0.0, 1.0);
     return p.cracks * kCrackDepth * extent * along * (1 - t) * (1 - t);
   }
 
-  double ledge(Vec3 q) const {
+  double ledge(Vec3 q, double noise) const {
     if (!(p.bedding > 0)) return 0;
-    const double f = 2 / extent;
-    const double s = dot(q, bedding_normal) / layer + 0.35 * bedding_noise.at(q.x * f, q.y * f, q.z * f);
+    const double s = dot(q, bedding_normal) / layer + noise;
     const double m = std::floor(s), in = s - m;
     const auto hardness = [&](double i) {
       return unit_at(p.seed, kLayer, static_cast<std::uint64_t>(static_cast<std::int64_t>(i)));
@@ -246,27 +308,15 @@ struct DetailPlan {
     return p.bedding * kBeddingDepth * extent * (0.6 * (a * a + b * b) + recess);
   }
 
-  double relief(Vec3 q) const {
-    double sum = 0, f = 2 / (kFirstWavelength * extent);  // lattice cells per unit
-    Vec3 x = q;
-    for (std::size_t o = 0; o < octave_amplitude.size(); ++o) {
-      const double shift = 7.3 * static_cast<double>(o + 1);
-      sum += octave_amplitude[o] * relief_noise.at(x.x * f + shift, x.y * f + 2 * shift, x.z * f + 3 * shift);
-      x = turn(x);
-      f *= 2;
-    }
-    return sum;
-  }
-
-  // The vertex's new radius.
-  double radius(Vec3 q, std::vector<double>& scratch) const {
+  // The vertex's new radius, from its noise fields.
+  double radius(Vec3 q, const VertexNoise& noise, std::vector<double>& scratch) const {
     const double r0 = length(q);
     if (!(r0 > 0)) return r0;
     const Vec3 u = q * (1 / r0);
     double r = conchoidal(u, chip_rounding(u, r0, scratch));
-    if (!facet_planes.empty()) r = cut_by(facet_planes, u, r, rounding(), scratch);
-    r -= crevice(u, q) + ledge(q);
-    r += relief(q);
+    if (!facet_planes.empty()) r = cut_by(facet_planes, u, r, rounding());
+    r -= crevice(u, noise.crack) + ledge(q, noise.bedding);
+    r += noise.relief;
     return std::max(r, 0.2 * r0);  // a radius stays positive
   }
 };
@@ -281,7 +331,7 @@ bool has_detail(const Params& p) {
 FineRelief fine_relief(const Params& p, double edge) {
   if (!(p.relief > 0) || !(edge > 0)) return {};
   const Octave o = relief_octave(p, p.size, first_fine_octave(p, p.size, edge));
-  return {o.wavelength, o.amplitude, octave_gain(p.hurst)};
+  return {o.wavelength, o.amplitude / kGradientNoiseRms, octave_gain(p.hurst)};
 }
 
 double octave_gain(double hurst) {
@@ -299,10 +349,18 @@ double octave_gain(double hurst) {
 void add_detail(Mesh& mesh, const Params& params, const std::vector<Plane>& planes) {
   if (!has_detail(params)) return;
   const DetailPlan plan(mesh, params, planes);
+  // Every field over every vertex at once (rock/octave_noise.hpp evaluates them in batches).
+  const auto field = [&](const OctaveNoise& noise) {
+    return noise.empty() ? std::vector<float>() : noise.sum(mesh.positions);
+  };
+  const std::vector<float> relief = field(plan.relief_noise), crack = field(plan.crack_noise),
+                           bedding = field(plan.bedding_noise);
+  const auto at = [](const std::vector<float>& f, std::size_t v) { return f.empty() ? 0.0 : double{f[v]}; };
   std::vector<double> scratch;
-  for (Vec3& q : mesh.positions) {
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    Vec3& q = mesh.positions[v];
     const double r0 = length(q);
-    if (r0 > 0) q = q * (plan.radius(q, scratch) / r0);
+    if (r0 > 0) q = q * (plan.radius(q, {at(relief, v), at(crack, v), at(bedding, v)}, scratch) / r0);
   }
 }
 

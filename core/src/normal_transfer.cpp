@@ -159,9 +159,9 @@ TexelNormals transfer_normals(const Mesh& target, const UvAtlas& atlas, const Me
         }
         at = found;
         const Vec3 normal = walk.normal_at(found, w);
-        // Rounded to nearest (half away from zero), exactly: ±32767 · x is within the int16 range.
-        const auto snorm = [](double x) {
-          const double s = x * 32767;
+        // Rounded to nearest (half away from zero), exactly: ±32767 · v is within the int16 range.
+        const auto snorm = [](double v) {
+          const double s = v * 32767;
           return static_cast<std::int16_t>(s < 0 ? -std::floor(0.5 - s) : std::floor(s + 0.5));
         };
         o[0] = snorm(normal.x);

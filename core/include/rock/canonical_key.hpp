@@ -26,8 +26,10 @@ namespace rock {
 // presets re-tuned with it; 8: the glTF layout for importers (a root node with the body, the
 // render levels and the collider beneath it; layout=godot3), box colliders as OMI boxes; 9: the
 // normal map baked high to low, from the rock subdivided finer (rock/normal_transfer.hpp); 10:
-// the occlusion map from that finer rock too
-inline constexpr int kGeneratorVersion = 10;
+// the occlusion map from that finer rock too; 11: the detail stage's noise hashed and evaluated
+// in batches (rock/octave_noise.hpp), facet supports found among a coarse level's vertices, the
+// mean edge of large meshes from a sample
+inline constexpr int kGeneratorVersion = 11;
 inline constexpr const char* kRockdVersion = "0.1.0";
 
 // Whether a parameter can change the bytes of these Params: in the key, of the method in use,

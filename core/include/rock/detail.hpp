@@ -22,7 +22,8 @@
 //  - crevices (`cracks`): grooves along the borders of the Voronoi cells of the facets' sites
 //    on the sphere of directions (Worley's F2 − F1), their depth varying along them;
 //  - bedding (`bedding`): ledges and grooves along a seeded bedding plane, layer by layer;
-//  - self-affine relief (`relief`, `hurst`): octaves of gradient noise (rock/noise.hpp) from a
+//  - self-affine relief (`relief`, `hurst`): octaves of gradient noise (rock/octave_noise.hpp,
+//    every vertex at once; the crevices' and the bedding's noise too) from a
 //    half of the extent down, each at twice the frequency and 2^−hurst of the amplitude
 //    (Mandelbrot's fractional Brownian surface; fractured rock has hurst ≈ 0.8), band-limited
 //    to what the mesh can hold: no octave shorter than 1.5 mean edge lengths (what is finer

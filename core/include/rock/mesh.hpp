@@ -49,7 +49,8 @@ MeshStats mesh_stats(const Mesh& mesh);
 // The longest side of the bounding box (cheaper than mesh_stats when that is all one needs).
 double longest_extent(const Mesh& mesh);
 
-// The mean length of the triangles' edges (each shared edge counted from both sides).
+// The mean length of the triangles' edges (each shared edge counted from both sides); above
+// 32,768 triangles, of an even sample of at least 16,384 of them.
 double mean_edge(const Mesh& mesh);
 
 }  // namespace rock
