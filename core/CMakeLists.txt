@@ -8,6 +8,7 @@ add_library(rock_core STATIC
   src/inflate.cpp
   src/noise.cpp
   src/octave_noise.cpp
+  src/ray_batches.cpp
   src/normals.cpp
   src/topology.cpp
   src/vertex_buffer.cpp
@@ -32,9 +33,9 @@ add_library(rock_core STATIC
   src/normal_transfer.cpp
 )
 add_library(rock::core ALIAS rock_core)
-# GCC notes that its eight-lane vectors would pass differently without AVX; they never pass: the
-# helpers are inlined into the AVX2 batches (src/octave_noise.cpp).
-set_source_files_properties(src/octave_noise.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+# GCC notes that its wide vectors would pass differently without AVX; they never pass: the helpers
+# are inlined into the batches compiled for each instruction set (src/simd_lanes.hpp).
+set_source_files_properties(src/octave_noise.cpp src/ray_batches.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 set_target_properties(rock_core PROPERTIES EXPORT_NAME core OUTPUT_NAME rock_core)
 target_include_directories(rock_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # All are private to the .cpp files; a static library still hands them to the final link.

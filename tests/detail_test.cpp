@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -18,6 +19,7 @@
 #include "rock/lod.hpp"
 #include "rock/octave_noise.hpp"
 #include "rock/random.hpp"
+#include "rock/ray_batches.hpp"
 #include "rock/relief.hpp"
 
 namespace rock {
@@ -156,8 +158,7 @@ TEST(OctaveNoise, EveryInstructionSetGivesTheReferencesBits) {
   const OctaveNoise noise(77, octaves);
   std::vector<Vec3> points;
   for (int i = 0; i < 1013; ++i) points.push_back({rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)});
-  for (const OctaveNoise::Simd simd :
-       {OctaveNoise::Simd::best, OctaveNoise::Simd::avx2, OctaveNoise::Simd::sse41, OctaveNoise::Simd::sse2}) {
+  for (const Simd simd : {Simd::best, Simd::avx2, Simd::sse41, Simd::sse2}) {
     const std::vector<float> sums = noise.sum(points, simd);
     ASSERT_EQ(sums.size(), points.size());
     int differ = 0;
@@ -188,6 +189,39 @@ TEST(OctaveNoise, IsZeroAtTheLatticeContinuousAndHasItsRms) {
   EXPECT_NEAR(std::sqrt(squares / kPoints), OctaveNoise::kRms, 0.01);
   EXPECT_LT(worst_step, 0.01);  // a thousandth of a cell moves it by less than 1 %
   EXPECT_NE(OctaveNoise::noise(9, 0.5f, 0.25f, 0.75f), OctaveNoise::noise(10, 0.5f, 0.25f, 0.75f));
+}
+
+// The ray tests in batches: every width gives the same bits, and the values a plain loop gives.
+TEST(RayBatches, EveryInstructionSetGivesTheSameGapsAndCuts) {
+  Rng rng(8, 3);
+  std::vector<Vec3> sites, points;
+  std::vector<Plane> planes;
+  for (int i = 0; i < 24; ++i) {
+    sites.push_back(random_direction(rng));
+    planes.push_back({random_direction(rng), rng.uniform(0.3, 1.0)});
+  }
+  std::vector<double> radius;
+  for (int i = 0; i < 1013; ++i) {
+    const Vec3 direction = random_direction(rng);
+    points.push_back(direction * rng.uniform(0.5, 1.5));
+    radius.push_back(length(points.back()));
+  }
+  const std::vector<double> gaps = site_gaps(points, radius, sites), cuts = plane_cuts(points, radius, planes);
+  for (const Simd simd : {Simd::avx2, Simd::sse41, Simd::sse2}) {
+    EXPECT_EQ(site_gaps(points, radius, sites, simd), gaps) << static_cast<int>(simd);
+    EXPECT_EQ(plane_cuts(points, radius, planes, simd), cuts) << static_cast<int>(simd);
+  }
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    const Vec3 u = points[v] * (1 / radius[v]);
+    std::vector<double> d;
+    for (const Vec3& s : sites) d.push_back(dot(u, s));
+    std::sort(d.rbegin(), d.rend());
+    EXPECT_NEAR(gaps[v], d[0] - d[1], 1e-12);
+    double cut = radius[v];
+    for (const Plane& q : planes)
+      if (dot(u, q.n) > 1e-9) cut = std::min(cut, q.d / dot(u, q.n));
+    EXPECT_NEAR(cuts[v], cut, 1e-12 * cut);
+  }
 }
 
 }  // namespace

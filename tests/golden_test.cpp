@@ -24,14 +24,14 @@ const Golden kGolden[] = {
     {{{"seed", "42"}}, 0x25ddfaa022fbc589ull},
     {{{"seed", "7"}, {"base", "cube"}, {"iterations", "5"}, {"movement", "half"}, {"format", "obj"}},
      0xff8894930c58b5bfull},
-    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0xd4437cfd49bede92ull},
+    {{{"preset", "lumpy"}, {"seed", "123456789012345"}, {"format", "gltf"}, {"normals", "mix"}}, 0x33e36dfe0247d129ull},
     {{{"preset", "eroded"}, {"seed", "77"}}, 0xe1e97b63ca1f362aull},
     {{{"preset", "block"}, {"seed", "3"}}, 0x5622f21bf2be70c7ull},
     {{{"preset", "eroded"}, {"seed", "5"}, {"normals", "flat"}, {"format", "obj"}}, 0xf3d7e156d555618dull},
     {{{"method", "chip"}, {"tessellation", "subdivide"}, {"seed", "9"}, {"format", "gltf"}}, 0xde004de5c20061b3ull},
     {{{"preset", "menhir"}, {"seed", "11"}}, 0x35aeb5370d023b89ull},
     {{{"preset", "shard"}, {"seed", "12"}, {"format", "obj"}}, 0xe912c583b3e64f4ull},
-    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x9845248b5283e939ull},
+    {{{"preset", "lumpy"}, {"seed", "14"}, {"lod", "2"}}, 0x5ab5cbc62305a248ull},
     {{{"preset", "eroded"}, {"seed", "15"}, {"lods", "true"}, {"collider", "hull"}}, 0xdffe7c203defbf3ull},
     {{{"preset", "slab"}, {"seed", "16"}, {"compress", "meshopt"}, {"lods", "true"}}, 0x97d66ef27433cebcull},
     {{{"shape", "blade"}, {"material", "sandstone"}, {"crease", "30"}, {"seed", "13"}}, 0xa16918ad499a5366ull},
@@ -39,10 +39,10 @@ const Golden kGolden[] = {
     {{{"preset", "eroded"}, {"seed", "21"}, {"textures", "512"}, {"compress", "quantize"}}, 0xc18693ae981f8c37ull},
     {{{"seed", "22"}, {"textures", "1024"}, {"normals", "mix"}}, 0x7100891842e1d7b6ull},
     {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}},
-     0xd329ac23cd65e932ull},  // levels sharing one atlas
+     0x2abe7df0fb6f6aeaull},  // levels sharing one atlas
     // The importers' layouts: an OMI box, and Godot 3's drawn -convcolonly mesh.
     {{{"preset", "block"}, {"seed", "24"}, {"collider", "box"}}, 0x3aee6f7474ee579bull},
-    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x3bbb84295fdf0f86ull},
+    {{{"preset", "talus"}, {"seed", "25"}, {"collider", "hull"}, {"layout", "godot3"}}, 0x99c356ed80a9362bull},
 };
 
 std::string hex(std::uint64_t h) {

@@ -565,10 +565,10 @@ TEST_F(Render, TexturedGlbBytesAreGoldenOnLlvmpipe) {
   const Case cases[] = {
       {{{"seed", "5"}, {"iterations", "4"}, {"textures", "256"}}, 0xe23d7913a2b612f8ull},  // baked from iterations 5
       {{{"preset", "block"}, {"seed", "3"}, {"textures", "512"}, {"compress", "quantize"}}, 0x21c791c628e3e96aull},
-      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x1f6c6bc9221c6febull},
+      {{{"preset", "lumpy"}, {"seed", "23"}, {"textures", "256"}, {"lods", "true"}}, 0x5c0026a91258ccb0ull},
       // Levels baked from level 0: a chipped one and an inflated one with facets and cracks.
       {{{"preset", "eroded"}, {"seed", "26"}, {"lod", "1"}, {"textures", "256"}}, 0xdf710cd708614995ull},
-      {{{"preset", "talus"}, {"seed", "27"}, {"lod", "2"}, {"textures", "512"}}, 0x2349d2e2b23de54cull},
+      {{{"preset", "talus"}, {"seed", "27"}, {"lod", "2"}, {"textures", "512"}}, 0x63b31a24b2a053faull},
   };
   for (const Case& c : cases) {
     const std::string glb = textured_glb(c.raw, *renderer_);

@@ -8,6 +8,7 @@
 #include "rock/noise.hpp"
 #include "rock/octave_noise.hpp"
 #include "rock/random.hpp"
+#include "rock/ray_batches.hpp"
 
 namespace rock {
 namespace {
@@ -97,9 +98,11 @@ int first_fine_octave(const Params& p, double extent, double edge) {
   return o;
 }
 
-// A vertex's values of the noise fields (0 where a field is off).
-struct VertexNoise {
-  double relief = 0, crack = 0, bedding = 0;
+// A vertex's radius before the stage, its values of the noise fields (0 where a field is off),
+// and what the batches found along its ray (rock/ray_batches.hpp): the gap between its two
+// nearest sites, and the facet planes' exact cut (its radius where they are not cut in batches).
+struct VertexFields {
+  double radius = 0, relief = 0, crack = 0, bedding = 0, site_gap = 1, facet_cut = 0;
 };
 
 // What every vertex's operations read: the rock's measures and the seeded features.
@@ -272,29 +275,17 @@ struct DetailPlan {
     return r - depth * rim / c;
   }
 
-  double crevice(Vec3 u, double noise) const {
+  // `gap`: Worley's F2 − F1 of the ray among the facets' sites; `noise`: the field along them.
+  double crevice(double gap, double noise) const {
     if (!(p.cracks > 0)) return 0;
-    // The two largest of the sites' dot products (d1 ≥ d2), without branches, over four
-    // quarters of the sites at once, merged: the same two values in any order.
-    constexpr std::size_t kChains = 4;
-    static_assert(kFacetPlanes % kChains == 0);
-    double a1[kChains], a2[kChains];
-    for (std::size_t c = 0; c < kChains; ++c) a1[c] = a2[c] = -2;
-    for (std::size_t i = 0; i < sites.size(); i += kChains)
-      for (std::size_t c = 0; c < kChains; ++c) {
-        const double d = dot(u, sites[i + c]);
-        a2[c] = std::max(a2[c], std::min(a1[c], d));
-        a1[c] = std::max(a1[c], d);
-      }
-    double d1 = a1[0], d2 = a2[0];
-    for (std::size_t c = 1; c < kChains; ++c) {
-      d2 = std::max(std::min(d1, a1[c]), std::max(d2, a2[c]));
-      d1 = std::max(d1, a1[c]);
-    }
-    const double t = std::min((d1 - d2) / kCrackWidth, 1.0);
+    const double t = std::min(gap / kCrackWidth, 1.0);
     const double along = std::clamp(0.45 + noise, 0.0, 1.0);
     return p.cracks * kCrackDepth * extent * along * (1 - t) * (1 - t);
   }
+
+  // Whether the facet planes' cut is the exact minimum along the untouched ray (no polytope to
+  // round or scoop first, no weathering to smooth it): then plane_cuts makes it in batches.
+  bool cuts_in_batches() const { return !facet_planes.empty() && chip_planes.empty() && !(rounding() > 0); }
 
   double ledge(Vec3 q, double noise) const {
     if (!(p.bedding > 0)) return 0;
@@ -308,15 +299,18 @@ struct DetailPlan {
     return p.bedding * kBeddingDepth * extent * (0.6 * (a * a + b * b) + recess);
   }
 
-  // The vertex's new radius, from its noise fields.
-  double radius(Vec3 q, const VertexNoise& noise, std::vector<double>& scratch) const {
-    const double r0 = length(q);
+  // The vertex's new radius, from its fields.
+  double radius(Vec3 q, const VertexFields& f, std::vector<double>& scratch) const {
+    const double r0 = f.radius;
     if (!(r0 > 0)) return r0;
     const Vec3 u = q * (1 / r0);
     double r = conchoidal(u, chip_rounding(u, r0, scratch));
-    if (!facet_planes.empty()) r = cut_by(facet_planes, u, r, rounding());
-    r -= crevice(u, noise.crack) + ledge(q, noise.bedding);
-    r += noise.relief;
+    if (cuts_in_batches())
+      r = f.facet_cut;
+    else if (!facet_planes.empty())
+      r = cut_by(facet_planes, u, r, rounding());
+    r -= crevice(f.site_gap, f.crack) + ledge(q, f.bedding);
+    r += f.relief;
     return std::max(r, 0.2 * r0);  // a radius stays positive
   }
 };
@@ -349,18 +343,26 @@ double octave_gain(double hurst) {
 void add_detail(Mesh& mesh, const Params& params, const std::vector<Plane>& planes) {
   if (!has_detail(params)) return;
   const DetailPlan plan(mesh, params, planes);
-  // Every field over every vertex at once (rock/octave_noise.hpp evaluates them in batches).
-  const auto field = [&](const OctaveNoise& noise) {
-    return noise.empty() ? std::vector<float>() : noise.sum(mesh.positions);
-  };
+  const std::vector<Vec3>& points = mesh.positions;
+  std::vector<double> radius(points.size());
+  for (std::size_t v = 0; v < points.size(); ++v) radius[v] = length(points[v]);
+  // Every field over every vertex at once, in batches (rock/octave_noise.hpp, rock/ray_batches.hpp).
+  const auto field = [&](const OctaveNoise& noise) { return noise.empty() ? std::vector<float>() : noise.sum(points); };
   const std::vector<float> relief = field(plan.relief_noise), crack = field(plan.crack_noise),
                            bedding = field(plan.bedding_noise);
-  const auto at = [](const std::vector<float>& f, std::size_t v) { return f.empty() ? 0.0 : double{f[v]}; };
+  const std::vector<double> gaps =
+      params.cracks > 0 ? site_gaps(points, radius, {plan.sites.begin(), plan.sites.end()}) : std::vector<double>();
+  const std::vector<double> cuts =
+      plan.cuts_in_batches() ? plane_cuts(points, radius, plan.facet_planes) : std::vector<double>();
+  const auto at = [](const auto& f, std::size_t v, double otherwise) {
+    return f.empty() ? otherwise : static_cast<double>(f[v]);
+  };
   std::vector<double> scratch;
-  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-    Vec3& q = mesh.positions[v];
-    const double r0 = length(q);
-    if (r0 > 0) q = q * (plan.radius(q, {at(relief, v), at(crack, v), at(bedding, v)}, scratch) / r0);
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    const double r0 = radius[v];
+    if (!(r0 > 0)) continue;
+    const VertexFields f{r0, at(relief, v, 0), at(crack, v, 0), at(bedding, v, 0), at(gaps, v, 1), at(cuts, v, r0)};
+    mesh.positions[v] = points[v] * (plan.radius(points[v], f, scratch) / r0);
   }
 }
 

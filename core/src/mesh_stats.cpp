@@ -29,13 +29,11 @@ double longest_extent(const Mesh& mesh) {
   return std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
 }
 
-double mean_edge(const Mesh& mesh) {
-  // Every triangle's edges up to 2 × 16,384 triangles; beyond, every k-th triangle's, evenly
-  // through the list (a subdivided rock's triangles lie in order of their parents): the mean
-  // within about 0.3 % at a twentieth of the cost, which at iterations 7 was a third of the
-  // relief's.
-  constexpr std::size_t kSample = 16384;
-  const std::size_t stride = std::max<std::size_t>(1, mesh.triangles.size() / kSample);
+double mean_edge(const Mesh& mesh, std::size_t sample) {
+  // Every k-th triangle's edges, evenly through the list (a subdivided rock's triangles lie in
+  // order of their parents): the mean within about 0.5 % from 4,096, where at iterations 7 the
+  // whole sum had cost a third of the relief.
+  const std::size_t stride = sample == 0 ? 1 : std::max<std::size_t>(1, mesh.triangles.size() / sample);
   double sum = 0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < mesh.triangles.size(); i += stride, ++n) {

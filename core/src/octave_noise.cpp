@@ -4,47 +4,13 @@
 #include <algorithm>
 #include <bit>
 #include <cstddef>
-#include <type_traits>
+
+#include "simd_lanes.hpp"
 
 namespace rock {
 namespace {
 
-// Lanes: eight for AVX2, four (one SSE register) for SSE4.1 and SSE2; one for the reference.
-using F8 = float __attribute__((vector_size(32)));
-using I8 = std::int32_t __attribute__((vector_size(32)));
-using U8 = std::uint32_t __attribute__((vector_size(32)));
-using F16 = float __attribute__((vector_size(64)));
-using I16 = std::int32_t __attribute__((vector_size(64)));
-using U16 = std::uint32_t __attribute__((vector_size(64)));
-using F4 = float __attribute__((vector_size(16)));
-using I4 = std::int32_t __attribute__((vector_size(16)));
-using U4 = std::uint32_t __attribute__((vector_size(16)));
-template <class F>
-struct Lanes;
-template <>
-struct Lanes<float> {
-  using I = std::int32_t;
-  using U = std::uint32_t;
-  static constexpr int n = 1;
-};
-template <>
-struct Lanes<F4> {
-  using I = I4;
-  using U = U4;
-  static constexpr int n = 4;
-};
-template <>
-struct Lanes<F8> {
-  using I = I8;
-  using U = U8;
-  static constexpr int n = 8;
-};
-template <>
-struct Lanes<F16> {
-  using I = I16;
-  using U = U16;
-  static constexpr int n = 16;
-};
+using lanes::Lanes;
 
 // Large odd multipliers: a lattice coordinate's hash along each axis, and the final mix (the
 // top bits of a product depend on every bit of the factor).
@@ -157,24 +123,17 @@ inline __attribute__((always_inline)) void sum_batches(const std::vector<NoiseOc
   }
 }
 
-__attribute__((target("avx512f,avx512dq,avx512bw,avx512vl"))) void sum_avx512(const std::vector<NoiseOctave>& octaves,
-                                                                              std::uint32_t seed,
-                                                                              const std::vector<Vec3>& points,
-                                                                              std::vector<float>& out) {
-  sum_batches<F16>(octaves, seed, points, out);
-}
-__attribute__((target("avx2"))) void sum_avx2(const std::vector<NoiseOctave>& octaves, std::uint32_t seed,
-                                              const std::vector<Vec3>& points, std::vector<float>& out) {
-  sum_batches<F8>(octaves, seed, points, out);
-}
-__attribute__((target("sse4.1"))) void sum_sse41(const std::vector<NoiseOctave>& octaves, std::uint32_t seed,
-                                                 const std::vector<Vec3>& points, std::vector<float>& out) {
-  sum_batches<F4>(octaves, seed, points, out);
-}
-void sum_sse2(const std::vector<NoiseOctave>& octaves, std::uint32_t seed, const std::vector<Vec3>& points,
-              std::vector<float>& out) {
-  sum_batches<F4>(octaves, seed, points, out);
-}
+// The batches at the dispatched width (simd_lanes.hpp).
+struct SumBatches {
+  const std::vector<NoiseOctave>& octaves;
+  std::uint32_t seed;
+  const std::vector<Vec3>& points;
+  std::vector<float>& out;
+  template <class F, class>
+  inline __attribute__((always_inline)) void run() {
+    sum_batches<F>(octaves, seed, points, out);
+  }
+};
 
 }  // namespace
 
@@ -184,15 +143,8 @@ OctaveNoise::OctaveNoise(std::uint64_t seed, std::vector<NoiseOctave> octaves)
 std::vector<float> OctaveNoise::sum(const std::vector<Vec3>& points, Simd simd) const {
   std::vector<float> out(points.size(), 0.0f);
   if (octaves_.empty()) return out;
-  if (simd == Simd::best && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
-    sum_avx512(octaves_, seed_, points, out);
-  else if ((simd == Simd::best || simd == Simd::avx2) && __builtin_cpu_supports("avx2"))
-    sum_avx2(octaves_, seed_, points, out);
-  else if (simd != Simd::sse2 && __builtin_cpu_supports("sse4.1"))
-    sum_sse41(octaves_, seed_, points, out);
-  else
-    sum_sse2(octaves_, seed_, points, out);
+  SumBatches batches{octaves_, seed_, points, out};
+  lanes::dispatch(simd, batches);
   return out;
 }
 

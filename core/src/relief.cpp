@@ -23,7 +23,7 @@ std::vector<double> relief_at(const Mesh& mesh, std::span<const double> scales) 
     a.erase(std::unique(a.begin(), a.end()), a.end());
   }
   for (Vec3& n : normal) n = normalize(n);
-  const double edge = mean_edge(mesh);
+  const double edge = mean_edge(mesh, 0);  // a measure: every edge
   const double extent = longest_extent(mesh);
   std::vector<Vec3> p = mesh.positions, next(V);
   std::vector<double> out;

@@ -50,7 +50,7 @@ MeshStats mesh_stats(const Mesh& mesh);
 double longest_extent(const Mesh& mesh);
 
 // The mean length of the triangles' edges (each shared edge counted from both sides); above
-// 32,768 triangles, of an even sample of at least 16,384 of them.
-double mean_edge(const Mesh& mesh);
+// 2 × `sample` triangles, of an even sample of at least `sample` of them (0: all).
+double mean_edge(const Mesh& mesh, std::size_t sample = 4096);
 
 }  // namespace rock

@@ -4,9 +4,9 @@
 // twelve cube-edge gradients), as rock/noise.hpp's, with one change that makes it fast: each
 // lattice point's gradient comes from an integer hash of the point and the seed instead of a
 // permutation table. With no table to look up, eight points go through the same instructions at
-// once (AVX2 where the CPU has it, else four with SSE4.1 or SSE2: the same operations in the same
-// order, so the same bits on every x86-64 CPU and in the scalar reference; measured 3.8, 7.9 and
-// 16.7 ns a point and octave, against 17–20 for rock/noise.hpp's table lookups). It is single precision: a lattice
+// once (rock/simd.hpp: 16 with AVX-512, 8 with AVX2, else 4; the same bits on every x86-64 CPU
+// and in the one-point reference; measured 1.96, 3.8, 7.9 (SSE4.1) and 16.7 (SSE2) ns a point
+// and octave, against 17–20 for rock/noise.hpp's table lookups). It is single precision: a lattice
 // coordinate below 2^13 keeps its fraction to 2^−10 of a cell, far below anything a mesh shows.
 #pragma once
 
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rock/mesh.hpp"
+#include "rock/simd.hpp"
 
 namespace rock {
 
@@ -28,9 +29,8 @@ class OctaveNoise {
  public:
   OctaveNoise(std::uint64_t seed, std::vector<NoiseOctave> octaves);
 
-  // Σ amplitude · noise(m·p + shift) over the octaves, at every point (single precision). `sse41`
-  // and `sse2` force the narrower batches, for the tests that hold them all to the same bits.
-  enum class Simd { best, avx2, sse41, sse2 };
+  // Σ amplitude · noise(m·p + shift) over the octaves, at every point (single precision), in
+  // batches of the width `simd` allows.
   std::vector<float> sum(const std::vector<Vec3>& points, Simd simd = Simd::best) const;
 
   // The same sum at one point, without the batches: the reference the tests hold sum() to.

@@ -1,0 +1,93 @@
+// simd_lanes.hpp (core-internal) — the lanes of rock/simd.hpp: GCC's vector types, their traits,
+// and the dispatch that compiles one batch body for each instruction set.
+#pragma once
+
+#include <cstdint>
+
+#include "rock/simd.hpp"
+
+namespace rock::lanes {
+
+using F4 = float __attribute__((vector_size(16)));
+using F8 = float __attribute__((vector_size(32)));
+using F16 = float __attribute__((vector_size(64)));
+using D2 = double __attribute__((vector_size(16)));
+using D4 = double __attribute__((vector_size(32)));
+using D8 = double __attribute__((vector_size(64)));
+
+// Per lane type: its integers (what a comparison gives) and its width.
+template <class F>
+struct Lanes;
+template <>
+struct Lanes<float> {
+  using I = std::int32_t;
+  using U = std::uint32_t;
+  static constexpr int n = 1;
+};
+template <>
+struct Lanes<F4> {
+  using I = std::int32_t __attribute__((vector_size(16)));
+  using U = std::uint32_t __attribute__((vector_size(16)));
+  static constexpr int n = 4;
+};
+template <>
+struct Lanes<F8> {
+  using I = std::int32_t __attribute__((vector_size(32)));
+  using U = std::uint32_t __attribute__((vector_size(32)));
+  static constexpr int n = 8;
+};
+template <>
+struct Lanes<F16> {
+  using I = std::int32_t __attribute__((vector_size(64)));
+  using U = std::uint32_t __attribute__((vector_size(64)));
+  static constexpr int n = 16;
+};
+template <>
+struct Lanes<double> {
+  static constexpr int n = 1;
+};
+template <>
+struct Lanes<D2> {
+  static constexpr int n = 2;
+};
+template <>
+struct Lanes<D4> {
+  static constexpr int n = 4;
+};
+template <>
+struct Lanes<D8> {
+  static constexpr int n = 8;
+};
+
+// body.template run<F, D>() with F and D the float and double lanes of the widest instruction set
+// the CPU has and `simd` allows. run must be always_inline, so that it is compiled for that set.
+template <class Body>
+__attribute__((target("avx512f,avx512dq,avx512bw,avx512vl"))) void run_avx512(Body& body) {
+  body.template run<F16, D8>();
+}
+template <class Body>
+__attribute__((target("avx2"))) void run_avx2(Body& body) {
+  body.template run<F8, D4>();
+}
+template <class Body>
+__attribute__((target("sse4.1"))) void run_sse41(Body& body) {
+  body.template run<F4, D2>();
+}
+template <class Body>
+void run_sse2(Body& body) {
+  body.template run<F4, D2>();
+}
+template <class Body>
+void dispatch(Simd simd, Body& body) {
+  if (simd == Simd::best && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
+    run_avx512(body);
+  else if ((simd == Simd::best || simd == Simd::avx2) && __builtin_cpu_supports("avx2"))
+    run_avx2(body);
+  else if (simd != Simd::sse2 && __builtin_cpu_supports("sse4.1"))
+    run_sse41(body);
+  else
+    run_sse2(body);
+}
+
+}  // namespace rock::lanes
