@@ -17,6 +17,8 @@
 #include "rock/lod.hpp"
 #include "rock/normal_transfer.hpp"
 #include "rock/occlusion.hpp"
+#include "rock/octave_noise.hpp"
+#include "rock/ray_batches.hpp"
 #include "rock/render/gl_context.hpp"
 #include "rock/render/mesh_renderer.hpp"
 #include "rock/render/png.hpp"
@@ -246,6 +248,52 @@ void BM_DetailStage(benchmark::State& state) {
   state.counters["x_talus"] = p50(t_talus) / p50(t_plain);
 }
 BENCHMARK(BM_DetailStage)->Arg(5)->Arg(7)->Iterations(7)->Unit(benchmark::kMillisecond);
+
+// The detail stage's batches at each width (rock/simd.hpp; range(0): 0 the widest this CPU has,
+// 1 AVX2, 2 SSE4.1, 3 SSE2) over the 163,842 vertices of an iterations-7 rock: seven octaves of
+// the relief's noise, the gaps among 24 sites and the cut of 24 planes; p50 of 7. Each width
+// must give the widest one's bits, or this reports an error instead of a time.
+void BM_DetailBatches(benchmark::State& state) {
+  const rock::Simd widths[] = {rock::Simd::best, rock::Simd::avx2, rock::Simd::sse41, rock::Simd::sse2};
+  const rock::Simd simd = widths[state.range(0)];
+  const std::vector<rock::Vec3> points = rock::generate(icosa(7)).positions;
+  std::vector<double> radius;
+  for (const rock::Vec3& p : points) radius.push_back(rock::length(p));
+  std::vector<rock::NoiseOctave> octaves;
+  for (int o = 0; o < 7; ++o) {
+    rock::NoiseOctave q{};
+    for (int i = 0; i < 3; ++i) q.m[i][i] = static_cast<float>(4 << o);
+    q.amplitude = 1.0f / static_cast<float>(1 << o);
+    octaves.push_back(q);
+  }
+  const rock::OctaveNoise noise(1, octaves);
+  std::vector<rock::Vec3> sites;
+  std::vector<rock::Plane> planes;
+  for (int i = 0; i < 24; ++i) {
+    const double a = 0.7 * i, b = 1.3 * i + 0.5;  // spread over the sphere; any directions do
+    const rock::Vec3 n = rock::normalize({a - 8, b - 15.5, 3.0 - 0.25 * i});
+    sites.push_back(n);
+    planes.push_back({n, 0.3});
+  }
+  std::vector<double> noise_ms, gaps_ms, cuts_ms;
+  for (auto _ : state)
+    for (int i = 0; i < 7; ++i) {
+      const std::vector<float> sums = timed(noise_ms, [&] { return noise.sum(points, simd); });
+      const std::vector<double> gaps = timed(gaps_ms, [&] { return rock::site_gaps(points, radius, sites, simd); });
+      const std::vector<double> cuts = timed(cuts_ms, [&] { return rock::plane_cuts(points, radius, planes, simd); });
+      if (sums != noise.sum(points) || gaps != rock::site_gaps(points, radius, sites) ||
+          cuts != rock::plane_cuts(points, radius, planes))
+        state.SkipWithError("a width gave other bits than the widest");
+    }
+  const double evaluations = 7.0 * static_cast<double>(points.size());
+  state.counters["noise_ms"] = p50(noise_ms);
+  state.counters["noise_ns_per_eval"] = p50(noise_ms) * 1e6 / evaluations;
+  state.counters["gaps_ms"] = p50(gaps_ms);
+  state.counters["cuts_ms"] = p50(cuts_ms);
+  const char* names[] = {"widest", "avx2", "sse4.1", "sse2"};
+  state.SetLabel(names[state.range(0)]);
+}
+BENCHMARK(BM_DetailBatches)->DenseRange(0, 3)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // The checks every level of detail passes, on level 1 of an icosa rock at iterations range(0)
 // (10,240 triangles at 5): what each simplified candidate costs beside meshopt_simplify itself.
