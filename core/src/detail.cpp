@@ -216,7 +216,7 @@ struct DetailPlan {
     for (const Plane& q : planes) {
       c[n] = dot(u, q.n);
       d[n] = q.d;
-      n += (c[n] > 1e-9) & (q.d < (r + k) * c[n]);
+      n += static_cast<std::size_t>(c[n] > 1e-9) & static_cast<std::size_t>(q.d < (r + k) * c[n]);
     }
     if (n == 0) return r;
     std::array<double, kFacetPlanes + 1> t;
