@@ -66,7 +66,7 @@ inline __attribute__((always_inline)) F corner(U hx, U hy, U hz, F ox, F oy, F o
   return gradient_dot(to_signed<F>(((hx ^ hy ^ hz) * kMix) >> 28), ox, oy, oz);
 }
 
-// The noise at (x, y, z): the same expression for one lane (F = float) and for eight.
+// The noise at (x, y, z): the same expression for one lane (F = float) and for a batch.
 template <class F, class I, class U>
 inline __attribute__((always_inline)) F perlin(F x, F y, F z, U seed) {
   // floor: truncation, less one where that rounded up (negative coordinates).
@@ -88,7 +88,7 @@ inline __attribute__((always_inline)) F perlin(F x, F y, F z, U seed) {
   return lerp(lerp(x00, x10, v), lerp(x01, x11, v), w);
 }
 
-// Σ amplitude · noise over the octaves at one point or eight.
+// Σ amplitude · noise over the octaves at one point or a batch of them.
 template <class F, class U>
 inline __attribute__((always_inline)) F octave_sum(const std::vector<NoiseOctave>& octaves, const U& seed, const F& px,
                                                    const F& py, const F& pz) {
