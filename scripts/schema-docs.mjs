@@ -1,6 +1,6 @@
-// Writes the parameter tables of README.md and api/openapi.yaml from the schema itself
+// Writes the parameter tables of docs/parameters.md and api/openapi.yaml from the schema itself
 // (`rockd --print-params`, the same JSON as GET /params.json), between marker lines:
-//   README.md         <!-- schema:NAME -->            …  <!-- /schema:NAME -->
+//   docs/parameters.md <!-- schema:NAME -->           …  <!-- /schema:NAME -->
 //   api/openapi.yaml  # schema:NAME (generated …)     …  # /schema:NAME
 //
 //   scripts/schema-docs [path/to/rockd]          rewrite the blocks
@@ -17,7 +17,7 @@ if (check) args.shift();
 const rockd = args[0] || path.join(root, 'build/bin/rockd');
 const schema = JSON.parse(execFileSync(rockd, ['--print-params'], { encoding: 'utf8' }));
 
-// ---- README: Markdown tables ---------------------------------------------------------------
+// ---- docs/parameters.md: Markdown tables ---------------------------------------------------------------
 const code = (s) => '`' + s + '`';
 function values(p) {
   if (p.type === 'enum') return p.values.map(code).join(' ');
@@ -45,7 +45,7 @@ for (const p of schema.presets) {
   const sets = Object.entries(p.settings).map(([k, v]) => code(`${k}=${Array.isArray(v) ? v.join(',') : v}`)).join(' ');
   presets.push(`| ${code(p.name)} | ${sets} | ${p.help} |`);
 }
-const readmeBlocks = {
+const markdownBlocks = {
   'common': markdownTable(schema.mesh.filter(both)),
   'inflate': markdownTable(schema.mesh.filter(only('inflate'))),
   'chip': markdownTable(schema.mesh.filter(only('chip'))),
@@ -107,7 +107,7 @@ function fill(file, blocks, open, close) {
   else { writeFileSync(full, out); console.log(`schema-docs: wrote ${file}`); }
 }
 const esc = (s) => s.replace(/[.*+?^${}()|[\]\\/]/g, '\\$&');
-fill('README.md', readmeBlocks, (n) => esc(`<!-- schema:${n} -->`), (n) => esc(`<!-- /schema:${n} -->`));
+fill('docs/parameters.md', markdownBlocks, (n) => esc(`<!-- schema:${n} -->`), (n) => esc(`<!-- /schema:${n} -->`));
 fill('api/openapi.yaml', openapiBlocks, (n) => `[ \\t]*${esc(`# schema:${n}`)}`, (n) => esc(`# /schema:${n}`));
 if (stale.length) {
   console.error(`schema-docs: ${stale.join(', ')} differ from the parameter schema; run scripts/schema-docs`);

@@ -73,6 +73,6 @@ if(ROCK_BUILD_SERVER)
   add_test(NAME textures_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:rockd>
                                          ${CMAKE_BINARY_DIR}/side-by-side textures_test.mjs)
 
-  # README.md and api/openapi.yaml carry the parameter tables generated from the schema itself.
+  # docs/parameters.md and api/openapi.yaml carry the parameter tables generated from the schema itself.
   add_test(NAME schema_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/schema-docs --check $<TARGET_FILE:rockd>)
 endif()

@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 
-#include "rock/noise.hpp"
 #include "rock/octave_noise.hpp"
 #include "rock/random.hpp"
 #include "rock/ray_batches.hpp"

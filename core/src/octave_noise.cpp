@@ -103,27 +103,8 @@ inline __attribute__((always_inline)) F octave_sum(const std::vector<NoiseOctave
   return sum;
 }
 
-// The batches: the points in groups of F's lanes, the last one padded with the origin.
-template <class F>
-inline __attribute__((always_inline)) void sum_batches(const std::vector<NoiseOctave>& octaves, std::uint32_t seed,
-                                                       const std::vector<Vec3>& points, std::vector<float>& out) {
-  using U = typename Lanes<F>::U;
-  constexpr std::size_t kLanes = Lanes<F>::n;
-  const U seeds = U{} + seed;
-  for (std::size_t begin = 0; begin < points.size(); begin += kLanes) {
-    const std::size_t n = std::min(kLanes, points.size() - begin);
-    F x{}, y{}, z{};
-    for (std::size_t i = 0; i < n; ++i) {
-      x[i] = static_cast<float>(points[begin + i].x);
-      y[i] = static_cast<float>(points[begin + i].y);
-      z[i] = static_cast<float>(points[begin + i].z);
-    }
-    const F s = octave_sum(octaves, seeds, x, y, z);
-    for (std::size_t i = 0; i < n; ++i) out[begin + i] = s[i];
-  }
-}
-
-// The batches at the dispatched width (simd_lanes.hpp).
+// The sums at the dispatched width (simd_lanes.hpp): the points in groups of F's lanes, the last
+// group padded with the origin.
 struct SumBatches {
   const std::vector<NoiseOctave>& octaves;
   std::uint32_t seed;
@@ -131,7 +112,19 @@ struct SumBatches {
   std::vector<float>& out;
   template <class F, class>
   inline __attribute__((always_inline)) void run() {
-    sum_batches<F>(octaves, seed, points, out);
+    constexpr std::size_t kLanes = Lanes<F>::n;
+    const typename Lanes<F>::U seeds = typename Lanes<F>::U{} + seed;
+    for (std::size_t begin = 0; begin < points.size(); begin += kLanes) {
+      const std::size_t n = std::min(kLanes, points.size() - begin);
+      F x{}, y{}, z{};
+      for (std::size_t i = 0; i < n; ++i) {
+        x[i] = static_cast<float>(points[begin + i].x);
+        y[i] = static_cast<float>(points[begin + i].y);
+        z[i] = static_cast<float>(points[begin + i].z);
+      }
+      const F s = octave_sum(octaves, seeds, x, y, z);
+      for (std::size_t i = 0; i < n; ++i) out[begin + i] = s[i];
+    }
   }
 };
 

@@ -9,8 +9,6 @@
 namespace rock {
 namespace {
 
-using lanes::Lanes;
-
 template <class D>
 inline __attribute__((always_inline)) D larger(D a, D b) {
   return a < b ? b : a;
@@ -26,7 +24,7 @@ template <class D, class Ray>
 inline __attribute__((always_inline)) void over_batches(const std::vector<Vec3>& points,
                                                         const std::vector<double>& radius, std::vector<double>& out,
                                                         const Ray& ray) {
-  constexpr std::size_t kLanes = Lanes<D>::n;
+  constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
   for (std::size_t begin = 0; begin < points.size(); begin += kLanes) {
     const std::size_t n = std::min(kLanes, points.size() - begin);
     D x = D{} + 0.0, y = x, z = D{} + 1.0, r = z;

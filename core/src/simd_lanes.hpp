@@ -2,6 +2,7 @@
 // and the dispatch that compiles one batch body for each instruction set.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "rock/simd.hpp"
@@ -15,7 +16,7 @@ using D2 = double __attribute__((vector_size(16)));
 using D4 = double __attribute__((vector_size(32)));
 using D8 = double __attribute__((vector_size(64)));
 
-// Per lane type: its integers (what a comparison gives) and its width.
+// Per float lane type: its integers (what a comparison gives) and its width.
 template <class F>
 struct Lanes;
 template <>
@@ -42,22 +43,9 @@ struct Lanes<F16> {
   using U = std::uint32_t __attribute__((vector_size(64)));
   static constexpr int n = 16;
 };
-template <>
-struct Lanes<double> {
-  static constexpr int n = 1;
-};
-template <>
-struct Lanes<D2> {
-  static constexpr int n = 2;
-};
-template <>
-struct Lanes<D4> {
-  static constexpr int n = 4;
-};
-template <>
-struct Lanes<D8> {
-  static constexpr int n = 8;
-};
+// The lanes of a double vector (or 1 for a double).
+template <class D>
+constexpr std::size_t kDoubleLanes = sizeof(D) / sizeof(double);
 
 // body.template run<F, D>() with F and D the float and double lanes of the widest instruction set
 // the CPU has and `simd` allows. run must be always_inline, so that it is compiled for that set.

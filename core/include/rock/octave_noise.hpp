@@ -3,11 +3,12 @@
 // The noise is Perlin's ("Improving noise", 2002: a lattice of gradients, the quintic fade, the
 // twelve cube-edge gradients), as rock/noise.hpp's, with one change that makes it fast: each
 // lattice point's gradient comes from an integer hash of the point and the seed instead of a
-// permutation table. With no table to look up, eight points go through the same instructions at
-// once (rock/simd.hpp: 16 with AVX-512, 8 with AVX2, else 4; the same bits on every x86-64 CPU
-// and in the one-point reference; measured 1.96, 3.8, 7.9 (SSE4.1) and 16.7 (SSE2) ns a point
-// and octave, against 17–20 for rock/noise.hpp's table lookups). It is single precision: a lattice
-// coordinate below 2^13 keeps its fraction to 2^−10 of a cell, far below anything a mesh shows.
+// permutation table. With no table to look up, a batch of points goes through the same
+// instructions at once (rock/simd.hpp: 16 with AVX-512, 8 with AVX2, else 4; the same bits on
+// every x86-64 CPU and in the one-point reference; `rock_bench --benchmark_filter=DetailBatches`:
+// 1.94, 3.6, 7.6 (SSE4.1) and 16.5 (SSE2) ns a point and octave, against 17–20 for
+// rock/noise.hpp's table lookups). It is single precision: a lattice coordinate below 2^13
+// keeps its fraction to 2^−10 of a cell, far below anything a mesh shows.
 #pragma once
 
 #include <cstdint>
