@@ -251,14 +251,13 @@ BENCHMARK(BM_DetailStage)->Arg(5)->Arg(7)->Iterations(7)->Unit(benchmark::kMilli
 
 // The detail stage's batches at each width (rock/simd.hpp; range(0): 0 the widest this CPU has,
 // 1 AVX2, 2 SSE4.1, 3 SSE2) over the 163,842 vertices of an iterations-7 rock: seven octaves of
-// the relief's noise, the gaps among 24 sites and the cut of 24 planes; p50 of 7. Each width
-// must give the widest one's bits, or this reports an error instead of a time.
+// the relief's noise, and the rays' fields (radius, the gap among 24 sites, the cut of 24 planes,
+// each taking a cap off the rock); p50 of 7. Each width must give the widest one's bits, or this
+// reports an error instead of a time.
 void BM_DetailBatches(benchmark::State& state) {
   const rock::Simd widths[] = {rock::Simd::best, rock::Simd::avx2, rock::Simd::sse41, rock::Simd::sse2};
   const rock::Simd simd = widths[state.range(0)];
   const std::vector<rock::Vec3> points = rock::generate(icosa(7)).positions;
-  std::vector<double> radius;
-  for (const rock::Vec3& p : points) radius.push_back(rock::length(p));
   std::vector<rock::NoiseOctave> octaves;
   for (int o = 0; o < 7; ++o) {
     rock::NoiseOctave q{};
@@ -273,23 +272,24 @@ void BM_DetailBatches(benchmark::State& state) {
     const double a = 0.7 * i, b = 1.3 * i + 0.5;  // spread over the sphere; any directions do
     const rock::Vec3 n = rock::normalize({a - 8, b - 15.5, 3.0 - 0.25 * i});
     sites.push_back(n);
-    planes.push_back({n, 0.3});
+    double support = 0;
+    for (const rock::Vec3& p : points) support = std::max(support, rock::dot(p, n));
+    planes.push_back({n, 0.85 * support});
   }
-  std::vector<double> noise_ms, gaps_ms, cuts_ms;
+  std::vector<double> noise_ms, rays_ms;
   for (auto _ : state)
     for (int i = 0; i < 7; ++i) {
       const std::vector<float> sums = timed(noise_ms, [&] { return noise.sum(points, simd); });
-      const std::vector<double> gaps = timed(gaps_ms, [&] { return rock::site_gaps(points, radius, sites, simd); });
-      const std::vector<double> cuts = timed(cuts_ms, [&] { return rock::plane_cuts(points, radius, planes, simd); });
-      if (sums != noise.sum(points) || gaps != rock::site_gaps(points, radius, sites) ||
-          cuts != rock::plane_cuts(points, radius, planes))
+      const rock::RayFields rays = timed(rays_ms, [&] { return rock::ray_fields(points, sites, planes, simd); });
+      const rock::RayFields widest = rock::ray_fields(points, sites, planes);
+      if (sums != noise.sum(points) || rays.radius != widest.radius || rays.site_gap != widest.site_gap ||
+          rays.facet_cut != widest.facet_cut)
         state.SkipWithError("a width gave other bits than the widest");
     }
   const double evaluations = 7.0 * static_cast<double>(points.size());
   state.counters["noise_ms"] = p50(noise_ms);
   state.counters["noise_ns_per_eval"] = p50(noise_ms) * 1e6 / evaluations;
-  state.counters["gaps_ms"] = p50(gaps_ms);
-  state.counters["cuts_ms"] = p50(cuts_ms);
+  state.counters["rays_ms"] = p50(rays_ms);
   const char* names[] = {"widest", "avx2", "sse4.1", "sse2"};
   state.SetLabel(names[state.range(0)]);
 }

@@ -35,7 +35,7 @@ add_library(rock_core STATIC
 add_library(rock::core ALIAS rock_core)
 # GCC notes that its wide vectors would pass differently without AVX; they never pass: the helpers
 # are inlined into the batches compiled for each instruction set (src/simd_lanes.hpp).
-set_source_files_properties(src/octave_noise.cpp src/ray_batches.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+set_source_files_properties(src/detail.cpp src/octave_noise.cpp src/ray_batches.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 set_target_properties(rock_core PROPERTIES EXPORT_NAME core OUTPUT_NAME rock_core)
 target_include_directories(rock_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # All are private to the .cpp files; a static library still hands them to the final link.

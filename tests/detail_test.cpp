@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include "mesh_check.hpp"
 #include "parsed.hpp"
@@ -191,37 +192,59 @@ TEST(OctaveNoise, IsZeroAtTheLatticeContinuousAndHasItsRms) {
   EXPECT_NE(OctaveNoise::noise(9, 0.5f, 0.25f, 0.75f), OctaveNoise::noise(10, 0.5f, 0.25f, 0.75f));
 }
 
-// The ray tests in batches: every width gives the same bits, and the values a plain loop gives.
-TEST(RayBatches, EveryInstructionSetGivesTheSameGapsAndCuts) {
+// The ray tests in batches: a point's fields are the same bits at every width and in any company
+// (a group of neighbours tests only the sites and planes near it, a scattered one nearly all),
+// and the values a plain loop gives.
+TEST(RayBatches, APointsFieldsAreTheSameAtEveryWidthAndInAnyOrder) {
+  Params p;
+  p.seed = 8;
+  p.iterations = p.phase1 = 5;
+  const std::vector<Vec3> points = generate(p).positions;  // neighbours in a row, as the stage meets them
   Rng rng(8, 3);
-  std::vector<Vec3> sites, points;
+  std::vector<Vec3> sites;
   std::vector<Plane> planes;
   for (int i = 0; i < 24; ++i) {
     sites.push_back(random_direction(rng));
-    planes.push_back({random_direction(rng), rng.uniform(0.3, 1.0)});
+    const Vec3 n = random_direction(rng);
+    double support = 0;
+    for (const Vec3& q : points) support = std::max(support, dot(q, n));
+    planes.push_back({n, support * rng.uniform(0.75, 0.95)});  // each takes a cap off
   }
-  std::vector<double> radius;
-  for (int i = 0; i < 1013; ++i) {
-    const Vec3 direction = random_direction(rng);
-    points.push_back(direction * rng.uniform(0.5, 1.5));
-    radius.push_back(length(points.back()));
-  }
-  const std::vector<double> gaps = site_gaps(points, radius, sites), cuts = plane_cuts(points, radius, planes);
+  const RayFields fields = ray_fields(points, sites, planes);
   for (const Simd simd : {Simd::avx2, Simd::sse41, Simd::sse2}) {
-    EXPECT_EQ(site_gaps(points, radius, sites, simd), gaps) << static_cast<int>(simd);
-    EXPECT_EQ(plane_cuts(points, radius, planes, simd), cuts) << static_cast<int>(simd);
+    const RayFields narrower = ray_fields(points, sites, planes, simd);
+    EXPECT_EQ(narrower.radius, fields.radius) << static_cast<int>(simd);
+    EXPECT_EQ(narrower.site_gap, fields.site_gap) << static_cast<int>(simd);
+    EXPECT_EQ(narrower.facet_cut, fields.facet_cut) << static_cast<int>(simd);
   }
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[rng.next_u64() % (i + 1)]);
+  std::vector<Vec3> shuffled;
+  for (const std::size_t v : order) shuffled.push_back(points[v]);
+  const RayFields scattered = ray_fields(shuffled, sites, planes);
+  std::size_t cut = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const std::size_t v = order[i];
+    ASSERT_EQ(scattered.site_gap[i], fields.site_gap[v]) << v;
+    ASSERT_EQ(scattered.facet_cut[i], fields.facet_cut[v]) << v;
+    cut += fields.facet_cut[v] < fields.radius[v];
+  }
+  EXPECT_GT(cut, points.size() / 10);  // the planes do cut
   for (std::size_t v = 0; v < points.size(); ++v) {
-    const Vec3 u = points[v] * (1 / radius[v]);
+    EXPECT_EQ(fields.radius[v], length(points[v]));
+    const Vec3 u = points[v] * (1 / fields.radius[v]);
     std::vector<double> d;
     for (const Vec3& s : sites) d.push_back(dot(u, s));
     std::sort(d.rbegin(), d.rend());
-    EXPECT_NEAR(gaps[v], d[0] - d[1], 1e-12);
-    double cut = radius[v];
+    EXPECT_NEAR(fields.site_gap[v], d[0] - d[1], 1e-12);
+    double nearest = fields.radius[v];
     for (const Plane& q : planes)
-      if (dot(u, q.n) > 1e-9) cut = std::min(cut, q.d / dot(u, q.n));
-    EXPECT_NEAR(cuts[v], cut, 1e-12 * cut);
+      if (dot(u, q.n) > 1e-9) nearest = std::min(nearest, q.d / dot(u, q.n));
+    EXPECT_NEAR(fields.facet_cut[v], nearest, 1e-12 * nearest);
   }
+  EXPECT_TRUE(ray_fields(points, {}, {}).site_gap.empty());
+  EXPECT_THROW(ray_fields(points, {sites[0]}, {}), std::invalid_argument);
 }
 
 }  // namespace

@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "rock/octave_noise.hpp"
 #include "rock/random.hpp"
 #include "rock/ray_batches.hpp"
+#include "simd_lanes.hpp"
 
 namespace rock {
 namespace {
@@ -73,6 +76,21 @@ double smooth_min_of(double* values, std::size_t n, double k) {
   return m;
 }
 
+// A vertex's new radius from r0, its radius before the stage, the radius the polytope and the
+// facet planes leave along its ray (`cut`) and its fields (T a double or lanes of them: one
+// formula for both): the crevice, `crack_depth` deep where the gap between two cells is 0, fading
+// out by kCrackWidth, shallower where its noise is low, and the ledge sink it; the relief moves it;
+// it stays above a fifth of r0.
+template <class T>
+inline __attribute__((always_inline)) T new_radius(T r0, T cut, T gap, T crack, T ledge, T relief, double crack_depth) {
+  using lanes::larger, lanes::smaller;
+  const T zero = T{} + 0.0, one = T{} + 1.0;
+  const T t = smaller(gap / kCrackWidth, one);
+  const T along = smaller(larger(0.45 + crack, zero), one);
+  const T crevice = crack_depth * along * (one - t) * (one - t);
+  return larger(cut - (crevice + ledge) + relief, 0.2 * r0);
+}
+
 // Relief octave o: its wavelength and RMS amplitude over `extent`, worn by weathering.
 struct Octave {
   double wavelength, amplitude;
@@ -96,13 +114,6 @@ int first_fine_octave(const Params& p, double extent, double edge) {
   while (o < kMaxOctaves && relief_octave(p, extent, o).wavelength > 1.5 * edge) ++o;
   return o;
 }
-
-// A vertex's radius before the stage, its values of the noise fields (0 where a field is off),
-// and what the batches found along its ray (rock/ray_batches.hpp): the gap between its two
-// nearest sites, and the facet planes' exact cut (its radius where they are not cut in batches).
-struct VertexFields {
-  double radius = 0, relief = 0, crack = 0, bedding = 0, site_gap = 1, facet_cut = 0;
-};
 
 // What every vertex's operations read: the rock's measures and the seeded features.
 struct DetailPlan {
@@ -274,13 +285,8 @@ struct DetailPlan {
     return r - depth * rim / c;
   }
 
-  // `gap`: Worley's F2 − F1 of the ray among the facets' sites; `noise`: the field along them.
-  double crevice(double gap, double noise) const {
-    if (!(p.cracks > 0)) return 0;
-    const double t = std::min(gap / kCrackWidth, 1.0);
-    const double along = std::clamp(0.45 + noise, 0.0, 1.0);
-    return p.cracks * kCrackDepth * extent * along * (1 - t) * (1 - t);
-  }
+  // The deepest crevice, where the gap is 0 (new_radius).
+  double crack_depth() const { return p.cracks * kCrackDepth * extent; }
 
   // Whether the facet planes' cut is the exact minimum along the untouched ray (no polytope to
   // round or scoop first, no weathering to smooth it): then plane_cuts makes it in batches.
@@ -298,19 +304,15 @@ struct DetailPlan {
     return p.bedding * kBeddingDepth * extent * (0.6 * (a * a + b * b) + recess);
   }
 
-  // The vertex's new radius, from its fields.
-  double radius(Vec3 q, const VertexFields& f, std::vector<double>& scratch) const {
-    const double r0 = f.radius;
-    if (!(r0 > 0)) return r0;
+  // Whether a vertex's radius depends on the polytope (rounded or scooped) or on facets weathered
+  // round; otherwise the fields give it alone.
+  bool cuts_by_ray() const { return !chip_planes.empty() || (!facet_planes.empty() && !cuts_in_batches()); }
+
+  // The radius along q's ray that the polytope and the facet planes leave (cuts_by_ray()).
+  double cut_radius(Vec3 q, double r0, std::vector<double>& scratch) const {
     const Vec3 u = q * (1 / r0);
-    double r = conchoidal(u, chip_rounding(u, r0, scratch));
-    if (cuts_in_batches())
-      r = f.facet_cut;
-    else if (!facet_planes.empty())
-      r = cut_by(facet_planes, u, r, rounding());
-    r -= crevice(f.site_gap, f.crack) + ledge(q, f.bedding);
-    r += f.relief;
-    return std::max(r, 0.2 * r0);  // a radius stays positive
+    const double r = conchoidal(u, chip_rounding(u, r0, scratch));
+    return facet_planes.empty() ? r : cut_by(facet_planes, u, r, rounding());
   }
 };
 
@@ -339,29 +341,108 @@ double octave_gain(double hurst) {
   return sum;
 }
 
+// Where the fields alone give every vertex's radius (DetailPlan::cuts_by_ray() false, no
+// bedding): new_radius in batches of D's lanes, each point scaled along its ray.
+struct FieldRadii {
+  std::vector<Vec3>& points;
+  const RayFields& rays;
+  const std::vector<float>&relief, &crack;
+  double crack_depth;
+
+  template <class, class D>
+  inline __attribute__((always_inline)) void run() {
+    constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
+    using Floats = typename lanes::DoubleLanes<D>::Floats;
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    const auto doubles = [&](const std::vector<double>& field, std::size_t begin, D otherwise) {
+      return field.empty() ? otherwise : lanes::load<D>(field.data() + begin);
+    };
+    const auto floats = [&](const std::vector<float>& field, std::size_t begin) {
+      Floats f{};
+      if (!field.empty()) std::memcpy(&f, field.data() + begin, sizeof(f));
+      return __builtin_convertvector(f, D);
+    };
+    for (std::size_t begin = 0; begin < points.size(); begin += kLanes) {
+      const std::size_t n = std::min(kLanes, points.size() - begin);
+      D r0 = D{} + 1.0, cut = r0, gap = r0, dent = D{} + 0.0, rise = dent;  // padding: 1, 1, 1, 0, 0
+      if (n == kLanes) {
+        r0 = lanes::load<D>(rays.radius.data() + begin);
+        cut = doubles(rays.facet_cut, begin, r0);
+        gap = doubles(rays.site_gap, begin, D{} + 1.0);
+        dent = floats(crack, begin);
+        rise = floats(relief, begin);
+      } else {
+        // Absent fields read as none: no gap's crevice, the radius uncut, no relief.
+        const auto value = [](const auto& field, std::size_t v, double otherwise) {
+          return field.empty() ? otherwise : static_cast<double>(field[v]);
+        };
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::size_t v = begin + i;
+          r0[i] = rays.radius[v];
+          cut[i] = value(rays.facet_cut, v, r0[i]);
+          gap[i] = value(rays.site_gap, v, 1);
+          dent[i] = value(crack, v, 0);
+          rise[i] = value(relief, v, 0);
+        }
+      }
+      D scale = new_radius(r0, cut, gap, dent, D{} + 0.0, rise, crack_depth) / r0;
+      scale = r0 > 0 ? scale : D{} + 1.0;  // a point at the centre stays there
+      if (n < kLanes) {
+        for (std::size_t i = 0; i < n; ++i) points[begin + i] = points[begin + i] * static_cast<double>(scale[i]);
+        continue;
+      }
+      double* xyz = &points[begin].x;
+      const D parts[3] = {lanes::load<D>(xyz) * lanes::spread<0>(scale),
+                          lanes::load<D>(xyz + kLanes) * lanes::spread<1>(scale),
+                          lanes::load<D>(xyz + 2 * kLanes) * lanes::spread<2>(scale)};
+      std::memcpy(xyz, parts, sizeof(parts));
+    }
+  }
+};
+
 void add_detail(Mesh& mesh, const Params& params, const std::vector<Plane>& planes) {
   if (!has_detail(params)) return;
   const DetailPlan plan(mesh, params, planes);
-  const std::vector<Vec3>& points = mesh.positions;
-  std::vector<double> radius(points.size());
-  for (std::size_t v = 0; v < points.size(); ++v) radius[v] = length(points[v]);
+  std::vector<Vec3>& points = mesh.positions;
   // Every field over every vertex at once, in batches (rock/octave_noise.hpp, rock/ray_batches.hpp).
+  const std::vector<Vec3> sites =
+      params.cracks > 0 ? std::vector<Vec3>(plan.sites.begin(), plan.sites.end()) : std::vector<Vec3>();
+  const RayFields rays = ray_fields(points, sites, plan.cuts_in_batches() ? plan.facet_planes : std::vector<Plane>());
   const auto field = [&](const OctaveNoise& noise) { return noise.empty() ? std::vector<float>() : noise.sum(points); };
-  const std::vector<float> relief = field(plan.relief_noise), crack = field(plan.crack_noise),
-                           bedding = field(plan.bedding_noise);
-  const std::vector<double> gaps =
-      params.cracks > 0 ? site_gaps(points, radius, {plan.sites.begin(), plan.sites.end()}) : std::vector<double>();
-  const std::vector<double> cuts =
-      plan.cuts_in_batches() ? plane_cuts(points, radius, plan.facet_planes) : std::vector<double>();
+  const std::vector<float> relief = field(plan.relief_noise), bedding = field(plan.bedding_noise);
+  // The crevices' noise only where there is a crevice (within kCrackWidth of a cell's border),
+  // those vertices gathered without branches.
+  std::vector<float> crack;
+  if (!plan.crack_noise.empty()) {
+    std::vector<std::uint32_t> near(points.size());
+    std::size_t n = 0;
+    for (std::size_t v = 0; v < points.size(); ++v) {
+      near[n] = static_cast<std::uint32_t>(v);
+      n += static_cast<std::size_t>(rays.site_gap[v] < kCrackWidth);
+    }
+    std::vector<Vec3> at(n);
+    for (std::size_t i = 0; i < n; ++i) at[i] = points[near[i]];
+    const std::vector<float> sums = plan.crack_noise.sum(at);
+    crack.assign(points.size(), 0.0f);
+    for (std::size_t i = 0; i < n; ++i) crack[near[i]] = sums[i];
+  }
+  if (!plan.cuts_by_ray() && bedding.empty()) {
+    FieldRadii batches{points, rays, relief, crack, plan.crack_depth()};
+    lanes::dispatch(Simd::best, batches);
+    return;
+  }
   const auto at = [](const auto& f, std::size_t v, double otherwise) {
     return f.empty() ? otherwise : static_cast<double>(f[v]);
   };
   std::vector<double> scratch;
   for (std::size_t v = 0; v < points.size(); ++v) {
-    const double r0 = radius[v];
+    const double r0 = rays.radius[v];
     if (!(r0 > 0)) continue;
-    const VertexFields f{r0, at(relief, v, 0), at(crack, v, 0), at(bedding, v, 0), at(gaps, v, 1), at(cuts, v, r0)};
-    mesh.positions[v] = points[v] * (plan.radius(points[v], f, scratch) / r0);
+    const Vec3 q = points[v];
+    const double cut = plan.cuts_by_ray() ? plan.cut_radius(q, r0, scratch) : at(rays.facet_cut, v, r0);
+    const double r = new_radius(r0, cut, at(rays.site_gap, v, 1), at(crack, v, 0), plan.ledge(q, at(bedding, v, 0)),
+                                at(relief, v, 0), plan.crack_depth());
+    points[v] = q * (r / r0);
   }
 }
 

@@ -2,112 +2,203 @@
 #include "rock/ray_batches.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
 
 #include "simd_lanes.hpp"
 
 namespace rock {
 namespace {
 
-template <class D>
-inline __attribute__((always_inline)) D larger(D a, D b) {
-  return a < b ? b : a;
-}
-template <class D>
-inline __attribute__((always_inline)) D smaller(D a, D b) {
-  return b < a ? b : a;
-}
+using lanes::larger;
+using lanes::load;
+using lanes::smaller;
 
-// out[v] = ray(x, y, z, r) of every point v and its radius, in batches of D's lanes (the last
-// one padded with the point (0, 0, 1) at radius 1). `ray` must be always_inline.
-template <class D, class Ray>
-inline __attribute__((always_inline)) void over_batches(const std::vector<Vec3>& points,
-                                                        const std::vector<double>& radius, std::vector<double>& out,
-                                                        const Ray& ray) {
-  constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
-  for (std::size_t begin = 0; begin < points.size(); begin += kLanes) {
-    const std::size_t n = std::min(kLanes, points.size() - begin);
-    D x = D{} + 0.0, y = x, z = D{} + 1.0, r = z;
-    for (std::size_t i = 0; i < n; ++i) {
-      x[i] = points[begin + i].x;
-      y[i] = points[begin + i].y;
-      z[i] = points[begin + i].z;
-      r[i] = radius[begin + i];
-    }
-    const D value = ray(x, y, z, r);
-    for (std::size_t i = 0; i < n; ++i) out[begin + i] = value[i];
-  }
-}
+// The points are taken in groups of kGroup, each bounded by a sphere, and a group's rays are
+// tested only against the sites and planes that can matter inside that sphere. Consecutive
+// vertices of a subdivided rock lie together (each step appends its midpoints triangle by
+// triangle): at iterations 7 a group of 32 spans about 15 mean edges, 3 % of the extent, and
+// meets two to four of the 24 sites and as many planes. The rest are left out only where they
+// could change no lane's result, so the bits are those of testing them all, in any group.
+constexpr std::size_t kGroup = 32;
 
-struct SiteGaps {
-  const std::vector<Vec3>& points;
-  const std::vector<double>& radius;
-  const std::vector<Vec3>& sites;
-  std::vector<double>& out;
-  template <class, class D>
-  inline __attribute__((always_inline)) void run() {
-    over_batches<D>(
-        points, radius, out, [&](D x, D y, D z, D r) __attribute__((always_inline)) {
-          // The two largest, kept without branches (first ≥ second) in two chains over alternate
-          // sites that need not wait for each other, then merged: the same two values in any order.
-          D a1 = D{} - 1e300, a2 = a1, b1 = a1, b2 = a1;
-          const auto step = [&](const Vec3& s, D& first, D& second) __attribute__((always_inline)) {
-            const D d = x * s.x + y * s.y + z * s.z;
-            second = larger(second, smaller(first, d));
-            first = larger(first, d);
-          };
-          for (std::size_t i = 0; i < sites.size(); ++i) i % 2 ? step(sites[i], b1, b2) : step(sites[i], a1, a2);
-          const D d2 = larger(smaller(a1, b1), larger(a2, b2)), d1 = larger(a1, b1);
-          return (d1 - d2) / r;
-        });
-  }
+// A sphere about a group's points, widened by far more than the rounding of any dot product
+// with them.
+struct Bound {
+  Vec3 centre;
+  double reach = 0, margin = 0;
 };
 
-struct PlaneCuts {
+// What a group's rays are tested against, in their original order, split by the parity of their
+// index: each parity is one chain of the batch body, as when every one is tested.
+struct Picked {
+  std::array<std::uint8_t, kMaxRayTargets> even, odd;
+  std::size_t n_even = 0, n_odd = 0;
+};
+
+// The targets i < n with keep(i), gathered without branches (which would follow no pattern).
+template <class Keep>
+inline __attribute__((always_inline)) Picked pick(std::size_t n, const Keep& keep) {
+  Picked picked;
+  for (std::size_t i = 0; i < n; i += 2) {
+    picked.even[picked.n_even] = static_cast<std::uint8_t>(i);
+    picked.n_even += static_cast<std::size_t>(keep(i));
+    if (i + 1 < n) {
+      picked.odd[picked.n_odd] = static_cast<std::uint8_t>(i + 1);
+      picked.n_odd += static_cast<std::size_t>(keep(i + 1));
+    }
+  }
+  return picked;
+}
+
+// Runs step(target, chain 0 or 1) over the picked targets, the two chains interleaved.
+template <class Step>
+inline __attribute__((always_inline)) void over_picked(const Picked& picked, const Step& step) {
+  for (std::size_t i = 0; i < std::max(picked.n_even, picked.n_odd); ++i) {
+    if (i < picked.n_even) step(picked.even[i], 0);
+    if (i < picked.n_odd) step(picked.odd[i], 1);
+  }
+}
+
+// A site whose dot product is below the group's second-largest least one everywhere in the sphere
+// is never among a ray's two largest: every ray there has two sites at least that high. The
+// least of each site is its dot product with the centre less the reach; `second` is the second
+// largest of those dot products, or less where two tie for the largest (a looser bound).
+inline __attribute__((always_inline)) Picked pick_sites(const std::vector<Vec3>& sites, const Bound& b) {
+  std::array<double, kMaxRayTargets> mid;
+  double first = -1e300, second = -1e300;
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    mid[i] = dot(b.centre, sites[i]);
+    first = std::max(first, mid[i]);
+  }
+  for (std::size_t i = 0; i < sites.size(); ++i) second = std::max(second, mid[i] < first ? mid[i] : -1e300);
+  const double floor = second - 2 * (b.reach + b.margin);
+  return pick(sites.size(), [&](std::size_t i) { return mid[i] >= floor; });
+}
+
+// A plane cuts a ray only where n·p > d. One below every point of the sphere is never nearer than
+// the radius, nor than any plane that is: the comparison below (d·c' < d'·c, rounded) never
+// prefers a plane with c ≤ d over a fraction d'/c' ≤ 1.
+inline __attribute__((always_inline)) Picked pick_planes(const std::vector<Plane>& planes,
+                                                         const std::vector<double>& norm, const Bound& b) {
+  return pick(planes.size(),
+              [&](std::size_t i) { return dot(b.centre, planes[i].n) + norm[i] * (b.reach + b.margin) > planes[i].d; });
+}
+
+struct Batches {
   const std::vector<Vec3>& points;
-  const std::vector<double>& radius;
+  const std::vector<Vec3>& sites;
   const std::vector<Plane>& planes;
-  std::vector<double>& out;
+  std::vector<double> norm;  // |n| of each plane
+  RayFields& out;
+
+  // Worley's F2 − F1: the two largest dot products, kept without branches (first ≥ second) in two
+  // chains over alternate sites that need not wait for each other, then merged (the same two
+  // values in any order).
+  template <class D>
+  inline __attribute__((always_inline)) D site_gap(D x, D y, D z, D r, const Picked& picked) const {
+    D first[2] = {D{} - 1e300, D{} - 1e300}, second[2] = {first[0], first[0]};
+    over_picked(
+        picked, [&](std::size_t i, int chain) __attribute__((always_inline)) {
+          const Vec3& s = sites[i];
+          const D d = x * s.x + y * s.y + z * s.z;
+          second[chain] = larger(second[chain], smaller(first[chain], d));
+          first[chain] = larger(first[chain], d);
+        });
+    const D d2 = larger(smaller(first[0], first[1]), larger(second[0], second[1]));
+    const D d1 = larger(first[0], first[1]);
+    return (d1 - d2) / r;
+  }
+
+  // The least d / n·p so far as a fraction d / c, in two chains over alternate planes that need
+  // not wait for each other, merged at the end; 1 / 1 is the radius itself.
+  template <class D>
+  inline __attribute__((always_inline)) D facet_cut(D x, D y, D z, D r, const Picked& picked) const {
+    if (picked.n_even + picked.n_odd == 0) return r;  // r · (1 / 1), without the division
+    D d_min[2] = {D{} + 1.0, D{} + 1.0}, c_min[2] = {d_min[0], d_min[0]};
+    const D facing = r * 1e-9;
+    over_picked(
+        picked, [&](std::size_t i, int chain) __attribute__((always_inline)) {
+          const Plane& q = planes[i];
+          const D c = x * q.n.x + y * q.n.y + z * q.n.z;
+          // A plane turned away counts as c = 0, which is never nearer (d > 0): each comparison
+          // feeds one selection, which every width compiles to its own blends.
+          const D facing_c = c > facing ? c : D{};
+          const auto nearer = q.d * c_min[chain] < d_min[chain] * facing_c;
+          d_min[chain] = nearer ? D{} + q.d : d_min[chain];
+          c_min[chain] = nearer ? facing_c : c_min[chain];
+        });
+    const auto b_nearer = d_min[1] * c_min[0] < d_min[0] * c_min[1];
+    return r * ((b_nearer ? d_min[1] : d_min[0]) / (b_nearer ? c_min[1] : c_min[0]));
+  }
+
+  // Group by group: copied into lanes (a short last group padded with its first point, whose
+  // results are dropped), bounded about that first point, its targets picked, then its batches.
   template <class, class D>
   inline __attribute__((always_inline)) void run() {
-    over_batches<D>(
-        points, radius, out, [&](D x, D y, D z, D r) __attribute__((always_inline)) {
-          // The least d / n·p so far as a fraction d / c, in two chains over alternate planes that
-          // need not wait for each other, merged at the end; 1 / 1 is the radius itself.
-          D da = D{} + 1.0, ca = da, db = da, cb = da;
-          const D facing = r * 1e-9;
-          const auto step = [&](const Plane& q, D& d_min, D& c_min) __attribute__((always_inline)) {
-            const D c = x * q.n.x + y * q.n.y + z * q.n.z;
-            // A plane turned away counts as c = 0, which is never nearer (d > 0): each comparison
-            // feeds one selection, which every width compiles to its own blends.
-            const D facing_c = c > facing ? c : D{};
-            const auto nearer = q.d * c_min < d_min * facing_c;
-            d_min = nearer ? D{} + q.d : d_min;
-            c_min = nearer ? facing_c : c_min;
-          };
-          for (std::size_t i = 0; i < planes.size(); ++i) i % 2 ? step(planes[i], db, cb) : step(planes[i], da, ca);
-          const auto b_nearer = db * ca < da * cb;
-          return r * ((b_nearer ? db : da) / (b_nearer ? cb : ca));
-        });
+    constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
+    static_assert(kGroup % kLanes == 0);
+    const bool gaps = !out.site_gap.empty(), cuts = !out.facet_cut.empty();
+    alignas(64) double gx[kGroup], gy[kGroup], gz[kGroup], radius[kGroup], gap[kGroup], cut[kGroup];
+    for (std::size_t group = 0; group < points.size(); group += kGroup) {
+      const std::size_t n = std::min(kGroup, points.size() - group);
+      for (std::size_t i = 0; i < kGroup; ++i) {
+        const Vec3& p = points[group + (i < n ? i : 0)];
+        gx[i] = p.x;
+        gy[i] = p.y;
+        gz[i] = p.z;
+      }
+      Bound b{{gx[0], gy[0], gz[0]}};
+      D reach2 = D{};
+      for (std::size_t i = 0; i < kGroup; i += kLanes) {
+        const D dx = load<D>(gx + i) - b.centre.x, dy = load<D>(gy + i) - b.centre.y;
+        const D dz = load<D>(gz + i) - b.centre.z;
+        reach2 = larger(reach2, dx * dx + dy * dy + dz * dz);
+      }
+      double most = 0;
+      for (std::size_t i = 0; i < kLanes; ++i) most = std::max(most, static_cast<double>(reach2[i]));
+      b.reach = std::sqrt(most);
+      b.margin = 1e-9 * (std::abs(b.centre.x) + std::abs(b.centre.y) + std::abs(b.centre.z) + b.reach);
+      const Picked near_sites = gaps ? pick_sites(sites, b) : Picked{};
+      const Picked near_planes = cuts ? pick_planes(planes, norm, b) : Picked{};
+      for (std::size_t i = 0; i < kGroup; i += kLanes) {
+        const D x = load<D>(gx + i), y = load<D>(gy + i), z = load<D>(gz + i);
+        // The same sum as rock::length's dot(p, p); a square root is exact at every width.
+        const D r = lanes::root(x * x + y * y + z * z);
+        std::memcpy(radius + i, &r, sizeof(D));
+        if (gaps) {
+          const D g = site_gap(x, y, z, r, near_sites);
+          std::memcpy(gap + i, &g, sizeof(D));
+        }
+        if (cuts) {
+          const D c = facet_cut(x, y, z, r, near_planes);
+          std::memcpy(cut + i, &c, sizeof(D));
+        }
+      }
+      const auto at = static_cast<std::ptrdiff_t>(group);
+      std::copy(radius, radius + n, out.radius.begin() + at);
+      if (gaps) std::copy(gap, gap + n, out.site_gap.begin() + at);
+      if (cuts) std::copy(cut, cut + n, out.facet_cut.begin() + at);
+    }
   }
 };
 
 }  // namespace
 
-std::vector<double> site_gaps(const std::vector<Vec3>& points, const std::vector<double>& radius,
-                              const std::vector<Vec3>& sites, Simd simd) {
-  std::vector<double> out(points.size(), 0.0);
-  if (sites.size() < 2) return out;
-  SiteGaps batches{points, radius, sites, out};
-  lanes::dispatch(simd, batches);
-  return out;
-}
-
-std::vector<double> plane_cuts(const std::vector<Vec3>& points, const std::vector<double>& radius,
-                               const std::vector<Plane>& planes, Simd simd) {
-  std::vector<double> out(radius);
-  if (planes.empty()) return out;
-  PlaneCuts batches{points, radius, planes, out};
+RayFields ray_fields(const std::vector<Vec3>& points, const std::vector<Vec3>& sites, const std::vector<Plane>& planes,
+                     Simd simd) {
+  if (sites.size() == 1 || sites.size() > kMaxRayTargets || planes.size() > kMaxRayTargets)
+    throw std::invalid_argument("ray_fields: sites must be none or 2 to kMaxRayTargets, planes at most kMaxRayTargets");
+  RayFields out;
+  out.radius.resize(points.size());
+  if (!sites.empty()) out.site_gap.resize(points.size());
+  if (!planes.empty()) out.facet_cut.resize(points.size());
+  Batches batches{points, sites, planes, {}, out};
+  for (const Plane& q : planes) batches.norm.push_back(length(q.n));
   lanes::dispatch(simd, batches);
   return out;
 }

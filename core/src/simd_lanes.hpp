@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <utility>
 
 #include "rock/simd.hpp"
 
@@ -46,6 +48,60 @@ struct Lanes<F16> {
 // The lanes of a double vector (or 1 for a double).
 template <class D>
 constexpr std::size_t kDoubleLanes = sizeof(D) / sizeof(double);
+
+// Per double lane type: as many floats.
+template <class D>
+struct DoubleLanes;
+template <>
+struct DoubleLanes<D2> {
+  using Floats = float __attribute__((vector_size(8)));
+};
+template <>
+struct DoubleLanes<D4> {
+  using Floats = F4;
+};
+template <>
+struct DoubleLanes<D8> {
+  using Floats = F8;
+};
+
+// A batch's points as coordinates are three vectors (x0 y0 z0 x1 …); part K of them takes lane
+// (K·n + j) / 3 of s in its lane j: each coordinate its own point's value.
+template <std::size_t K, class D, std::size_t... J>
+inline __attribute__((always_inline)) D spread(D s, std::index_sequence<J...>) {
+  return __builtin_shufflevector(s, s, ((K * sizeof...(J) + J) / 3)...);
+}
+template <std::size_t K, class D>
+inline __attribute__((always_inline)) D spread(D s) {
+  return spread<K>(s, std::make_index_sequence<kDoubleLanes<D>>());
+}
+
+// Lane by lane: the larger and the smaller (b where a equals it: std::max's and std::min's
+// choices), for lanes of doubles or plain doubles.
+template <class D>
+inline __attribute__((always_inline)) D larger(D a, D b) {
+  return a < b ? b : a;
+}
+template <class D>
+inline __attribute__((always_inline)) D smaller(D a, D b) {
+  return b < a ? b : a;
+}
+
+// Lanes from memory, unaligned.
+template <class D>
+inline __attribute__((always_inline)) D load(const double* p) {
+  D v;
+  std::memcpy(&v, p, sizeof(D));
+  return v;
+}
+
+// The square root of each lane (exact, so the same bits as std::sqrt), written lane by lane for
+// the vectoriser: an intrinsic's target would not inline into a body before its dispatch.
+template <class D>
+inline __attribute__((always_inline)) D root(D v) {
+  for (std::size_t i = 0; i < kDoubleLanes<D>; ++i) v[i] = __builtin_sqrt(v[i]);
+  return v;
+}
 
 // body.template run<F, D>() with F and D the float and double lanes of the widest instruction set
 // the CPU has and `simd` allows. run must be always_inline, so that it is compiled for that set.

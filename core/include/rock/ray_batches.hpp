@@ -1,10 +1,12 @@
 // rock/ray_batches.hpp — the detail stage's tests of every vertex's ray against its seeded sites
 // and facet planes (rock/detail.hpp), over arrays of vertices in SIMD batches (rock/simd.hpp).
 //
-// Both are a few dozen dot products per vertex that no branch predictor follows; in lanes of
-// doubles they cost a few nanoseconds a vertex. Every width gives the same bits.
+// Both are dot products that no branch predictor follows, done in lanes of doubles; consecutive
+// points are tested together only against the sites and planes near them, which leaves a few of
+// the 24 each and the same bits.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "rock/detail.hpp"
@@ -13,16 +15,26 @@
 
 namespace rock {
 
-// For each point p at radius r = |p| > 0 (given): the gap (D₁ − D₂)/r between its two largest
-// dot products D with the unit `sites`, Worley's F2 − F1 on the sphere of directions (0 on a
-// border between two sites' cells). At least two sites.
-std::vector<double> site_gaps(const std::vector<Vec3>& points, const std::vector<double>& radius,
-                              const std::vector<Vec3>& sites, Simd simd = Simd::best);
+// The most sites or planes ray_fields takes (the detail stage has 24 of each).
+constexpr std::size_t kMaxRayTargets = 64;
 
-// For each point p at radius r = |p| > 0: the radius along its ray of the exact minimum of r and
-// the planes n·x = d (d > 0) that face it (n·p > 10⁻⁹ r): r · min(1, d / n·p), the plane
-// found by comparing d·n'·p against d'·n·p (no division but the last).
-std::vector<double> plane_cuts(const std::vector<Vec3>& points, const std::vector<double>& radius,
-                               const std::vector<Plane>& planes, Simd simd = Simd::best);
+// What every point's ray meets, found in one pass over the points in SIMD batches:
+struct RayFields {
+  // |p|, each point's radius.
+  std::vector<double> radius;
+  // Where there are sites: the gap (D₁ − D₂)/r between its two largest dot products D with the
+  // unit sites, Worley's F2 − F1 on the sphere of directions (0 on a border between two cells).
+  std::vector<double> site_gap;
+  // Where there are planes n·x = d (d > 0): the radius along its ray of the exact minimum of r
+  // and those that face it (n·p > 10⁻⁹ r), r · min(1, d / n·p), the plane found by comparing
+  // d·n'·p against d'·n·p (no division but the last).
+  std::vector<double> facet_cut;
+};
+
+// The fields of every point (the gap is finite away from the origin): none or 2 to kMaxRayTargets sites, up to
+// kMaxRayTargets planes. Each point's values are the same bits at every width and whichever
+// points are passed with it.
+RayFields ray_fields(const std::vector<Vec3>& points, const std::vector<Vec3>& sites, const std::vector<Plane>& planes,
+                     Simd simd = Simd::best);
 
 }  // namespace rock
