@@ -247,5 +247,38 @@ TEST(RayBatches, APointsFieldsAreTheSameAtEveryWidthAndInAnyOrder) {
   EXPECT_THROW(ray_fields(points, {sites[0]}, {}), std::invalid_argument);
 }
 
+// The facet planes' supports: for each direction, the first point of the largest n·p / |p| (as a
+// plain loop finds it, at every width), never one at the centre.
+TEST(RayBatches, NearestPointsAreAPlainLoopsFirstChoice) {
+  Params p;
+  p.seed = 11;
+  p.iterations = p.phase1 = 3;
+  std::vector<Vec3> points = generate(p).positions;
+  points.insert(points.begin() + 5, Vec3{0, 0, 0});
+  points.push_back(points[17]);        // a tie, later: never chosen over the first
+  points.push_back(points[40] * 2.0);  // a tie in direction too
+  Rng rng(11, 4);
+  std::vector<Vec3> directions;
+  for (int i = 0; i < 30; ++i) directions.push_back(random_direction(rng));
+  directions.push_back(normalize(points[17]));
+  directions.push_back(normalize(points[40]));
+  std::vector<std::size_t> expected;
+  for (const Vec3& n : directions) {
+    double nearest = -2;
+    std::size_t at = points.size();
+    for (std::size_t v = 0; v < points.size(); ++v) {
+      const double r = length(points[v]), c = r > 0 ? dot(points[v], n) / r : -2;
+      if (c > nearest) {
+        nearest = c;
+        at = v;
+      }
+    }
+    expected.push_back(at);
+  }
+  for (const Simd simd : {Simd::best, Simd::avx2, Simd::sse41, Simd::sse2})
+    EXPECT_EQ(nearest_points(points, directions, simd), expected) << static_cast<int>(simd);
+  EXPECT_EQ(nearest_points({Vec3{0, 0, 0}}, directions).front(), 1u);  // none away from the centre
+}
+
 }  // namespace
 }  // namespace rock

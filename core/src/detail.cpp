@@ -146,25 +146,23 @@ struct DetailPlan {
     // face's support: all of them.
     const std::size_t sample =
         p.method == Method::inflate ? std::min(mesh.positions.size(), kSupportSample) : mesh.positions.size();
-    std::vector<double> radius;
-    if (p.facets > 0)
-      for (std::size_t v = 0; v < sample; ++v) radius.push_back(length(mesh.positions[v]));
-    if (p.facets > 0)
+    if (p.facets > 0) {
+      std::vector<Vec3> normals;
+      std::vector<double> cuts;
       for (const Vec3& s : sites) {
-        const Vec3 n = normalize(s + random_direction(rng) * 0.3);
-        // Below the surface where the plane's normal meets it (the vertex nearest that ray), not
-        // below its farthest point: a cut then takes a broad face off a lumpy rock, not a bump's tip.
-        double nearest = -2, at = 0;
-        for (std::size_t v = 0; v < sample; ++v) {
-          const double r = radius[v], c = r > 0 ? dot(mesh.positions[v], n) / r : -2;
-          if (c > nearest) {
-            nearest = c;
-            at = r;
-          }
-        }
-        const double cut = p.facets * extent * kMaxCut * rng.uniform(0.4, 1);
-        facet_planes.push_back({n, std::max(at - cut, 0.3 * at)});
+        normals.push_back(normalize(s + random_direction(rng) * 0.3));
+        cuts.push_back(p.facets * extent * kMaxCut * rng.uniform(0.4, 1));
       }
+      // Below the surface where the plane's normal meets it (the vertex nearest that ray), not
+      // below its farthest point: a cut then takes a broad face off a lumpy rock, not a bump's tip.
+      const std::vector<Vec3> candidates(mesh.positions.begin(),
+                                         mesh.positions.begin() + static_cast<std::ptrdiff_t>(sample));
+      const std::vector<std::size_t> nearest = nearest_points(candidates, normals);
+      for (std::size_t i = 0; i < normals.size(); ++i) {
+        const double at = nearest[i] < sample ? length(candidates[nearest[i]]) : 0;
+        facet_planes.push_back({normals[i], std::max(at - cuts[i], 0.3 * at)});
+      }
+    }
     if (p.conchoidal > 0) {
       Rng impacts(params.seed, kImpact);
       for (const Plane& q : chip_planes) {

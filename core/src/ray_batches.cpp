@@ -187,6 +187,56 @@ struct Batches {
   }
 };
 
+// For each direction, over the points in batches, without a division in the lanes: the largest
+// n·p · (1/|p|), which is within a few units of rounding of n·p / |p|; then, among the points
+// whose product is near it, the first largest quotient, the same bits as a plain loop's choice.
+struct NearestPoints {
+  const std::vector<Vec3>& points;
+  const std::vector<Vec3>& directions;
+  std::vector<std::size_t>& out;
+
+  template <class, class D>
+  inline __attribute__((always_inline)) void run() {
+    constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
+    // The points as lanes, padded at radius 0 (never chosen).
+    const std::size_t padded = (points.size() + kLanes - 1) / kLanes * kLanes;
+    std::vector<double> x(padded, 0.0), y(padded, 0.0), z(padded, 0.0), r(padded, 0.0), inverse(padded, 0.0);
+    for (std::size_t v = 0; v < points.size(); ++v) {
+      x[v] = points[v].x;
+      y[v] = points[v].y;
+      z[v] = points[v].z;
+      r[v] = length(points[v]);
+      inverse[v] = r[v] > 0 ? 1 / r[v] : 0;
+    }
+    for (std::size_t d = 0; d < directions.size(); ++d) {
+      const Vec3 n = directions[d];
+      const auto product = [&](std::size_t v) __attribute__((always_inline)) {
+        const D c = (load<D>(&x[v]) * n.x + load<D>(&y[v]) * n.y + load<D>(&z[v]) * n.z) * load<D>(&inverse[v]);
+        return load<D>(&r[v]) > 0.0 ? c : D{} - 2.0;
+      };
+      D most = D{} - 2.0;
+      for (std::size_t v = 0; v < padded; v += kLanes) most = larger(most, product(v));
+      double m = -2;
+      for (std::size_t i = 0; i < kLanes; ++i) m = std::max(m, static_cast<double>(most[i]));
+      out[d] = points.size();
+      if (!(m > -2)) continue;
+      const D floor = D{} + (m - 1e-12 * std::abs(m) - 1e-300);
+      double best = -2;
+      for (std::size_t v = 0; v < padded; v += kLanes) {
+        const auto near = product(v) >= floor;
+        for (std::size_t i = 0; i < kLanes; ++i)
+          if (near[i]) {
+            const double q = dot(points[v + i], n) / r[v + i];
+            if (q > best) {
+              best = q;
+              out[d] = v + i;
+            }
+          }
+      }
+    }
+  }
+};
+
 }  // namespace
 
 RayFields ray_fields(const std::vector<Vec3>& points, const std::vector<Vec3>& sites, const std::vector<Plane>& planes,
@@ -199,6 +249,15 @@ RayFields ray_fields(const std::vector<Vec3>& points, const std::vector<Vec3>& s
   if (!planes.empty()) out.facet_cut.resize(points.size());
   Batches batches{points, sites, planes, {}, out};
   for (const Plane& q : planes) batches.norm.push_back(length(q.n));
+  lanes::dispatch(simd, batches);
+  return out;
+}
+
+std::vector<std::size_t> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& directions,
+                                        Simd simd) {
+  std::vector<std::size_t> out(directions.size(), points.size());
+  if (points.empty()) return out;
+  NearestPoints batches{points, directions, out};
   lanes::dispatch(simd, batches);
   return out;
 }

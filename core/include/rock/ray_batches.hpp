@@ -1,9 +1,10 @@
 // rock/ray_batches.hpp — the detail stage's tests of every vertex's ray against its seeded sites
-// and facet planes (rock/detail.hpp), over arrays of vertices in SIMD batches (rock/simd.hpp).
+// and facet planes (rock/detail.hpp), and the search for the planes' supports, over arrays of
+// vertices in SIMD batches (rock/simd.hpp).
 //
-// Both are dot products that no branch predictor follows, done in lanes of doubles; consecutive
+// They are dot products that no branch predictor follows, done in lanes of doubles; consecutive
 // points are tested together only against the sites and planes near them, which leaves a few of
-// the 24 each and the same bits.
+// the 24 each and the same bits as testing them all.
 #pragma once
 
 #include <cstddef>
@@ -36,5 +37,10 @@ struct RayFields {
 // points are passed with it.
 RayFields ray_fields(const std::vector<Vec3>& points, const std::vector<Vec3>& sites, const std::vector<Plane>& planes,
                      Simd simd = Simd::best);
+
+// For each direction n: the index of the point whose ray is nearest it, the largest n·p / |p|
+// (the first of equal ones) among those away from the origin; points.size() where there is none.
+std::vector<std::size_t> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& directions,
+                                        Simd simd = Simd::best);
 
 }  // namespace rock
