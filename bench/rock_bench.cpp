@@ -247,7 +247,7 @@ void BM_DetailStage(benchmark::State& state) {
   state.counters["x_boulder"] = p50(t_boulder) / p50(t_plain);
   state.counters["x_talus"] = p50(t_talus) / p50(t_plain);
 }
-BENCHMARK(BM_DetailStage)->Arg(5)->Arg(7)->Iterations(7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetailStage)->Arg(4)->Arg(5)->Arg(7)->Iterations(7)->Unit(benchmark::kMillisecond);
 
 // The detail stage's batches at each width (rock/simd.hpp; range(0): 0 the widest this CPU has,
 // 1 AVX2, 2 SSE4.1, 3 SSE2) over the 163,842 vertices of an iterations-7 rock: seven octaves of

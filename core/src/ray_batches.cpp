@@ -188,8 +188,8 @@ struct Batches {
 };
 
 // For each direction, over the points in batches, without a division in the lanes: the largest
-// n·p · (1/|p|), which is within a few units of rounding of n·p / |p|; then, among the points
-// whose product is near it, the first largest quotient, the same bits as a plain loop's choice.
+// n·p · (1/|p|), within a few units of rounding of n·p / |p|. Where no other product is near it,
+// its point is the plain loop's choice; otherwise the first largest quotient among those near.
 struct NearestPoints {
   const std::vector<Vec3>& points;
   const std::vector<Vec3>& directions;
@@ -201,12 +201,19 @@ struct NearestPoints {
     // The points as lanes, padded at radius 0 (never chosen).
     const std::size_t padded = (points.size() + kLanes - 1) / kLanes * kLanes;
     std::vector<double> x(padded, 0.0), y(padded, 0.0), z(padded, 0.0), r(padded, 0.0), inverse(padded, 0.0);
+    std::vector<double> index(padded);
+    for (std::size_t v = 0; v < padded; ++v) index[v] = static_cast<double>(v);
     for (std::size_t v = 0; v < points.size(); ++v) {
       x[v] = points[v].x;
       y[v] = points[v].y;
       z[v] = points[v].z;
-      r[v] = length(points[v]);
-      inverse[v] = r[v] > 0 ? 1 / r[v] : 0;
+    }
+    for (std::size_t v = 0; v < padded; v += kLanes) {
+      const D px = load<D>(&x[v]), py = load<D>(&y[v]), pz = load<D>(&z[v]);
+      const D length = lanes::root(px * px + py * py + pz * pz);  // rock::length's sum
+      const D reciprocal = length > 0.0 ? 1.0 / length : D{};
+      std::memcpy(&r[v], &length, sizeof(D));
+      std::memcpy(&inverse[v], &reciprocal, sizeof(D));
     }
     for (std::size_t d = 0; d < directions.size(); ++d) {
       const Vec3 n = directions[d];
@@ -214,25 +221,41 @@ struct NearestPoints {
         const D c = (load<D>(&x[v]) * n.x + load<D>(&y[v]) * n.y + load<D>(&z[v]) * n.z) * load<D>(&inverse[v]);
         return load<D>(&r[v]) > 0.0 ? c : D{} - 2.0;
       };
-      D most = D{} - 2.0;
-      for (std::size_t v = 0; v < padded; v += kLanes) most = larger(most, product(v));
-      double m = -2;
-      for (std::size_t i = 0; i < kLanes; ++i) m = std::max(m, static_cast<double>(most[i]));
+      // The largest product of each lane and where it is, then of all.
+      D most = D{} - 2.0, where = D{};
+      for (std::size_t v = 0; v < padded; v += kLanes) {
+        const D c = product(v);
+        const auto more = c > most;
+        most = more ? c : most;
+        where = more ? load<D>(&index[v]) : where;
+      }
+      double m = -2, at = 0;
+      for (std::size_t i = 0; i < kLanes; ++i)
+        if (most[i] > m) {
+          m = most[i];
+          at = where[i];
+        }
       out[d] = points.size();
       if (!(m > -2)) continue;
+      // How many products are near the largest: usually only it, which is then the choice.
       const D floor = D{} + (m - 1e-12 * std::abs(m) - 1e-300);
-      double best = -2;
-      for (std::size_t v = 0; v < padded; v += kLanes) {
-        const auto near = product(v) >= floor;
-        for (std::size_t i = 0; i < kLanes; ++i)
-          if (near[i]) {
-            const double q = dot(points[v + i], n) / r[v + i];
-            if (q > best) {
-              best = q;
-              out[d] = v + i;
-            }
-          }
+      D count = D{};
+      for (std::size_t v = 0; v < padded; v += kLanes) count += product(v) >= floor ? D{} + 1.0 : D{};
+      double near = 0;
+      for (std::size_t i = 0; i < kLanes; ++i) near += count[i];
+      if (near == 1) {
+        out[d] = static_cast<std::size_t>(at);
+        continue;
       }
+      double best = -2;
+      for (std::size_t v = 0; v < points.size(); ++v)
+        if (r[v] > 0 && (x[v] * n.x + y[v] * n.y + z[v] * n.z) * inverse[v] >= floor[0]) {
+          const double q = dot(points[v], n) / r[v];
+          if (q > best) {
+            best = q;
+            out[d] = v;
+          }
+        }
     }
   }
 };
