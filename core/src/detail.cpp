@@ -389,11 +389,13 @@ struct FieldRadii {
         for (std::size_t i = 0; i < n; ++i) points[begin + i] = points[begin + i] * static_cast<double>(scale[i]);
         continue;
       }
-      double* xyz = &points[begin].x;
-      const D parts[3] = {lanes::load<D>(xyz) * lanes::spread<0>(scale),
-                          lanes::load<D>(xyz + kLanes) * lanes::spread<1>(scale),
-                          lanes::load<D>(xyz + 2 * kLanes) * lanes::spread<2>(scale)};
-      std::memcpy(xyz, parts, sizeof(parts));
+      // The batch's points as bytes (Vec3 is three doubles, copied whole): three vectors of coordinates.
+      D parts[3];
+      std::memcpy(parts, points.data() + begin, sizeof(parts));
+      parts[0] *= lanes::spread<0>(scale);
+      parts[1] *= lanes::spread<1>(scale);
+      parts[2] *= lanes::spread<2>(scale);
+      std::memcpy(points.data() + begin, parts, sizeof(parts));
     }
   }
 };
