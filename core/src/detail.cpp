@@ -352,10 +352,11 @@ struct FieldRadii {
     constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
     using Floats = typename lanes::DoubleLanes<D>::Floats;
     static_assert(sizeof(Vec3) == 3 * sizeof(double));
-    const auto doubles = [&](const std::vector<double>& field, std::size_t begin, D otherwise) {
+    const auto doubles = [&](const std::vector<double>& field, std::size_t begin, D otherwise)
+        __attribute__((always_inline)) {
       return field.empty() ? otherwise : lanes::load<D>(field.data() + begin);
     };
-    const auto floats = [&](const std::vector<float>& field, std::size_t begin) {
+    const auto floats = [&](const std::vector<float>& field, std::size_t begin) __attribute__((always_inline)) {
       Floats f{};
       if (!field.empty()) std::memcpy(&f, field.data() + begin, sizeof(f));
       return __builtin_convertvector(f, D);
