@@ -64,36 +64,80 @@ inline __attribute__((always_inline)) void over_picked(const Picked& picked, con
   }
 }
 
+// Sites or planes as lanes (x, y, z their unit vectors, w the planes' d), padded to a whole batch
+// with targets that are never picked.
+struct Targets {
+  alignas(64) std::array<double, kMaxRayTargets> x{}, y{}, z{}, w{}, norm{};
+  std::size_t n = 0;
+};
+
+// The largest lane.
+template <class D>
+inline __attribute__((always_inline)) double largest(D v) {
+  double most = v[0];
+  for (std::size_t i = 1; i < lanes::kDoubleLanes<D>; ++i) most = std::max(most, static_cast<double>(v[i]));
+  return most;
+}
+
+// The targets whose lane of `keep` is set.
+template <class D>
+inline __attribute__((always_inline)) Picked pick_lanes(const Targets& t, const std::int64_t* keep) {
+  return pick(t.n, [&](std::size_t i) { return keep[i] != 0; });
+}
+
 // A site whose dot product is below the group's second-largest least one everywhere in the sphere
 // is never among a ray's two largest: every ray there has two sites at least that high. The
 // least of each site is its dot product with the centre less the reach; `second` is the second
 // largest of those dot products, or less where two tie for the largest (a looser bound).
-inline __attribute__((always_inline)) Picked pick_sites(const std::vector<Vec3>& sites, const Bound& b) {
-  std::array<double, kMaxRayTargets> mid;
-  double first = -1e300, second = -1e300;
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    mid[i] = dot(b.centre, sites[i]);
-    first = std::max(first, mid[i]);
+template <class D>
+inline __attribute__((always_inline)) Picked pick_sites(const Targets& sites, const Bound& b) {
+  constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
+  alignas(64) double mid[kMaxRayTargets];
+  alignas(64) std::int64_t keep[kMaxRayTargets];
+  D first = D{} - 1e300;
+  for (std::size_t i = 0; i < sites.n; i += kLanes) {
+    // w: 0 for a site, −10³⁰⁰ for the padding
+    const D m = load<D>(&sites.x[i]) * b.centre.x + load<D>(&sites.y[i]) * b.centre.y +
+                load<D>(&sites.z[i]) * b.centre.z + load<D>(&sites.w[i]);
+    std::memcpy(mid + i, &m, sizeof(D));
+    first = larger(first, m);
   }
-  for (std::size_t i = 0; i < sites.size(); ++i) second = std::max(second, mid[i] < first ? mid[i] : -1e300);
-  const double floor = second - 2 * (b.reach + b.margin);
-  return pick(sites.size(), [&](std::size_t i) { return mid[i] >= floor; });
+  const double top = largest(first);
+  D second = D{} - 1e300;
+  for (std::size_t i = 0; i < sites.n; i += kLanes) {
+    const D m = load<D>(mid + i);
+    second = larger(second, m < top ? m : D{} - 1e300);
+  }
+  const double floor = largest(second) - 2 * (b.reach + b.margin);
+  for (std::size_t i = 0; i < sites.n; i += kLanes) {
+    const auto k = load<D>(mid + i) >= floor;
+    std::memcpy(keep + i, &k, sizeof(k));
+  }
+  return pick_lanes<D>(sites, keep);
 }
 
 // A plane cuts a ray only where n·p > d. One below every point of the sphere is never nearer than
 // the radius, nor than any plane that is: the comparison below (d·c' < d'·c, rounded) never
 // prefers a plane with c ≤ d over a fraction d'/c' ≤ 1.
-inline __attribute__((always_inline)) Picked pick_planes(const std::vector<Plane>& planes,
-                                                         const std::vector<double>& norm, const Bound& b) {
-  return pick(planes.size(),
-              [&](std::size_t i) { return dot(b.centre, planes[i].n) + norm[i] * (b.reach + b.margin) > planes[i].d; });
+template <class D>
+inline __attribute__((always_inline)) Picked pick_planes(const Targets& planes, const Bound& b) {
+  constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
+  alignas(64) std::int64_t keep[kMaxRayTargets];
+  for (std::size_t i = 0; i < planes.n; i += kLanes) {
+    // w: d, 10³⁰⁰ for the padding
+    const D most = load<D>(&planes.x[i]) * b.centre.x + load<D>(&planes.y[i]) * b.centre.y +
+                   load<D>(&planes.z[i]) * b.centre.z + load<D>(&planes.norm[i]) * (b.reach + b.margin);
+    const auto k = most > load<D>(&planes.w[i]);
+    std::memcpy(keep + i, &k, sizeof(k));
+  }
+  return pick_lanes<D>(planes, keep);
 }
 
 struct Batches {
   const std::vector<Vec3>& points;
   const std::vector<Vec3>& sites;
   const std::vector<Plane>& planes;
-  std::vector<double> norm;  // |n| of each plane
+  Targets site_lanes, plane_lanes;
   RayFields& out;
 
   // Worley's F2 − F1: the two largest dot products, kept without branches (first ≥ second) in two
@@ -163,8 +207,8 @@ struct Batches {
       for (std::size_t i = 0; i < kLanes; ++i) most = std::max(most, static_cast<double>(reach2[i]));
       b.reach = std::sqrt(most);
       b.margin = 1e-9 * (std::abs(b.centre.x) + std::abs(b.centre.y) + std::abs(b.centre.z) + b.reach);
-      const Picked near_sites = gaps ? pick_sites(sites, b) : Picked{};
-      const Picked near_planes = cuts ? pick_planes(planes, norm, b) : Picked{};
+      const Picked near_sites = gaps ? pick_sites<D>(site_lanes, b) : Picked{};
+      const Picked near_planes = cuts ? pick_planes<D>(plane_lanes, b) : Picked{};
       for (std::size_t i = 0; i < kGroup; i += kLanes) {
         const D x = load<D>(gx + i), y = load<D>(gy + i), z = load<D>(gz + i);
         // The same sum as rock::length's dot(p, p); a square root is exact at every width.
@@ -270,8 +314,26 @@ RayFields ray_fields(const std::vector<Vec3>& points, const std::vector<Vec3>& s
   out.radius.resize(points.size());
   if (!sites.empty()) out.site_gap.resize(points.size());
   if (!planes.empty()) out.facet_cut.resize(points.size());
-  Batches batches{points, sites, planes, {}, out};
-  for (const Plane& q : planes) batches.norm.push_back(length(q.n));
+  Batches batches{points, sites, planes, {}, {}, out};
+  Targets& s = batches.site_lanes;
+  s.n = sites.size();
+  s.w.fill(-1e300);
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    s.x[i] = sites[i].x;
+    s.y[i] = sites[i].y;
+    s.z[i] = sites[i].z;
+    s.w[i] = 0;
+  }
+  Targets& q = batches.plane_lanes;
+  q.n = planes.size();
+  q.w.fill(1e300);
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    q.x[i] = planes[i].n.x;
+    q.y[i] = planes[i].n.y;
+    q.z[i] = planes[i].n.z;
+    q.w[i] = planes[i].d;
+    q.norm[i] = length(planes[i].n);
+  }
   lanes::dispatch(simd, batches);
   return out;
 }
