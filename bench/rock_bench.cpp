@@ -249,6 +249,36 @@ void BM_DetailStage(benchmark::State& state) {
 }
 BENCHMARK(BM_DetailStage)->Arg(4)->Arg(5)->Arg(7)->Iterations(7)->Unit(benchmark::kMillisecond);
 
+// The detail stage's cost in each rough preset as it is served (its own iterations or
+// subdivisions, seed 3): generation + vertex normals with the preset's detail against the same
+// preset with the stage off (relief, facets, cracks, bedding, weathering and conchoidal 0), p50
+// of each in the same run.
+void BM_DetailStagePresets(benchmark::State& state) {
+  const char* names[] = {"boulder", "chunky", "lumpy", "menhir", "block", "slab", "shard", "eroded", "talus"};
+  const char* name = names[state.range(0)];
+  const rock::Params with = rock::parse_params(std::vector<rock::RawParam>{{"preset", name}, {"seed", "3"}}).value();
+  rock::Params bare = with;
+  bare.relief = bare.facets = bare.cracks = bare.bedding = bare.weathering = bare.conchoidal = 0;
+  if (!rock::has_detail(with) || rock::has_detail(bare))
+    state.SkipWithError("the preset's detail is not what it names");
+  std::vector<double> t_bare, t_with;
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    timed(t_bare, [&] { return rock::vertex_normals(rock::generate(bare)); });
+    triangles = timed(t_with, [&] {
+                  const rock::Mesh mesh = rock::generate(with);
+                  benchmark::DoNotOptimize(rock::vertex_normals(mesh).data());
+                  return mesh;
+                }).triangles.size();
+  }
+  state.counters["bare_ms"] = p50(t_bare);
+  state.counters["with_ms"] = p50(t_with);
+  state.counters["x_detail"] = p50(t_with) / p50(t_bare);
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.SetLabel(name);
+}
+BENCHMARK(BM_DetailStagePresets)->DenseRange(0, 8)->Iterations(15)->Unit(benchmark::kMillisecond);
+
 // The detail stage's batches at each width (rock/simd.hpp; range(0): 0 the widest this CPU has,
 // 1 AVX2, 2 SSE4.1, 3 SSE2) over the 163,842 vertices of an iterations-7 rock: seven octaves of
 // the relief's noise, and the rays' fields (radius, the gap among 24 sites, the cut of 24 planes,

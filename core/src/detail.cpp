@@ -306,11 +306,34 @@ struct DetailPlan {
   // round; otherwise the fields give it alone.
   bool cuts_by_ray() const { return !chip_planes.empty() || (!facet_planes.empty() && !cuts_in_batches()); }
 
-  // The radius along q's ray that the polytope and the facet planes leave (cuts_by_ray()).
-  double cut_radius(Vec3 q, double r0, std::vector<double>& scratch) const {
+  // The radius along q's ray that the polytope and the facet planes leave (cuts_by_ray()), of
+  // those planes the ones `near` it (planes_near).
+  double cut_radius(Vec3 q, double r0, const std::vector<Plane>& near, std::vector<double>& scratch) const {
     const Vec3 u = q * (1 / r0);
     const double r = conchoidal(u, chip_rounding(u, r0, scratch));
-    return facet_planes.empty() ? r : cut_by(facet_planes, u, r, rounding());
+    return facet_planes.empty() ? r : cut_by(near, u, r, rounding());
+  }
+
+  // The facet planes that cut_by could gather for a vertex of points[begin, end): n·u > d / (r + k)
+  // somewhere, with r at most the vertex's radius r0 (rounding and scooping only lower it), so
+  // n·p > d · r0 / (r0 + k), least at the group's least radius; n·p bounded over a sphere about
+  // the group's first point, widened far beyond rounding. The others would be dropped for every
+  // vertex of the group, so leaving them out changes no bit.
+  std::vector<Plane> planes_near(const std::vector<Vec3>& points, const std::vector<double>& radius, std::size_t begin,
+                                 std::size_t end) const {
+    const Vec3 centre = points[begin];
+    double reach2 = 0, least = 1e300;
+    for (std::size_t v = begin; v < end; ++v) {
+      const Vec3 d = points[v] - centre;
+      reach2 = std::max(reach2, dot(d, d));
+      if (radius[v] > 0) least = std::min(least, radius[v]);
+    }
+    const double reach = std::sqrt(reach2), margin = 1e-9 * (length(centre) + reach);
+    const double share = least / (least + rounding()) * (1 - 1e-9);
+    std::vector<Plane> near;
+    for (const Plane& q : facet_planes)  // unit normals
+      if (dot(q.n, centre) + (reach + margin) > q.d * share) near.push_back(q);
+    return near;
   }
 };
 
@@ -435,12 +458,18 @@ void add_detail(Mesh& mesh, const Params& params, const std::vector<Plane>& plan
   const auto at = [](const auto& f, std::size_t v, double otherwise) {
     return f.empty() ? otherwise : static_cast<double>(f[v]);
   };
+  // Vertex by vertex, in groups of neighbours (consecutive vertices, as in rock/ray_batches.hpp),
+  // each cut only by the facet planes that can reach one of its group.
+  constexpr std::size_t kNeighbours = 32;
   std::vector<double> scratch;
+  std::vector<Plane> near;
   for (std::size_t v = 0; v < points.size(); ++v) {
+    if (v % kNeighbours == 0 && plan.cuts_by_ray() && !plan.facet_planes.empty())
+      near = plan.planes_near(points, rays.radius, v, std::min(v + kNeighbours, points.size()));
     const double r0 = rays.radius[v];
     if (!(r0 > 0)) continue;
     const Vec3 q = points[v];
-    const double cut = plan.cuts_by_ray() ? plan.cut_radius(q, r0, scratch) : at(rays.facet_cut, v, r0);
+    const double cut = plan.cuts_by_ray() ? plan.cut_radius(q, r0, near, scratch) : at(rays.facet_cut, v, r0);
     const double r = new_radius(r0, cut, at(rays.site_gap, v, 1), at(crack, v, 0), plan.ledge(q, at(bedding, v, 0)),
                                 at(relief, v, 0), plan.crack_depth());
     points[v] = q * (r / r0);
