@@ -21,13 +21,15 @@ using lanes::smaller;
 // The points are taken in groups of kGroup, each bounded by a sphere, and a group's rays are
 // tested only against the sites and planes that can matter inside that sphere. Consecutive
 // vertices of a subdivided rock lie together (each step appends its midpoints triangle by
-// triangle): at iterations 7 a group of 32 spans about 15 mean edges, 3 % of the extent, and
-// meets two to four of the 24 sites and as many planes. The rest are left out only where they
-// could change no lane's result, so the bits are those of testing them all, in any group.
+// triangle): at iterations 7 a group of 32 spans a few per cent of the extent, and the talus's
+// groups test about 5 of its 24 sites and 5 of its 24 planes (12 and 9 at iterations 5, where 32
+// vertices cover more of the rock; groups of 16 cost more than they save). The rest are left out
+// only where they could change no lane's result, so the bits are those of testing them all, in
+// any group.
 constexpr std::size_t kGroup = 32;
 
-// A sphere about a group's points, widened by far more than the rounding of any dot product
-// with them.
+// A sphere about a group's points (about the centre of their box), widened by far more than
+// the rounding of any dot product with them.
 struct Bound {
   Vec3 centre;
   double reach = 0, margin = 0;
@@ -64,8 +66,9 @@ inline __attribute__((always_inline)) void over_picked(const Picked& picked, con
   }
 }
 
-// Sites or planes as lanes (x, y, z their unit vectors, w the planes' d), padded to a whole batch
-// with targets that are never picked.
+// Sites or planes as lanes, padded to a whole batch with targets that are never picked: x, y, z
+// their unit vectors, w a plane's d (10³⁰⁰ in the padding) or a site's bias (0; −10³⁰⁰ in the
+// padding), norm a plane's |n|.
 struct Targets {
   alignas(64) std::array<double, kMaxRayTargets> x{}, y{}, z{}, w{}, norm{};
   std::size_t n = 0;
@@ -79,9 +82,8 @@ inline __attribute__((always_inline)) double largest(D v) {
   return most;
 }
 
-// The targets whose lane of `keep` is set.
-template <class D>
-inline __attribute__((always_inline)) Picked pick_lanes(const Targets& t, const std::int64_t* keep) {
+// The targets whose lane of `keep` (a comparison's lanes, stored) is set.
+inline __attribute__((always_inline)) Picked picked_where(const Targets& t, const std::int64_t* keep) {
   return pick(t.n, [&](std::size_t i) { return keep[i] != 0; });
 }
 
@@ -96,7 +98,6 @@ inline __attribute__((always_inline)) Picked pick_sites(const Targets& sites, co
   alignas(64) std::int64_t keep[kMaxRayTargets];
   D first = D{} - 1e300;
   for (std::size_t i = 0; i < sites.n; i += kLanes) {
-    // w: 0 for a site, −10³⁰⁰ for the padding
     const D m = load<D>(&sites.x[i]) * b.centre.x + load<D>(&sites.y[i]) * b.centre.y +
                 load<D>(&sites.z[i]) * b.centre.z + load<D>(&sites.w[i]);
     std::memcpy(mid + i, &m, sizeof(D));
@@ -113,7 +114,7 @@ inline __attribute__((always_inline)) Picked pick_sites(const Targets& sites, co
     const auto k = load<D>(mid + i) >= floor;
     std::memcpy(keep + i, &k, sizeof(k));
   }
-  return pick_lanes<D>(sites, keep);
+  return picked_where(sites, keep);
 }
 
 // A plane cuts a ray only where n·p > d. One below every point of the sphere is never nearer than
@@ -124,13 +125,12 @@ inline __attribute__((always_inline)) Picked pick_planes(const Targets& planes, 
   constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
   alignas(64) std::int64_t keep[kMaxRayTargets];
   for (std::size_t i = 0; i < planes.n; i += kLanes) {
-    // w: d, 10³⁰⁰ for the padding
     const D most = load<D>(&planes.x[i]) * b.centre.x + load<D>(&planes.y[i]) * b.centre.y +
                    load<D>(&planes.z[i]) * b.centre.z + load<D>(&planes.norm[i]) * (b.reach + b.margin);
     const auto k = most > load<D>(&planes.w[i]);
     std::memcpy(keep + i, &k, sizeof(k));
   }
-  return pick_lanes<D>(planes, keep);
+  return picked_where(planes, keep);
 }
 
 struct Batches {
@@ -181,7 +181,7 @@ struct Batches {
   }
 
   // Group by group: copied into lanes (a short last group padded with its first point, whose
-  // results are dropped), bounded about that first point, its targets picked, then its batches.
+  // results are dropped), bounded, its targets picked, then its batches.
   template <class, class D>
   inline __attribute__((always_inline)) void run() {
     constexpr std::size_t kLanes = lanes::kDoubleLanes<D>;
@@ -196,7 +196,15 @@ struct Batches {
         gy[i] = p.y;
         gz[i] = p.z;
       }
-      Bound b{{gx[0], gy[0], gz[0]}};
+      // The centre of the group's box, then the farthest point from it.
+      D lo_x = load<D>(gx), hi_x = lo_x, lo_y = load<D>(gy), hi_y = lo_y, lo_z = load<D>(gz), hi_z = lo_z;
+      for (std::size_t i = kLanes; i < kGroup; i += kLanes) {
+        lo_x = smaller(lo_x, load<D>(gx + i)), hi_x = larger(hi_x, load<D>(gx + i));
+        lo_y = smaller(lo_y, load<D>(gy + i)), hi_y = larger(hi_y, load<D>(gy + i));
+        lo_z = smaller(lo_z, load<D>(gz + i)), hi_z = larger(hi_z, load<D>(gz + i));
+      }
+      Bound b{{0.5 * (-largest(-lo_x) + largest(hi_x)), 0.5 * (-largest(-lo_y) + largest(hi_y)),
+               0.5 * (-largest(-lo_z) + largest(hi_z))}};
       D reach2 = D{};
       for (std::size_t i = 0; i < kGroup; i += kLanes) {
         const D dx = load<D>(gx + i) - b.centre.x, dy = load<D>(gy + i) - b.centre.y;
