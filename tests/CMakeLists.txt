@@ -28,6 +28,9 @@ add_test(NAME clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${
 # libFuzzer over the query parser, parameter parsing, small generations and the HTTP head, for a
 # short fixed time (scripts/fuzz SECONDS runs longer; it builds build-fuzz with clang first).
 add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 20)
+# The same bytes at -O0: the core and rock_tests built Debug beside this build, the goldens run.
+add_test(NAME debug_goldens COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/debug_goldens_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(debug_goldens PROPERTIES TIMEOUT 900)
 
 if(ROCK_BUILD_RENDER AND ROCK_BUILD_CLI)
   add_executable(render_tests render_test.cpp preview_schema_test.cpp cli_schema_test.cpp)
