@@ -287,7 +287,7 @@ struct DetailPlan {
   double crack_depth() const { return p.cracks * kCrackDepth * extent; }
 
   // Whether the facet planes' cut is the exact minimum along the untouched ray (no polytope to
-  // round or scoop first, no weathering to smooth it): then plane_cuts makes it in batches.
+  // round or scoop first, no weathering to smooth it): then ray_fields makes it in batches.
   bool cuts_in_batches() const { return !facet_planes.empty() && chip_planes.empty() && !(rounding() > 0); }
 
   double ledge(Vec3 q, double noise) const {
