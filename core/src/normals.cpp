@@ -111,7 +111,20 @@ CreasedVertices split_at_creases(const Mesh& mesh) {
 
 std::vector<Vec3> face_normals(const Mesh& mesh) {
   std::vector<Vec3> n(mesh.triangles.size());
-  for (std::size_t f = 0; f < n.size(); ++f) n[f] = normalize(area_normal(mesh, mesh.triangles[f]));
+  // normalize(area_normal(…)) written in scalars, the same operations in the same order, for the
+  // reason vertex_normals gives below (this loop was four times slower through Vec3s).
+  const double* p = &mesh.positions.data()->x;
+  for (std::size_t f = 0; f < n.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const double* a = p + 3 * t[0];
+    const double* b = p + 3 * t[1];
+    const double* c = p + 3 * t[2];
+    const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+    const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+    const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+    const double l = std::sqrt(cx * cx + cy * cy + cz * cz), s = l > 0 ? 1.0 / l : 1.0;
+    n[f] = {cx * s, cy * s, cz * s};
+  }
   return n;
 }
 

@@ -14,19 +14,26 @@ std::vector<std::uint32_t> edge_neighbours(const std::vector<Triangle>& triangle
   for (const Triangle& t : triangles)
     for (std::uint32_t v : t) ++offset[v + 1];
   for (std::size_t v = 0; v < V; ++v) offset[v + 1] += offset[v];
-  std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
-  for (std::uint32_t k = 0; k < 3 * F; ++k) around[fill[triangles[k / 3][k % 3]]++] = k;
-  std::vector<std::uint32_t> out(3 * F, UINT32_MAX);
-  for (std::uint32_t k = 0; k < 3 * F; ++k) {
-    const std::uint32_t t = k / 3, a = triangles[t][k % 3], b = triangles[t][(k + 1) % 3];
-    for (std::uint32_t i = offset[a]; i < offset[a + 1]; ++i) {
-      const std::uint32_t c = around[i], n = c / 3;    // corner c of triangle n is at a
-      if (n != t && triangles[n][(c + 2) % 3] == b) {  // n runs b → a: the same edge
-        out[k] = c;
-        break;
-      }
+  // Beside each corner around a vertex, the vertex before it in its triangle: the search below
+  // then reads one array in order instead of each candidate's triangle.
+  std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1), before(3 * F);
+  for (std::uint32_t t = 0; t < F; ++t)
+    for (std::uint32_t j = 0; j < 3; ++j) {
+      const std::uint32_t i = fill[triangles[t][j]]++;
+      around[i] = 3 * t + j;
+      before[i] = triangles[t][(j + 2) % 3];
     }
-  }
+  std::vector<std::uint32_t> out(3 * F, UINT32_MAX);
+  for (std::uint32_t t = 0; t < F; ++t)
+    for (std::uint32_t j = 0; j < 3; ++j) {
+      const std::uint32_t a = triangles[t][j], b = triangles[t][(j + 1) % 3];
+      for (std::uint32_t i = offset[a]; i < offset[a + 1]; ++i)
+        // corner around[i] is at a in a triangle that runs b → a: the same edge
+        if (before[i] == b && around[i] / 3 != t) {
+          out[3 * t + j] = around[i];
+          break;
+        }
+    }
   return out;
 }
 
