@@ -70,7 +70,8 @@ double smooth_min_of(double* values, std::size_t n, double k) {
   std::size_t near = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (values[i] < least + k) values[near++] = values[i];
-  std::sort(values, values + near);
+  if (near == 2 && values[1] < values[0]) std::swap(values[0], values[1]);  // the usual case
+  if (near > 2) std::sort(values, values + near);
   double m = values[0];
   for (std::size_t i = 1; i < near; ++i) m = smooth_min(m, values[i], k);
   return m;
@@ -317,16 +318,22 @@ struct DetailPlan {
   // The facet planes that cut_by could gather for a vertex of points[begin, end): n·u > d / (r + k)
   // somewhere, with r at most the vertex's radius r0 (rounding and scooping only lower it), so
   // n·p > d · r0 / (r0 + k), least at the group's least radius; n·p bounded over a sphere about
-  // the group's first point, widened far beyond rounding. The others would be dropped for every
+  // the centre of the group's box, widened far beyond rounding. The others would be dropped for every
   // vertex of the group, so leaving them out changes no bit.
   std::vector<Plane> planes_near(const std::vector<Vec3>& points, const std::vector<double>& radius, std::size_t begin,
                                  std::size_t end) const {
-    const Vec3 centre = points[begin];
-    double reach2 = 0, least = 1e300;
+    Vec3 lo = points[begin], hi = lo;
+    double least = 1e300;
+    for (std::size_t v = begin; v < end; ++v) {
+      lo = {std::min(lo.x, points[v].x), std::min(lo.y, points[v].y), std::min(lo.z, points[v].z)};
+      hi = {std::max(hi.x, points[v].x), std::max(hi.y, points[v].y), std::max(hi.z, points[v].z)};
+      if (radius[v] > 0) least = std::min(least, radius[v]);
+    }
+    const Vec3 centre = (lo + hi) * 0.5;
+    double reach2 = 0;
     for (std::size_t v = begin; v < end; ++v) {
       const Vec3 d = points[v] - centre;
       reach2 = std::max(reach2, dot(d, d));
-      if (radius[v] > 0) least = std::min(least, radius[v]);
     }
     const double reach = std::sqrt(reach2), margin = 1e-9 * (length(centre) + reach);
     const double share = least / (least + rounding()) * (1 - 1e-9);
