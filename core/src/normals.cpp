@@ -22,6 +22,22 @@ double cos_degrees(double degrees) {
   return sum;
 }
 
+// cross(b − a, c − a) of triangle t, twice its area vector, from the positions as plain doubles
+// `p`: the same operations as area_normal, in scalars. With Vec3 temporaries GCC 12 spills `a` to
+// the stack as a 16 + 8 byte pair and reloads it across the seam, a store-forwarding stall that
+// made the loops below three to four times slower.
+struct Doubled {
+  double x, y, z;
+};
+inline __attribute__((always_inline)) Doubled doubled_area(const double* p, const Triangle& t) {
+  const double* a = p + 3 * t[0];
+  const double* b = p + 3 * t[1];
+  const double* c = p + 3 * t[2];
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  return {uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx};
+}
+
 bool is_crease(const std::vector<Edge>& creases, std::uint32_t a, std::uint32_t b) {
   const Edge e = {std::min(a, b), std::max(a, b)};
   return std::binary_search(creases.begin(), creases.end(), e);
@@ -111,42 +127,26 @@ CreasedVertices split_at_creases(const Mesh& mesh) {
 
 std::vector<Vec3> face_normals(const Mesh& mesh) {
   std::vector<Vec3> n(mesh.triangles.size());
-  // normalize(area_normal(…)) written in scalars, the same operations in the same order, for the
-  // reason vertex_normals gives below (this loop was four times slower through Vec3s).
+  // normalize(area_normal(…)), the same operations in the same order, in scalars.
   const double* p = &mesh.positions.data()->x;
   for (std::size_t f = 0; f < n.size(); ++f) {
-    const Triangle& t = mesh.triangles[f];
-    const double* a = p + 3 * t[0];
-    const double* b = p + 3 * t[1];
-    const double* c = p + 3 * t[2];
-    const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
-    const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
-    const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
-    const double l = std::sqrt(cx * cx + cy * cy + cz * cz), s = l > 0 ? 1.0 / l : 1.0;
-    n[f] = {cx * s, cy * s, cz * s};
+    const Doubled c = doubled_area(p, mesh.triangles[f]);
+    const double l = std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z), s = l > 0 ? 1.0 / l : 1.0;
+    n[f] = {c.x * s, c.y * s, c.z * s};
   }
   return n;
 }
 
 std::vector<Vec3> vertex_normals(const Mesh& mesh) {
   std::vector<Vec3> n(mesh.positions.size());
-  // Written in scalars on purpose: with Vec3 temporaries GCC 12 spills `a` to the stack as a
-  // 16 + 8 byte pair and reloads it across the seam, a store-forwarding stall that made this
-  // loop three times slower.
   const double* p = &mesh.positions.data()->x;
   double* out = &n.data()->x;
   for (const auto& t : mesh.triangles) {
-    const double* a = p + 3 * t[0];
-    const double* b = p + 3 * t[1];
-    const double* c = p + 3 * t[2];
-    const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
-    const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
-    // |cross| = 2·area: larger faces weigh more.
-    const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+    const Doubled c = doubled_area(p, t);  // |c| = 2·area: larger faces weigh more
     for (std::uint32_t v : t) {
-      out[3 * v] += cx;
-      out[3 * v + 1] += cy;
-      out[3 * v + 2] += cz;
+      out[3 * v] += c.x;
+      out[3 * v + 1] += c.y;
+      out[3 * v + 2] += c.z;
     }
   }
   for (auto& v : n) v = normalize(v);
